@@ -1,0 +1,94 @@
+#pragma once
+#include <array>
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+#include "sph/config.hpp"
+
+namespace YAML { class Node; }
+
+namespace geometry {
+
+// A scene file that cannot be used. what() is one line naming the key path and
+// the offending value, e.g. "scene: resolution.dx = -0.01: must be > 0".
+class SceneError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct TankSpec {
+  double length = 1.2, height = 0.6;
+  int wall_layers = 4;
+};
+
+// Fluid: either a filling depth or explicit rectangles [x0, y0, x1, y1] (tank frame).
+struct FluidSpec {
+  std::optional<double> depth;
+  std::vector<std::array<double, 4>> blocks;
+};
+
+struct MotionSpec {
+  std::string type = "none";             // none | roll | sway | table
+  double amplitude_deg = 0.0;            // roll
+  double amplitude = 0.0;                // sway, m
+  double omega = 0.0;                    // rad/s
+  double phase_deg = 0.0;
+  std::optional<std::array<double, 2>> centre;  // roll centre, tank frame; default tank centre
+  std::filesystem::path file;            // table: CSV t, roll_deg, sway, heave (absolute after loading)
+};
+
+struct ProbeDef {
+  std::string name;
+  double x = 0.0, y = 0.0;
+};
+
+struct GaugeDef {
+  std::string name;
+  double x = 0.0;
+};
+
+struct OutputSpec {
+  double snapshot_every = 0.0;           // s; 0 = no snapshots
+  std::vector<std::string> formats = {"vtp"};   // snapshot formats: vtp, csv
+  double probe_every = 5.0e-4;           // s between probe/gauge/load samples
+};
+
+// Reference data for one probe: peak values (one per excitation period) and/or a
+// time series CSV (t, value).
+struct ReferenceSpec {
+  std::vector<double> peaks;
+  std::filesystem::path series;
+};
+
+// One scene struct holds every physical constant and scene parameter.
+struct Scene {
+  std::string name;                      // from the file name or the study case
+  TankSpec tank;
+  FluidSpec fluid;
+  double dx = 0.006;
+  sph::TimeControl time;
+  sph::Physics physics;
+  MotionSpec motion;
+  std::vector<ProbeDef> probes = {{"P1", 1.17, 0.0}, {"P3", 1.2, 0.15}};
+  std::vector<GaugeDef> gauges;
+  OutputSpec output;
+  std::map<std::string, ReferenceSpec> reference;
+  double probe_min_support = 0.1;
+  int health_every = 20;
+};
+
+// Parse a YAML scene. Unknown keys, missing required keys, wrong types and
+// impossible or inconsistent values throw SceneError naming the key path and
+// value. base_dir resolves relative file paths (motion table, reference series).
+Scene parse_scene(const YAML::Node& root, const std::filesystem::path& base_dir);
+
+// Apply "key.path=value" overrides (value parsed as YAML) to a document.
+void apply_overrides(YAML::Node& root, const std::vector<std::string>& overrides);
+
+// Load a scene file, apply overrides, parse and validate.
+Scene load_scene(const std::filesystem::path& file, const std::vector<std::string>& overrides = {});
+
+}  // namespace geometry

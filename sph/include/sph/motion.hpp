@@ -1,0 +1,70 @@
+#pragma once
+#include <memory>
+#include <string>
+#include <vector>
+#include "sph/vec2.hpp"
+
+namespace sph {
+
+// Rigid-body state of the tank at one instant. The tank frame coincides with the
+// inertial frame at rest; a tank-fixed point X sits at
+//   x(t) = c + R(theta) (X - c) + d(t)
+// with c the roll centre and d the (sway, heave) offset.
+struct RigidState {
+  double theta = 0.0, omega = 0.0, alpha = 0.0;  // roll angle, rate, acceleration (rad, rad/s, rad/s^2)
+  Vec2 d, dv, da;                                // translation, its velocity and acceleration
+};
+
+// Prescribed tank motion. Position, velocity and acceleration of a point come
+// from one state so they are always consistent with each other.
+class Motion {
+ public:
+  explicit Motion(Vec2 centre) : centre_(centre) {}
+  virtual ~Motion() = default;
+  virtual RigidState state(double t) const = 0;
+  virtual bool moves() const { return true; }
+  virtual std::string describe() const = 0;
+  Vec2 centre() const { return centre_; }
+
+  // Tank frame -> inertial frame for a state.
+  Vec2 to_world(const RigidState& s, Vec2 X) const;
+  // Inertial -> tank frame.
+  Vec2 to_tank(const RigidState& s, Vec2 x) const;
+  // Rotate a tank-frame direction into the inertial frame.
+  static Vec2 rotate(const RigidState& s, Vec2 v);
+  Vec2 velocity(const RigidState& s, Vec2 x_world) const;
+  Vec2 acceleration(const RigidState& s, Vec2 x_world) const;
+
+ protected:
+  Vec2 centre_;
+};
+
+std::unique_ptr<Motion> make_no_motion(Vec2 centre);
+// theta(t) = amplitude * sin(omega t + phase)
+std::unique_ptr<Motion> make_roll(double amplitude_rad, double omega, double phase, Vec2 centre);
+// x offset = amplitude * sin(omega t + phase)
+std::unique_ptr<Motion> make_sway(double amplitude, double omega, double phase, Vec2 centre);
+
+// A measured motion: samples of t (strictly increasing), roll angle (rad), sway and
+// heave (m). Each channel is a natural cubic spline through the samples, so
+// velocity and acceleration are the spline's derivatives (continuous, consistent
+// with the position). Before the first sample the tank holds the first state,
+// after the last it holds the last.
+struct MotionTable {
+  std::vector<double> t, roll, sway, heave;
+};
+std::unique_ptr<Motion> make_table_motion(const MotionTable& table, Vec2 centre);
+
+// A natural cubic spline, public because tests and the motion table share it.
+class CubicSpline {
+ public:
+  CubicSpline() = default;
+  CubicSpline(std::vector<double> x, std::vector<double> y);
+  // value, first and second derivative at t (clamped to the data's range)
+  void eval(double t, double& f, double& df, double& d2f) const;
+
+ private:
+  std::vector<double> x_, y_, m_;  // m_ = second derivatives at the knots
+};
+
+}  // namespace sph

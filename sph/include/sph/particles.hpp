@@ -1,0 +1,41 @@
+#pragma once
+#include <cstdint>
+#include <vector>
+
+namespace sph {
+
+// Fluid particles, structure of arrays. The solver keeps them sorted by cell
+// (and by id within a cell) so that neighbours sit close in memory and every
+// sum runs in an order that does not depend on how the particles were given.
+struct FluidParticles {
+  std::vector<double> x, y;        // position, inertial frame
+  std::vector<double> vx, vy;      // velocity (state)
+  std::vector<double> rho;         // density (state)
+  std::vector<double> vxs, vys;    // velocity at which the interaction sums are evaluated
+  std::vector<double> rhos;        // density at which they are evaluated
+  std::vector<double> p, c;        // pressure and sound speed from rhos
+  std::vector<double> ax, ay;      // acceleration from the last evaluation
+  std::vector<double> drho;        // density rate from the last evaluation
+  std::vector<std::uint32_t> id;   // persistent identity
+  double mass = 0.0;               // all fluid particles carry rho0 dx^2
+
+  std::size_t size() const { return x.size(); }
+  void resize(std::size_t n);
+};
+
+// Dummy wall particles: fixed in the tank frame, moved rigidly with it.
+struct WallParticles {
+  std::vector<double> X, Y;        // tank-frame position (constant)
+  std::vector<double> x, y;        // inertial position now
+  std::vector<double> vx, vy;      // prescribed rigid-body velocity
+  std::vector<double> awx, awy;    // prescribed rigid-body acceleration
+  std::vector<double> p, rho, c;   // extrapolated pressure, inverse-Tait density, sound speed
+  std::vector<std::uint16_t> body; // which solid (tank wall, baffle ...) the particle belongs to
+  std::vector<std::uint32_t> id;
+  double mass = 0.0;
+
+  std::size_t size() const { return x.size(); }
+  void resize(std::size_t n);
+};
+
+}  // namespace sph

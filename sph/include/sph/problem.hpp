@@ -1,0 +1,73 @@
+#pragma once
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+#include "sph/config.hpp"
+#include "sph/motion.hpp"
+#include "sph/vec2.hpp"
+
+namespace sph {
+
+// A point on a solid surface, tank frame, with the unit normal pointing into
+// the fluid and the surface length it stands for (for load integration).
+struct SurfacePoint {
+  Vec2 X, n;
+  double dl = 0.0;
+};
+
+// A named group of surface points whose pressure integrates to one load.
+// normal_only: report the normal force (N/m) as one column `name`; otherwise
+// report the tank-frame components as `name_fx`, `name_fy`.
+struct LoadGroup {
+  std::string name;
+  bool normal_only = true;
+  std::vector<SurfacePoint> points;
+};
+
+// A pressure probe at a tank-fixed point. n != 0: the probe sits on a surface
+// with that normal and reads only fluid on its side (docs/solver.md).
+struct ProbeSpec {
+  std::string name;
+  Vec2 X, n;
+};
+
+// A wave gauge: free-surface elevation along the tank-fixed vertical line x,
+// searched between y0 and y1 (tank frame).
+struct GaugeSpec {
+  std::string name;
+  double x = 0.0, y0 = 0.0, y1 = 0.0;
+};
+
+// An axis-aligned solid in the tank frame (a wall slab or a baffle plate); fluid
+// found inside one is a leak.
+struct SolidBox {
+  Vec2 lo, hi;
+  std::uint16_t body = 0;
+};
+
+// Everything the solver needs, already discretised. sph/ knows nothing of
+// scenes or baffles: geometry/ builds this.
+struct Problem {
+  Physics physics;
+  TimeControl time;
+  double dx = 0.0;
+
+  std::vector<Vec2> fluid;          // tank-frame positions at t = 0
+  std::vector<double> fluid_rho;    // initial density per particle
+  std::vector<Vec2> wall;           // tank-frame dummy particle positions
+  std::vector<std::uint16_t> wall_body;
+  std::vector<std::string> body_names;
+  std::vector<SolidBox> solids;
+
+  Vec2 domain_lo, domain_hi;        // the container's interior, tank frame
+  std::shared_ptr<const Motion> motion;
+
+  std::vector<ProbeSpec> probes;
+  std::vector<GaugeSpec> gauges;
+  std::vector<LoadGroup> loads;
+  double probe_min_support = 0.1;   // below this fluid kernel sum a probe reads 0 (dry)
+  int health_every = 20;            // steps between invariant checks
+};
+
+}  // namespace sph
