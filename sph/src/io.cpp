@@ -1,0 +1,335 @@
+#include "sph/io.hpp"
+
+#include <fmt/format.h>
+
+#include <cerrno>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <iterator>
+#include <limits>
+#include <stdexcept>
+#include <string_view>
+#include <system_error>
+#include <utility>
+
+namespace sph::io {
+namespace {
+
+namespace fs = std::filesystem;
+
+// "<path>.part": the name a file is written under until it is complete.
+fs::path part_path(const fs::path& path) {
+  fs::path part = path;
+  part += ".part";
+  return part;
+}
+
+std::string errno_message(int err) { return std::strerror(err); }
+
+// Rename a finished temporary file into place; on failure the temporary is
+// removed so that nothing half-done is left behind under either name.
+void rename_into_place(const fs::path& part, const fs::path& path) {
+  std::error_code ec;
+  fs::rename(part, path, ec);
+  if (ec) {
+    std::error_code ignored;
+    fs::remove(part, ignored);
+    throw std::runtime_error(fmt::format("cannot rename '{}' to '{}': {}", part.string(),
+                                         path.string(), ec.message()));
+  }
+}
+
+// Shortest text that reads back to exactly the same double (fmt's default).
+// Used for the VTK files, where size matters and any exact form will do.
+template <typename Out>
+void put_exact(Out& out, double v) {
+  fmt::format_to(std::back_inserter(out), "{}", v);
+}
+
+// 17 significant digits: the CSV convention promised in io.hpp.
+template <typename Out>
+void put_g17(Out& out, double v) {
+  fmt::format_to(std::back_inserter(out), "{:.17g}", v);
+}
+
+void check_size(std::size_t got, std::size_t want, const char* what) {
+  if (got != want)
+    throw std::invalid_argument(
+        fmt::format("{} has {} entries, expected {} (the size of x)", what, got, want));
+}
+
+void check_particles(const FluidParticles& f, const WallParticles& w) {
+  const std::size_t nf = f.x.size();
+  check_size(f.y.size(), nf, "FluidParticles::y");
+  check_size(f.vx.size(), nf, "FluidParticles::vx");
+  check_size(f.vy.size(), nf, "FluidParticles::vy");
+  check_size(f.rho.size(), nf, "FluidParticles::rho");
+  check_size(f.p.size(), nf, "FluidParticles::p");
+  const std::size_t nw = w.x.size();
+  check_size(w.y.size(), nw, "WallParticles::y");
+  check_size(w.vx.size(), nw, "WallParticles::vx");
+  check_size(w.vy.size(), nw, "WallParticles::vy");
+  check_size(w.rho.size(), nw, "WallParticles::rho");
+  check_size(w.p.size(), nw, "WallParticles::p");
+  check_size(w.body.size(), nw, "WallParticles::body");
+}
+
+// Kind code of every wall body: 1 for "wall", 2 for "baffle".
+std::vector<int> kind_codes(const BodyKinds& kinds) {
+  std::vector<int> codes;
+  codes.reserve(kinds.size());
+  for (std::size_t b = 0; b < kinds.size(); ++b) {
+    if (kinds[b] == "wall")
+      codes.push_back(1);
+    else if (kinds[b] == "baffle")
+      codes.push_back(2);
+    else
+      throw std::invalid_argument(fmt::format(
+          "body {} has kind '{}': expected \"wall\" or \"baffle\"", b, kinds[b]));
+  }
+  return codes;
+}
+
+int wall_kind(const std::vector<int>& codes, std::uint16_t body) {
+  if (body >= codes.size())
+    throw std::out_of_range(fmt::format(
+        "wall particle belongs to body {} but only {} body kinds were given", body,
+        codes.size()));
+  return codes[body];
+}
+
+std::string xml_escape(std::string_view s) {
+  std::string out;
+  out.reserve(s.size());
+  for (char ch : s) {
+    switch (ch) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      case '\'': out += "&apos;"; break;
+      default: out += ch;
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------
+
+void write_text_atomic(const fs::path& path, const std::string& content) {
+  const fs::path part = part_path(path);
+  std::FILE* f = std::fopen(part.c_str(), "wb");
+  if (!f)
+    throw std::runtime_error(fmt::format("cannot open '{}' for writing: {}", part.string(),
+                                         errno_message(errno)));
+  const std::size_t written = content.empty() ? 0 : std::fwrite(content.data(), 1, content.size(), f);
+  const int write_err = errno;
+  const bool ok = written == content.size();
+  const int close_rc = std::fclose(f);
+  const int close_err = errno;
+  if (!ok || close_rc != 0) {
+    std::error_code ignored;
+    fs::remove(part, ignored);
+    throw std::runtime_error(fmt::format("cannot write '{}': {}", part.string(),
+                                         errno_message(ok ? close_err : write_err)));
+  }
+  rename_into_place(part, path);
+}
+
+// ---------------------------------------------------------------------------
+
+SeriesWriter::SeriesWriter(fs::path path, std::vector<std::string> columns)
+    : path_(std::move(path)), part_(part_path(path_)), ncols_(columns.size()) {
+  for (const auto& c : columns)
+    if (c.empty() || c.find_first_of(",\n\r\"") != std::string::npos)
+      throw std::invalid_argument(
+          fmt::format("series '{}': bad column name '{}' (empty, or contains a comma, "
+                      "quote or line break)",
+                      path_.string(), c));
+  errno = 0;
+  out_.open(part_, std::ios::out | std::ios::trunc | std::ios::binary);
+  if (!out_)
+    throw std::runtime_error(fmt::format("cannot open '{}' for writing: {}", part_.string(),
+                                         errno ? errno_message(errno) : "unknown error"));
+  std::string header = "t";
+  for (const auto& c : columns) {
+    header += ',';
+    header += c;
+  }
+  header += '\n';
+  out_ << header;
+}
+
+void SeriesWriter::row(double t, const std::vector<double>& values) {
+  if (committed_)
+    throw std::logic_error(fmt::format("series '{}': row() after commit()", path_.string()));
+  if (values.size() != ncols_)
+    throw std::invalid_argument(fmt::format("series '{}': row has {} values, expected {}",
+                                            path_.string(), values.size(), ncols_));
+  fmt::memory_buffer line;
+  put_g17(line, t);
+  for (double v : values) {
+    line.push_back(',');
+    put_g17(line, v);
+  }
+  line.push_back('\n');
+  out_.write(line.data(), static_cast<std::streamsize>(line.size()));
+  if (!out_)
+    throw std::runtime_error(fmt::format("cannot write '{}': {}", part_.string(),
+                                         errno ? errno_message(errno) : "stream error"));
+}
+
+void SeriesWriter::commit() {
+  if (committed_) return;
+  errno = 0;
+  out_.flush();
+  out_.close();
+  if (!out_)
+    throw std::runtime_error(fmt::format("cannot write '{}': {}", part_.string(),
+                                         errno ? errno_message(errno) : "stream error"));
+  rename_into_place(part_, path_);
+  committed_ = true;
+}
+
+// ---------------------------------------------------------------------------
+
+void write_vtp(const fs::path& path, const FluidParticles& fluid, const WallParticles& walls,
+               const BodyKinds& kinds, double t) {
+  check_particles(fluid, walls);
+  const std::vector<int> codes = kind_codes(kinds);
+  const std::size_t nf = fluid.x.size(), nw = walls.x.size(), n = nf + nw;
+  if (n > static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max()))
+    throw std::length_error(fmt::format("'{}': {} particles do not fit Int32 connectivity",
+                                        path.string(), n));
+
+  fmt::memory_buffer b;
+  auto out = std::back_inserter(b);
+  auto put = [&](std::string_view s) { b.append(s.data(), s.data() + s.size()); };
+
+  put("<?xml version=\"1.0\"?>\n"
+      "<VTKFile type=\"PolyData\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
+      "  <PolyData>\n"
+      "    <FieldData>\n"
+      "      <DataArray type=\"Float64\" Name=\"TimeValue\" NumberOfTuples=\"1\" "
+      "format=\"ascii\">");
+  put_exact(b, t);
+  put("</DataArray>\n"
+      "    </FieldData>\n");
+  fmt::format_to(out,
+                 "    <Piece NumberOfPoints=\"{0}\" NumberOfVerts=\"{0}\" NumberOfLines=\"0\" "
+                 "NumberOfStrips=\"0\" NumberOfPolys=\"0\">\n",
+                 n);
+
+  // One value (or tuple) per line keeps the files diffable.
+  auto open_array = [&](std::string_view type, std::string_view name, int comps) {
+    fmt::format_to(out, "        <DataArray type=\"{}\"", type);
+    if (!name.empty()) fmt::format_to(out, " Name=\"{}\"", name);
+    if (comps != 1) fmt::format_to(out, " NumberOfComponents=\"{}\"", comps);
+    put(" format=\"ascii\">\n");
+  };
+  auto close_array = [&] { put("        </DataArray>\n"); };
+  auto scalar_array = [&](std::string_view name, const std::vector<double>& f,
+                          const std::vector<double>& w) {
+    open_array("Float64", name, 1);
+    for (double v : f) { put_exact(b, v); b.push_back('\n'); }
+    for (double v : w) { put_exact(b, v); b.push_back('\n'); }
+    close_array();
+  };
+  auto vector_array = [&](std::string_view name, const std::vector<double>& fx,
+                          const std::vector<double>& fy, const std::vector<double>& wx,
+                          const std::vector<double>& wy) {
+    open_array("Float64", name, 3);
+    for (std::size_t i = 0; i < nf; ++i) {
+      put_exact(b, fx[i]); b.push_back(' ');
+      put_exact(b, fy[i]); put(" 0\n");
+    }
+    for (std::size_t i = 0; i < nw; ++i) {
+      put_exact(b, wx[i]); b.push_back(' ');
+      put_exact(b, wy[i]); put(" 0\n");
+    }
+    close_array();
+  };
+
+  put("      <PointData Scalars=\"rho\" Vectors=\"velocity\">\n");
+  vector_array("velocity", fluid.vx, fluid.vy, walls.vx, walls.vy);
+  scalar_array("rho", fluid.rho, walls.rho);
+  scalar_array("p", fluid.p, walls.p);
+  open_array("Int32", "kind", 1);
+  for (std::size_t i = 0; i < nf; ++i) put("0\n");
+  for (std::size_t i = 0; i < nw; ++i) fmt::format_to(out, "{}\n", wall_kind(codes, walls.body[i]));
+  close_array();
+  open_array("Int32", "body", 1);
+  for (std::size_t i = 0; i < nf; ++i) put("-1\n");
+  for (std::size_t i = 0; i < nw; ++i) fmt::format_to(out, "{}\n", walls.body[i]);
+  close_array();
+  put("      </PointData>\n"
+      "      <Points>\n");
+  vector_array("Points", fluid.x, fluid.y, walls.x, walls.y);
+  put("      </Points>\n"
+      "      <Verts>\n");
+  open_array("Int32", "connectivity", 1);
+  for (std::size_t i = 0; i < n; ++i) fmt::format_to(out, "{}\n", i);
+  close_array();
+  open_array("Int32", "offsets", 1);
+  for (std::size_t i = 0; i < n; ++i) fmt::format_to(out, "{}\n", i + 1);
+  close_array();
+  put("      </Verts>\n"
+      "    </Piece>\n"
+      "  </PolyData>\n"
+      "</VTKFile>\n");
+
+  write_text_atomic(path, fmt::to_string(b));
+}
+
+void write_particles_csv(const fs::path& path, const FluidParticles& fluid,
+                         const WallParticles& walls, const BodyKinds& kinds) {
+  check_particles(fluid, walls);
+  const std::vector<int> codes = kind_codes(kinds);
+  static constexpr std::string_view kind_name[] = {"fluid", "wall", "baffle"};
+
+  fmt::memory_buffer b;
+  auto put = [&](std::string_view s) { b.append(s.data(), s.data() + s.size()); };
+  auto row = [&](double x, double y, double vx, double vy, double rho, double p, int kind) {
+    for (double v : {x, y, vx, vy, rho, p}) {
+      put_g17(b, v);
+      b.push_back(',');
+    }
+    put(kind_name[kind]);
+    b.push_back('\n');
+  };
+  put("x,y,vx,vy,rho,p,kind\n");
+  for (std::size_t i = 0; i < fluid.x.size(); ++i)
+    row(fluid.x[i], fluid.y[i], fluid.vx[i], fluid.vy[i], fluid.rho[i], fluid.p[i], 0);
+  for (std::size_t i = 0; i < walls.x.size(); ++i)
+    row(walls.x[i], walls.y[i], walls.vx[i], walls.vy[i], walls.rho[i], walls.p[i],
+        wall_kind(codes, walls.body[i]));
+  write_text_atomic(path, fmt::to_string(b));
+}
+
+// ---------------------------------------------------------------------------
+
+PvdWriter::PvdWriter(fs::path path) : path_(std::move(path)) {}
+
+void PvdWriter::add(double t, const std::string& relative_file) {
+  entries_.emplace_back(t, relative_file);
+  std::string s =
+      "<?xml version=\"1.0\"?>\n"
+      "<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
+      "  <Collection>\n";
+  for (const auto& [time, file] : entries_)
+    s += fmt::format("    <DataSet timestep=\"{}\" group=\"\" part=\"0\" file=\"{}\"/>\n", time,
+                     xml_escape(file));
+  s += "  </Collection>\n"
+       "</VTKFile>\n";
+  try {
+    write_text_atomic(path_, s);
+  } catch (...) {
+    entries_.pop_back();  // the file on disk does not list it either
+    throw;
+  }
+}
+
+}  // namespace sph::io
