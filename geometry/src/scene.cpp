@@ -1,0 +1,564 @@
+// Scene files: parsing, validation and command-line overrides.
+//
+// Every error is a SceneError whose what() is one line of the form
+//   scene: <key path> = <value>: <what is wrong>
+// so a user can find the offending line without reading a stack of context.
+#include "geometry/scene.hpp"
+
+#include <yaml-cpp/yaml.h>
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cctype>
+#include <charconv>
+#include <cmath>
+#include <initializer_list>
+#include <set>
+#include <string_view>
+#include <system_error>
+
+#include "geometry/motion_table.hpp"
+
+namespace geometry {
+namespace {
+
+namespace fs = std::filesystem;
+
+// One line, always: a stray newline (from yaml-cpp or a file name) would break
+// the one-line contract, so it becomes a space.
+[[noreturn]] void fail(std::string msg) {
+  std::replace(msg.begin(), msg.end(), '\n', ' ');
+  std::replace(msg.begin(), msg.end(), '\r', ' ');
+  throw SceneError("scene: " + msg);
+}
+
+std::string join(const std::string& path, const std::string& key) {
+  return path.empty() ? key : path + "." + key;
+}
+
+std::string item(const std::string& path, std::size_t i) { return fmt::format("{}[{}]", path, i); }
+
+std::string num(double v) { return fmt::format("{}", v); }
+
+// A node as the user wrote it, shortened, for messages.
+std::string show(const YAML::Node& n) {
+  std::string s;
+  if (!n.IsDefined() || n.IsNull()) return "(empty)";
+  if (n.IsScalar()) {
+    s = "'" + n.Scalar() + "'";
+  } else {
+    YAML::Emitter e;
+    e << YAML::Flow << n;
+    s = e.c_str();
+  }
+  if (s.size() > 60) s = s.substr(0, 57) + "...";
+  return s;
+}
+
+[[noreturn]] void bad_type(const std::string& path, const YAML::Node& n, const char* expected) {
+  fail(fmt::format("{} = {}: expected {}", path, show(n), expected));
+}
+
+[[noreturn]] void bad_value(const std::string& path, double v, const std::string& why) {
+  fail(fmt::format("{} = {}: {}", path, num(v), why));
+}
+
+std::string_view trim(std::string_view s) {
+  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) s.remove_suffix(1);
+  return s;
+}
+
+// Numbers are parsed with from_chars (locale independent, whole string
+// consumed; no octal surprise for "010").
+double as_double(const YAML::Node& n, const std::string& path) {
+  if (!n.IsScalar()) bad_type(path, n, "a number");
+  std::string_view s = trim(n.Scalar());
+  if (!s.empty() && s.front() == '+') s.remove_prefix(1);
+  double v = 0.0;
+  auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+  if (s.empty() || ec != std::errc() || p != s.data() + s.size() || !std::isfinite(v)) {
+    std::string lower(s);
+    std::transform(lower.begin(), lower.end(), lower.begin(), [](unsigned char c) { return std::tolower(c); });
+    const bool special = lower.find("inf") != std::string::npos || lower.find("nan") != std::string::npos;
+    bad_type(path, n, special ? "a finite number" : "a number");
+  }
+  return v;
+}
+
+int as_int(const YAML::Node& n, const std::string& path) {
+  if (!n.IsScalar()) bad_type(path, n, "an integer");
+  std::string_view s = trim(n.Scalar());
+  if (!s.empty() && s.front() == '+') s.remove_prefix(1);
+  int v = 0;
+  auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+  if (s.empty() || ec != std::errc() || p != s.data() + s.size()) bad_type(path, n, "an integer");
+  return v;
+}
+
+bool as_bool(const YAML::Node& n, const std::string& path) {
+  bool v = false;
+  if (!n.IsScalar() || !YAML::convert<bool>::decode(n, v)) bad_type(path, n, "true or false");
+  return v;
+}
+
+std::string as_string(const YAML::Node& n, const std::string& path) {
+  if (!n.IsScalar()) bad_type(path, n, "a string");
+  return n.Scalar();
+}
+
+std::string as_name(const YAML::Node& n, const std::string& path) {
+  std::string s = as_string(n, path);
+  if (trim(s).empty()) fail(fmt::format("{} = '{}': must not be empty", path, s));
+  return s;
+}
+
+// A map section with a closed set of keys. Unknown and duplicate keys are
+// errors; get() returns an undefined node for an absent key.
+class Section {
+ public:
+  Section(const YAML::Node& node, std::string path, std::initializer_list<const char*> allowed)
+      : node_(node), path_(std::move(path)) {
+    if (!node_.IsMap()) bad_type(path_.empty() ? std::string("(top level)") : path_, node_, "a map");
+    std::set<std::string> seen;
+    for (const auto& kv : node_) {
+      if (!kv.first.IsScalar()) fail(fmt::format("{}: keys must be plain names, got {}", where(), show(kv.first)));
+      const std::string key = kv.first.Scalar();
+      const bool known = std::any_of(allowed.begin(), allowed.end(), [&](const char* a) { return key == a; });
+      if (!known) fail(fmt::format("unknown key '{}'", join(path_, key)));
+      if (!seen.insert(key).second) fail(fmt::format("duplicate key '{}'", join(path_, key)));
+    }
+  }
+
+  bool has(const char* key) const { return static_cast<bool>(node_[key]); }
+  YAML::Node get(const char* key) const { return node_[key]; }
+  std::string path(const char* key) const { return join(path_, key); }
+  const std::string& path() const { return path_; }
+
+  // Reads key into out when present; out keeps its default otherwise.
+  void read(const char* key, double& out) const {
+    if (has(key)) out = as_double(get(key), path(key));
+  }
+  void read(const char* key, int& out) const {
+    if (has(key)) out = as_int(get(key), path(key));
+  }
+  void read(const char* key, bool& out) const {
+    if (has(key)) out = as_bool(get(key), path(key));
+  }
+  void read(const char* key, std::string& out) const {
+    if (has(key)) out = as_string(get(key), path(key));
+  }
+
+ private:
+  std::string where() const { return path_.empty() ? "(top level)" : path_; }
+  YAML::Node node_;
+  std::string path_;
+};
+
+YAML::Node sequence(const YAML::Node& n, const std::string& path) {
+  if (!n.IsSequence()) bad_type(path, n, "a list");
+  return n;
+}
+
+fs::path resolve(const fs::path& base_dir, const std::string& file) {
+  fs::path p(file);
+  if (p.is_relative()) p = base_dir / p;
+  return fs::absolute(p).lexically_normal();
+}
+
+void require_file(const fs::path& p, const std::string& key, const std::string& as_written) {
+  std::error_code ec;
+  if (!fs::is_regular_file(p, ec)) fail(fmt::format("{} = '{}': file not found ({})", key, as_written, p.string()));
+}
+
+// ---- sections ---------------------------------------------------------------
+
+void parse_tank(const YAML::Node& n, TankSpec& tank) {
+  Section s(n, "tank", {"length", "height", "wall_layers"});
+  s.read("length", tank.length);
+  s.read("height", tank.height);
+  s.read("wall_layers", tank.wall_layers);
+  if (tank.length <= 0) bad_value(s.path("length"), tank.length, "must be > 0");
+  if (tank.height <= 0) bad_value(s.path("height"), tank.height, "must be > 0");
+  if (tank.wall_layers < 1 || tank.wall_layers > 20)
+    bad_value(s.path("wall_layers"), tank.wall_layers, "must be in 1 .. 20");
+}
+
+std::array<double, 4> parse_block(const YAML::Node& n, const std::string& path) {
+  if (!n.IsSequence() || n.size() != 4) bad_type(path, n, "a list of 4 numbers [x0, y0, x1, y1]");
+  std::array<double, 4> b{};
+  for (std::size_t i = 0; i < 4; ++i) b[i] = as_double(n[i], item(path, i));
+  return b;
+}
+
+std::string show_block(const std::array<double, 4>& b) {
+  return fmt::format("[{}, {}, {}, {}]", num(b[0]), num(b[1]), num(b[2]), num(b[3]));
+}
+
+void parse_fluid(const YAML::Node* n, const TankSpec& tank, double dx, FluidSpec& fluid) {
+  if (!n) fail("fluid: missing; give exactly one of 'depth' or 'blocks'");
+  Section s(*n, "fluid", {"depth", "blocks"});
+  if (s.has("depth") == s.has("blocks")) fail("fluid: give exactly one of 'depth' or 'blocks'");
+  if (s.has("depth")) {
+    const double d = as_double(s.get("depth"), s.path("depth"));
+    if (d <= 0 || d >= tank.height)
+      bad_value(s.path("depth"), d, fmt::format("must be in (0, tank height {})", num(tank.height)));
+    if (d < dx) bad_value(s.path("depth"), d, fmt::format("is less than one particle spacing dx = {}", num(dx)));
+    fluid.depth = d;
+    return;
+  }
+  const YAML::Node list = sequence(s.get("blocks"), s.path("blocks"));
+  if (list.size() == 0) fail("fluid.blocks = []: give at least one block [x0, y0, x1, y1]");
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const std::string path = item(s.path("blocks"), i);
+    const auto b = parse_block(list[i], path);
+    const std::string shown = show_block(b);
+    if (b[2] <= b[0]) fail(fmt::format("{} = {}: needs x1 > x0", path, shown));
+    if (b[3] <= b[1]) fail(fmt::format("{} = {}: needs y1 > y0", path, shown));
+    if (b[0] < 0 || b[2] > tank.length || b[1] < 0 || b[3] > tank.height)
+      fail(fmt::format("{} = {}: outside the tank (0 .. {}, 0 .. {})", path, shown, num(tank.length), num(tank.height)));
+    if (b[2] - b[0] < dx || b[3] - b[1] < dx)
+      fail(fmt::format("{} = {}: smaller than one particle spacing dx = {}", path, shown, num(dx)));
+    for (std::size_t j = 0; j < fluid.blocks.size(); ++j) {
+      const auto& o = fluid.blocks[j];
+      const bool overlap = b[0] < o[2] && o[0] < b[2] && b[1] < o[3] && o[1] < b[3];
+      if (overlap)
+        fail(fmt::format("{} = {}: overlaps {} = {}", path, shown, item(s.path("blocks"), j), show_block(o)));
+    }
+    fluid.blocks.push_back(b);
+  }
+}
+
+void parse_resolution(const YAML::Node& n, const TankSpec& tank, double& dx) {
+  Section s(n, "resolution", {"dx"});
+  s.read("dx", dx);
+  if (dx <= 0) bad_value(s.path("dx"), dx, "must be > 0");
+  const double limit = std::min(tank.length, tank.height) / 4.0;
+  if (dx > limit)
+    bad_value(s.path("dx"), dx, fmt::format("must be <= min(tank length, height)/4 = {}", num(limit)));
+}
+
+void parse_time(const YAML::Node& n, sph::TimeControl& time) {
+  Section s(n, "time", {"end", "dt", "cfl", "force_cfl"});
+  s.read("end", time.end);
+  if (s.has("dt")) {
+    const YAML::Node dt = s.get("dt");
+    if (dt.IsScalar() && dt.Scalar() == "adaptive") {
+      time.dt = 0.0;
+    } else {
+      if (!dt.IsScalar()) bad_type(s.path("dt"), dt, "a number or 'adaptive'");
+      try {
+        time.dt = as_double(dt, s.path("dt"));
+      } catch (const SceneError&) {
+        bad_type(s.path("dt"), dt, "a number or 'adaptive'");
+      }
+    }
+  }
+  s.read("cfl", time.cfl);
+  s.read("force_cfl", time.force_cfl);
+  if (time.end <= 0) bad_value(s.path("end"), time.end, "must be > 0");
+  if (time.dt < 0) bad_value(s.path("dt"), time.dt, "must be >= 0 (0 or 'adaptive' selects the adaptive step)");
+  if (time.cfl <= 0 || time.cfl > 1) bad_value(s.path("cfl"), time.cfl, "must be in (0, 1]");
+  if (time.force_cfl <= 0 || time.force_cfl > 1) bad_value(s.path("force_cfl"), time.force_cfl, "must be in (0, 1]");
+}
+
+void parse_physics(const YAML::Node& n, sph::Physics& ph) {
+  Section s(n, "physics", {"rho0", "c0", "gamma", "alpha", "shepard_every", "g", "h_factor",
+                           "clamp_wall_pressure", "wall_pressure_min"});
+  s.read("rho0", ph.rho0);
+  s.read("c0", ph.c0);
+  s.read("gamma", ph.gamma);
+  s.read("alpha", ph.alpha);
+  s.read("shepard_every", ph.shepard_every);
+  s.read("g", ph.g);
+  s.read("h_factor", ph.h_factor);
+  s.read("clamp_wall_pressure", ph.clamp_wall_pressure);
+  s.read("wall_pressure_min", ph.wall_pressure_min);
+  if (ph.rho0 <= 0) bad_value(s.path("rho0"), ph.rho0, "must be > 0");
+  if (ph.c0 <= 0) bad_value(s.path("c0"), ph.c0, "must be > 0");
+  if (ph.gamma <= 1) bad_value(s.path("gamma"), ph.gamma, "must be > 1");
+  if (ph.alpha < 0) bad_value(s.path("alpha"), ph.alpha, "must be >= 0");
+  if (ph.shepard_every < 0) bad_value(s.path("shepard_every"), ph.shepard_every, "must be >= 0 (0 = never)");
+  if (ph.g < 0) bad_value(s.path("g"), ph.g, "must be >= 0 (gravity magnitude)");
+  if (ph.h_factor <= 0.5 || ph.h_factor > 3) bad_value(s.path("h_factor"), ph.h_factor, "must be in (0.5, 3]");
+}
+
+// Every motion key is accepted whatever the type (so `--set motion.type=none`
+// works on a rolling scene); only the keys the type uses are range-checked.
+void parse_motion(const YAML::Node& n, const fs::path& base_dir, MotionSpec& m) {
+  Section s(n, "motion", {"type", "amplitude_deg", "amplitude", "omega", "phase_deg", "centre", "file"});
+  s.read("type", m.type);
+  s.read("amplitude_deg", m.amplitude_deg);
+  s.read("amplitude", m.amplitude);
+  s.read("omega", m.omega);
+  s.read("phase_deg", m.phase_deg);
+  if (s.has("centre")) {
+    const YAML::Node c = s.get("centre");
+    if (!c.IsSequence() || c.size() != 2) bad_type(s.path("centre"), c, "a list of 2 numbers [x, y]");
+    m.centre = std::array<double, 2>{as_double(c[0], item(s.path("centre"), 0)),
+                                     as_double(c[1], item(s.path("centre"), 1))};
+  }
+  std::string file;
+  if (s.has("file")) {
+    file = as_string(s.get("file"), s.path("file"));
+    if (file.empty()) fail("motion.file = '': must not be empty");
+    m.file = resolve(base_dir, file);
+  }
+
+  if (m.type == "none") return;
+  if (m.type == "roll") {
+    if (m.omega <= 0) bad_value(s.path("omega"), m.omega, "must be > 0 for motion type 'roll'");
+    if (m.amplitude_deg <= -90 || m.amplitude_deg >= 90)
+      bad_value(s.path("amplitude_deg"), m.amplitude_deg, "must be in (-90, 90)");
+  } else if (m.type == "sway") {
+    if (m.omega <= 0) bad_value(s.path("omega"), m.omega, "must be > 0 for motion type 'sway'");
+  } else if (m.type == "table") {
+    if (!s.has("file")) fail("motion.file: required for motion type 'table'");
+    require_file(m.file, s.path("file"), file);
+    try {
+      (void)load_motion_table(m.file);  // catch a bad table now, not after the run has started
+    } catch (const SceneError& e) {
+      fail(fmt::format("motion.file: {}", e.what()));
+    }
+  } else {
+    fail(fmt::format("motion.type = '{}': unknown (none, roll, sway or table)", m.type));
+  }
+}
+
+void parse_probes(const YAML::Node& n, const TankSpec& tank, std::vector<ProbeDef>& probes) {
+  const YAML::Node list = sequence(n, "probes");
+  probes.clear();
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const std::string path = item("probes", i);
+    Section s(list[i], path, {"name", "x", "y"});
+    for (const char* k : {"name", "x", "y"})
+      if (!s.has(k)) fail(fmt::format("{}: missing '{}'", path, k));
+    ProbeDef p;
+    p.name = as_name(s.get("name"), s.path("name"));
+    p.x = as_double(s.get("x"), s.path("x"));
+    p.y = as_double(s.get("y"), s.path("y"));
+    if (p.x < 0 || p.x > tank.length)
+      bad_value(s.path("x"), p.x, fmt::format("outside the tank (0 .. {})", num(tank.length)));
+    if (p.y < 0 || p.y > tank.height)
+      bad_value(s.path("y"), p.y, fmt::format("outside the tank (0 .. {})", num(tank.height)));
+    probes.push_back(p);
+  }
+}
+
+void parse_gauges(const YAML::Node& n, const TankSpec& tank, std::vector<GaugeDef>& gauges) {
+  const YAML::Node list = sequence(n, "gauges");
+  gauges.clear();
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const std::string path = item("gauges", i);
+    Section s(list[i], path, {"name", "x"});
+    for (const char* k : {"name", "x"})
+      if (!s.has(k)) fail(fmt::format("{}: missing '{}'", path, k));
+    GaugeDef g;
+    g.name = as_name(s.get("name"), s.path("name"));
+    g.x = as_double(s.get("x"), s.path("x"));
+    if (g.x < 0 || g.x > tank.length)
+      bad_value(s.path("x"), g.x, fmt::format("outside the tank (0 .. {})", num(tank.length)));
+    gauges.push_back(g);
+  }
+}
+
+// Probe and gauge names share one namespace: both become output columns.
+void check_unique_names(const Scene& sc) {
+  std::map<std::string, std::string> seen;  // name -> key path of its first use
+  auto add = [&](const std::string& name, const std::string& path) {
+    auto [it, fresh] = seen.emplace(name, path);
+    if (!fresh) fail(fmt::format("{}.name = '{}': duplicate name (also {})", path, name, it->second));
+  };
+  for (std::size_t i = 0; i < sc.probes.size(); ++i) add(sc.probes[i].name, item("probes", i));
+  for (std::size_t i = 0; i < sc.gauges.size(); ++i) add(sc.gauges[i].name, item("gauges", i));
+}
+
+void parse_output(const YAML::Node& n, OutputSpec& out) {
+  Section s(n, "output", {"snapshot_every", "formats", "probe_every"});
+  s.read("snapshot_every", out.snapshot_every);
+  s.read("probe_every", out.probe_every);
+  if (s.has("formats")) {
+    const YAML::Node list = sequence(s.get("formats"), s.path("formats"));
+    out.formats.clear();
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const std::string path = item(s.path("formats"), i);
+      const std::string f = as_string(list[i], path);
+      if (f != "vtp" && f != "csv") fail(fmt::format("{} = '{}': unknown snapshot format (vtp or csv)", path, f));
+      if (std::find(out.formats.begin(), out.formats.end(), f) != out.formats.end())
+        fail(fmt::format("{} = '{}': listed twice", path, f));
+      out.formats.push_back(f);
+    }
+  }
+  if (out.snapshot_every < 0) bad_value(s.path("snapshot_every"), out.snapshot_every, "must be >= 0 (0 = no snapshots)");
+  if (out.probe_every <= 0) bad_value(s.path("probe_every"), out.probe_every, "must be > 0");
+  if (out.snapshot_every > 0 && out.formats.empty())
+    fail(fmt::format("output.formats = []: snapshot_every = {} needs at least one format", num(out.snapshot_every)));
+}
+
+void parse_reference(const YAML::Node& n, const fs::path& base_dir, const std::vector<ProbeDef>& probes,
+                     std::map<std::string, ReferenceSpec>& refs) {
+  if (!n.IsMap()) bad_type("reference", n, "a map of probe name -> {peaks, series}");
+  refs.clear();
+  for (const auto& kv : n) {
+    if (!kv.first.IsScalar()) fail(fmt::format("reference: keys must be probe names, got {}", show(kv.first)));
+    const std::string name = kv.first.Scalar();
+    const std::string path = join("reference", name);
+    if (refs.count(name)) fail(fmt::format("duplicate key '{}'", path));
+    const bool known = std::any_of(probes.begin(), probes.end(), [&](const ProbeDef& p) { return p.name == name; });
+    if (!known) fail(fmt::format("{}: no probe named '{}'", path, name));
+    Section s(kv.second, path, {"peaks", "series"});
+    if (!s.has("peaks") && !s.has("series")) fail(fmt::format("{}: give 'peaks' and/or 'series'", path));
+    ReferenceSpec r;
+    if (s.has("peaks")) {
+      const YAML::Node list = sequence(s.get("peaks"), s.path("peaks"));
+      if (list.size() == 0) fail(fmt::format("{} = []: must not be empty", s.path("peaks")));
+      for (std::size_t i = 0; i < list.size(); ++i) r.peaks.push_back(as_double(list[i], item(s.path("peaks"), i)));
+    }
+    if (s.has("series")) {
+      const std::string file = as_string(s.get("series"), s.path("series"));
+      if (file.empty()) fail(fmt::format("{} = '': must not be empty", s.path("series")));
+      r.series = resolve(base_dir, file);
+      require_file(r.series, s.path("series"), file);
+    }
+    refs.emplace(name, std::move(r));
+  }
+}
+
+void parse_measurement(const YAML::Node& n, double& min_support) {
+  Section s(n, "measurement", {"probe_min_support"});
+  s.read("probe_min_support", min_support);
+  if (min_support <= 0 || min_support >= 1) bad_value(s.path("probe_min_support"), min_support, "must be in (0, 1)");
+}
+
+void parse_health(const YAML::Node& n, int& every) {
+  Section s(n, "health", {"every"});
+  s.read("every", every);
+  if (every < 1) bad_value(s.path("every"), every, "must be >= 1");
+}
+
+// ---- overrides ----------------------------------------------------------------
+
+std::vector<std::string> split_key(const std::string& key, const std::string& override_text) {
+  std::vector<std::string> parts;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t dot = key.find('.', start);
+    const std::string part(trim(std::string_view(key).substr(start, dot == std::string::npos ? std::string::npos : dot - start)));
+    if (part.empty()) fail(fmt::format("override '{}': empty key component (expected key.path=value)", override_text));
+    parts.push_back(part);
+    if (dot == std::string::npos) break;
+    start = dot + 1;
+  }
+  return parts;
+}
+
+// Walks (creating maps where setting) to the parent of the last key. Nodes are
+// passed by value: yaml-cpp's Node::operator= would overwrite the referenced
+// node instead of rebinding, so recursion keeps each level's handle separate.
+void set_path(YAML::Node node, const std::vector<std::string>& parts, std::size_t i, const YAML::Node& value,
+              const std::string& override_text) {
+  const std::string& key = parts[i];
+  const std::string so_far = fmt::format("{}", fmt::join(parts.begin(), parts.begin() + static_cast<std::ptrdiff_t>(i) + 1, "."));
+  if (i + 1 == parts.size()) {
+    if (value.IsNull()) {
+      node.remove(key);
+    } else {
+      node[key] = value;
+    }
+    return;
+  }
+  const YAML::Node& cnode = node;  // const lookup: no placeholder entry for a missing key
+  const YAML::Node existing = cnode[key];
+  if (!existing || existing.IsNull()) {
+    if (value.IsNull()) return;  // removing below a missing map: nothing to do
+    node[key] = YAML::Node(YAML::NodeType::Map);
+  } else if (!existing.IsMap()) {
+    fail(fmt::format("override '{}': '{}' is not a map", override_text, so_far));
+  }
+  set_path(node[key], parts, i + 1, value, override_text);
+}
+
+}  // namespace
+
+Scene parse_scene(const YAML::Node& root, const std::filesystem::path& base_dir) {
+  if (!root || root.IsNull()) fail("the document is empty; expected a map of scene keys (at least 'fluid')");
+  Section top(root, "", {"name", "tank", "fluid", "resolution", "time", "physics", "motion", "probes", "gauges",
+                         "output", "reference", "measurement", "health",
+                         "baffles"});  // baffles: accepted, parsed by a later issue
+  Scene sc;
+  if (top.has("name")) {
+    sc.name = as_name(top.get("name"), "name");
+    if (sc.name.find('/') != std::string::npos || sc.name.find('\\') != std::string::npos)
+      fail(fmt::format("name = '{}': must not contain a path separator", sc.name));
+  }
+  // Order matters: later checks use earlier values (tank size, dx, probe names).
+  if (top.has("tank")) parse_tank(top.get("tank"), sc.tank);
+  if (top.has("resolution")) parse_resolution(top.get("resolution"), sc.tank, sc.dx);
+  else parse_resolution(YAML::Node(YAML::NodeType::Map), sc.tank, sc.dx);  // default dx against this tank
+  {
+    const YAML::Node fluid = top.get("fluid");
+    parse_fluid(top.has("fluid") ? &fluid : nullptr, sc.tank, sc.dx, sc.fluid);
+  }
+  if (top.has("time")) parse_time(top.get("time"), sc.time);
+  if (top.has("physics")) parse_physics(top.get("physics"), sc.physics);
+  if (sc.time.dt > 0) {
+    const double h = sc.physics.h_factor * sc.dx;
+    const double limit = sc.time.cfl * h / sc.physics.c0;
+    if (sc.time.dt > limit) {
+      // The default dt suits the default c0 and dx; say so when another c0 or dx breaks it.
+      const YAML::Node time_node = top.get("time");
+      const bool dt_given = top.has("time") && time_node["dt"];
+      fail(fmt::format("time.dt = {}: exceeds the CFL limit cfl*h/c0 = {:.4g} s (h = {}*dx){}", num(sc.time.dt), limit,
+                       num(sc.physics.h_factor),
+                       dt_given ? "" : "; this is the default dt: set time.dt smaller or to 'adaptive'"));
+    }
+  }
+  if (top.has("motion")) parse_motion(top.get("motion"), base_dir, sc.motion);
+  if (top.has("probes")) parse_probes(top.get("probes"), sc.tank, sc.probes);
+  if (top.has("gauges")) parse_gauges(top.get("gauges"), sc.tank, sc.gauges);
+  check_unique_names(sc);
+  if (top.has("output")) parse_output(top.get("output"), sc.output);
+  if (top.has("reference")) parse_reference(top.get("reference"), base_dir, sc.probes, sc.reference);
+  if (top.has("measurement")) parse_measurement(top.get("measurement"), sc.probe_min_support);
+  if (top.has("health")) parse_health(top.get("health"), sc.health_every);
+  return sc;
+}
+
+void apply_overrides(YAML::Node& root, const std::vector<std::string>& overrides) {
+  for (const std::string& o : overrides) {
+    const std::size_t eq = o.find('=');
+    if (eq == std::string::npos) fail(fmt::format("override '{}': expected key.path=value", o));
+    const std::string key(trim(std::string_view(o).substr(0, eq)));
+    const std::string text(trim(std::string_view(o).substr(eq + 1)));
+    if (key.empty()) fail(fmt::format("override '{}': empty key (expected key.path=value)", o));
+    if (text.empty()) fail(fmt::format("override '{}': empty value (use ~ to remove the key)", o));
+    const auto parts = split_key(key, o);
+    YAML::Node value;
+    try {
+      value = YAML::Load(text);
+    } catch (const YAML::Exception& e) {
+      fail(fmt::format("override '{}': value is not valid YAML: {}", o, e.msg));
+    }
+    if (!root || root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
+    if (!root.IsMap()) fail(fmt::format("override '{}': the document is not a map", o));
+    set_path(root, parts, 0, value, o);
+  }
+}
+
+Scene load_scene(const std::filesystem::path& file, const std::vector<std::string>& overrides) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(file.string());
+  } catch (const YAML::BadFile&) {
+    fail(fmt::format("cannot open '{}'", file.string()));
+  } catch (const YAML::Exception& e) {
+    // yaml-cpp lines are 0-based
+    fail(fmt::format("{}:{}:{}: YAML syntax error: {}", file.string(), e.mark.line + 1, e.mark.column + 1, e.msg));
+  }
+  apply_overrides(root, overrides);
+  Scene sc = parse_scene(root, fs::absolute(file).parent_path());
+  if (sc.name.empty()) sc.name = file.stem().string();
+  return sc;
+}
+
+}  // namespace geometry
