@@ -4,3 +4,4 @@ target_link_libraries(slosh PRIVATE slosh_studies slosh_geometry slosh_sph CLI11
 if(TARGET slosh_optimize)
   target_link_libraries(slosh PRIVATE slosh_optimize)
 endif()
+target_compile_definitions(slosh PRIVATE SLOSH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

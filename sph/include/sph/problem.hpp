@@ -68,6 +68,7 @@ struct Problem {
   std::vector<LoadGroup> loads;
   double probe_min_support = 0.1;   // below this fluid kernel sum a probe reads 0 (dry)
   int health_every = 20;            // steps between invariant checks
+  double density_band = 0.2;        // |rho/rho0 - 1| beyond this stops the run
 };
 
 }  // namespace sph

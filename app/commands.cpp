@@ -1,0 +1,169 @@
+#include "commands.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+#include "geometry/build.hpp"
+#include "geometry/scene.hpp"
+#include "sph/solver.hpp"
+#include "studies/plot.hpp"
+#include "studies/run.hpp"
+
+namespace fs = std::filesystem;
+
+namespace slosh {
+
+std::string source_root() {
+  if (const char* r = std::getenv("SLOSH_ROOT")) return r;
+#ifdef SLOSH_SOURCE_DIR
+  return SLOSH_SOURCE_DIR;
+#else
+  return ".";
+#endif
+}
+
+namespace {
+
+geometry::Scene load(const std::string& file, const std::string& case_name, const std::vector<std::string>& overrides) {
+  if (!case_name.empty())
+    throw std::runtime_error(fmt::format("--case {}: study files are not supported yet", case_name));
+  return geometry::load_scene(file, overrides);
+}
+
+void print_peaks(const studies::RunResult& r) {
+  for (const auto& [name, pj] : r.summary["probes"].items()) {
+    if (!pj.contains("peaks")) continue;
+    std::string vals;
+    for (const auto& p : pj["peaks"]) vals += fmt::format(" {:.0f}", p["value"].get<double>());
+    std::printf("  %s peaks [Pa]:%s   mean %.0f\n", name.c_str(), vals.c_str(), pj["mean_peak"].get<double>());
+  }
+}
+
+}  // namespace
+
+int cmd_run(const RunArgs& a) {
+  const geometry::Scene scene = load(a.scene, a.case_name, a.overrides);
+  studies::RunOptions opt;
+  opt.out = a.out;
+  opt.progress = !a.no_progress;
+  const studies::RunResult r = studies::run_scene(scene, opt);
+  std::printf("%s: %s, %zu particles, %ld steps to t = %.4g s in %.1f s (%.3g particle-steps/s, %d threads)\n",
+              scene.name.c_str(), r.status.c_str(), r.particles, r.steps, r.t_end, r.wall_seconds,
+              r.particle_steps_per_second, r.threads);
+  print_peaks(r);
+  if (r.status != "completed") {
+    std::fprintf(stderr, "slosh: run stopped: %s\n", r.diagnosis.c_str());
+    return 3;
+  }
+  return 0;
+}
+
+int cmd_bench(const BenchArgs& a) {
+  const std::string file = a.scene.empty() ? source_root() + "/studies/paper/case01.yaml" : a.scene;
+  geometry::Scene scene = geometry::load_scene(file);
+  scene.time.end = 1e9;  // the benchmark decides how many steps
+  nlohmann::json out;
+  out["scene"] = file;
+  out["steps"] = a.steps;
+  out["repeat"] = a.repeat;
+  double base = 0;
+  std::printf("%-8s %12s %14s %10s   phase shares (neighbours / wall p / fluid / integrate / shepard)\n", "threads",
+              "particles", "p-steps/s", "speed-up");
+  for (int nt : a.threads) {
+    omp_set_num_threads(nt);
+    std::vector<double> rates;
+    sph::PhaseTimes share{};
+    std::size_t particles = 0;
+    for (int rep = 0; rep < a.repeat; ++rep) {
+      sph::Solver solver(geometry::build_problem(scene));
+      particles = solver.particle_count();
+      for (int k = 0; k < 20; ++k) solver.step();  // warm caches and the first sorts
+      const sph::PhaseTimes before = solver.phase_times();
+      const double t0 = omp_get_wtime();
+      for (long k = 0; k < a.steps; ++k) solver.step();
+      const double el = omp_get_wtime() - t0;
+      rates.push_back(static_cast<double>(a.steps) * static_cast<double>(particles) / el);
+      const sph::PhaseTimes& pt = solver.phase_times();
+      share.neighbours = (pt.neighbours - before.neighbours) / el;
+      share.wall_pressure = (pt.wall_pressure - before.wall_pressure) / el;
+      share.fluid_forces = (pt.fluid_forces - before.fluid_forces) / el;
+      share.integration = (pt.integration - before.integration) / el;
+      share.shepard = (pt.shepard - before.shepard) / el;
+    }
+    std::sort(rates.begin(), rates.end());
+    const double med = rates[rates.size() / 2];
+    if (base == 0) base = med;
+    std::printf("%-8d %12zu %14.4g %10.2f   %.0f%% / %.0f%% / %.0f%% / %.0f%% / %.0f%%\n", nt, particles, med,
+                med / base, 100 * share.neighbours, 100 * share.wall_pressure, 100 * share.fluid_forces,
+                100 * share.integration, 100 * share.shepard);
+    out["results"].push_back({{"threads", nt},
+                              {"particles", particles},
+                              {"particle_steps_per_second", med},
+                              {"all_rates", rates},
+                              {"speedup", med / base}});
+  }
+  if (!a.json.empty()) {
+    std::ofstream f(a.json);
+    f << out.dump(2) << "\n";
+  }
+  return 0;
+}
+
+int cmd_validate(const ValidateArgs& a) {
+  // The paper's own SPH peaks (Table 1), for the side-by-side print.
+  static const double paper_sph[] = {3118.88, 3197.19, 3371.71, 3197.32};
+  const std::string file = a.scene.empty() ? source_root() + "/studies/paper/case01.yaml" : a.scene;
+  const geometry::Scene scene = geometry::load_scene(file, a.overrides);
+  nlohmann::json summary;
+  const fs::path out = a.out;
+  if (a.reuse && fs::exists(out / "summary.json")) {
+    std::ifstream f(out / "summary.json");
+    summary = nlohmann::json::parse(f);
+    std::printf("reusing %s\n", (out / "summary.json").c_str());
+  } else {
+    studies::RunOptions opt;
+    opt.out = out;
+    summary = studies::run_scene(scene, opt).summary;
+  }
+  const auto ref = scene.reference.find("P1");
+  if (ref == scene.reference.end()) throw std::runtime_error("validate: the scene has no reference peaks for P1");
+  const auto& pj = summary["probes"]["P1"];
+  std::printf("Case 1 (20%% filling, 10 deg, 2.79 rad/s), P1 impact peaks\n");
+  std::printf("%-5s %14s %14s %10s %12s %12s %10s\n", "peak", "experiment/Pa", "paper SPH/Pa", "paper err", "Slosh/Pa",
+              "Slosh err", "t/s");
+  for (std::size_t k = 0; k < ref->second.peaks.size(); ++k) {
+    const double e = ref->second.peaks[k];
+    const double ps = k < 4 ? paper_sph[k] : 0.0;
+    std::string ours = "-", err = "-", tt = "-";
+    if (pj.contains("peaks") && k < pj["peaks"].size()) {
+      const double v = pj["peaks"][k]["value"];
+      ours = fmt::format("{:.2f}", v);
+      err = fmt::format("{:+.2f}%", 100.0 * (v - e) / e);
+      tt = fmt::format("{:.3f}", pj["peaks"][k]["t"].get<double>());
+    }
+    std::printf("%-5zu %14.2f %14.2f %9.2f%% %12s %12s %10s\n", k + 1, e, ps, 100.0 * std::abs(ps - e) / e,
+                ours.c_str(), err.c_str(), tt.c_str());
+  }
+  std::printf("particles %d, steps %ld, wall time %.1f s, %.3g particle-steps/s, status %s\n",
+              summary["particles"].get<int>(), summary["steps"].get<long>(), summary["wall_seconds"].get<double>(),
+              summary["particle_steps_per_second"].get<double>(), summary["status"].get<std::string>().c_str());
+  if (!a.plot.empty()) {
+    studies::PlotSpec spec;
+    spec.title = "Case 1: pressure at P1";
+    spec.xlabel = "t [s]";
+    spec.ylabel = "p [Pa]";
+    spec.series.push_back({(out / "probes.csv").string(), 1, 2, "Slosh P1", "lines"});
+    studies::plot_png(spec, a.plot);
+    std::printf("plot: %s\n", a.plot.c_str());
+  }
+  return 0;
+}
+
+}  // namespace slosh

@@ -1,0 +1,33 @@
+#pragma once
+#include <string>
+#include <vector>
+
+namespace slosh {
+
+struct RunArgs {
+  std::string scene, out, case_name;
+  std::vector<std::string> overrides;
+  bool no_progress = false;
+};
+int cmd_run(const RunArgs& a);
+
+struct BenchArgs {
+  std::string scene;
+  long steps = 400;
+  int repeat = 3;
+  std::vector<int> threads = {1, 2};
+  std::string json;
+};
+int cmd_bench(const BenchArgs& a);
+
+struct ValidateArgs {
+  std::string scene, out = "out/case01", plot;
+  std::vector<std::string> overrides;
+  bool reuse = false;
+};
+int cmd_validate(const ValidateArgs& a);
+
+// Source tree root (for default scene paths), from SLOSH_ROOT or the build.
+std::string source_root();
+
+}  // namespace slosh

@@ -1,0 +1,59 @@
+// slosh: command-line front end. Each subcommand is a thin layer over the
+// libraries; errors are one line on stderr and a non-zero exit.
+#include <omp.h>
+
+#include <cstdio>
+#include <exception>
+#include <filesystem>
+#include <string>
+#include <vector>
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+#include "commands.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"slosh: 2D SPH sloshing in rolling tanks, and baffle design"};
+  app.require_subcommand(1);
+  int threads = 0;
+  app.add_option("--threads", threads, "OpenMP threads (default: all cores)")->check(CLI::NonNegativeNumber);
+
+  slosh::RunArgs run_args;
+  auto* run = app.add_subcommand("run", "run one scene (or one case of a study) and write its outputs");
+  run->add_option("scene", run_args.scene, "scene or study YAML file")->required()->check(CLI::ExistingFile);
+  run->add_option("--out", run_args.out, "output folder")->required();
+  run->add_option("--case", run_args.case_name, "case of a study file to run");
+  run->add_option("--set", run_args.overrides, "override a scene key: key.path=value (repeatable)");
+  run->add_flag("--no-progress", run_args.no_progress, "no progress line");
+
+  slosh::BenchArgs bench_args;
+  auto* bench = app.add_subcommand("bench", "particle-steps per second on case 1 at 1 and 2 threads");
+  bench->add_option("--scene", bench_args.scene, "scene to time (default: the paper's case 1)");
+  bench->add_option("--steps", bench_args.steps, "steps per repetition")->check(CLI::PositiveNumber);
+  bench->add_option("--repeat", bench_args.repeat, "repetitions (the median is reported)")->check(CLI::PositiveNumber);
+  bench->add_option("--threads-list", bench_args.threads, "thread counts to time");
+  bench->add_option("--json", bench_args.json, "also write the results as JSON here");
+
+  slosh::ValidateArgs val_args;
+  auto* validate = app.add_subcommand("validate", "run the paper's case 1 and print its Table 1 beside ours");
+  validate->add_option("--scene", val_args.scene, "case 1 scene (default studies/paper/case01.yaml)");
+  validate->add_option("--out", val_args.out, "output folder (default out/case01)");
+  validate->add_option("--set", val_args.overrides, "override a scene key: key.path=value (repeatable)");
+  validate->add_flag("--reuse", val_args.reuse, "reuse a finished run in the output folder if its scene matches");
+  validate->add_option("--plot", val_args.plot, "write a PNG of the P1 history here");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  if (threads > 0) omp_set_num_threads(threads);
+  try {
+    if (*run) return slosh::cmd_run(run_args);
+    if (*bench) return slosh::cmd_bench(bench_args);
+    if (*validate) return slosh::cmd_validate(val_args);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "slosh: error: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

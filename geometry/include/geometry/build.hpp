@@ -1,0 +1,17 @@
+#pragma once
+#include <string>
+#include <vector>
+#include "geometry/scene.hpp"
+#include "sph/problem.hpp"
+
+namespace geometry {
+
+// Discretise a scene into the solver's Problem: fluid lattice with hydrostatic
+// initial density, dummy wall layers around the tank, probes on the surfaces
+// they sit on, load groups for the four tank walls, and the motion.
+sph::Problem build_problem(const Scene& scene);
+
+// Kind of each body of a built problem: "wall" for the tank, "baffle" otherwise.
+std::vector<std::string> body_kinds(const sph::Problem& problem);
+
+}  // namespace geometry

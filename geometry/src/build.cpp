@@ -1,0 +1,124 @@
+#include "geometry/build.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fmt/format.h>
+#include "geometry/motion_table.hpp"
+
+namespace geometry {
+
+namespace {
+
+// Number of lattice cells of size close to dx across a length: the lattice is
+// stretched by at most half a cell so that particles fill the length exactly.
+int cells_across(double length, double dx) { return std::max(1, static_cast<int>(std::lround(length / dx))); }
+
+void add_fluid_block(sph::Problem& p, const std::array<double, 4>& b, const Scene& s) {
+  const double x0 = b[0], y0 = b[1], x1 = b[2], y1 = b[3];
+  const int nx = cells_across(x1 - x0, s.dx), ny = cells_across(y1 - y0, s.dx);
+  const double sx = (x1 - x0) / nx, sy = (y1 - y0) / ny;
+  const double B = s.physics.B();
+  for (int j = 0; j < ny; ++j) {
+    const double y = y0 + (j + 0.5) * sy;
+    // Hydrostatic start (inverse Tait of rho0 g depth) so the run does not begin
+    // with a pressure wave; the depth is measured to the block's own top.
+    const double ph = s.physics.rho0 * s.physics.g * (y1 - y);
+    const double rho = s.physics.rho0 * std::pow(ph / B + 1.0, 1.0 / s.physics.gamma);
+    for (int i = 0; i < nx; ++i) {
+      p.fluid.push_back({x0 + (i + 0.5) * sx, y});
+      p.fluid_rho.push_back(rho);
+    }
+  }
+}
+
+// Dummy particles of a closed rectangular tank: `layers` rows outside each
+// wall on the same lattice as the fluid, corners filled.
+void add_tank_walls(sph::Problem& p, const Scene& s, std::uint16_t body) {
+  const double L = s.tank.length, H = s.tank.height;
+  const int nx = cells_across(L, s.dx), ny = cells_across(H, s.dx), n = s.tank.wall_layers;
+  const double sx = L / nx, sy = H / ny;
+  for (int j = -n; j < ny + n; ++j) {
+    for (int i = -n; i < nx + n; ++i) {
+      if (i >= 0 && i < nx && j >= 0 && j < ny) continue;
+      p.wall.push_back({(i + 0.5) * sx, (j + 0.5) * sy});
+      p.wall_body.push_back(body);
+    }
+  }
+  const double t = n * std::max(sx, sy);
+  p.solids.push_back({{-t, -t}, {0.0, H + t}, body});
+  p.solids.push_back({{L, -t}, {L + t, H + t}, body});
+  p.solids.push_back({{-t, -t}, {L + t, 0.0}, body});
+  p.solids.push_back({{-t, H}, {L + t, H + t}, body});
+}
+
+sph::LoadGroup wall_load(const std::string& name, sph::Vec2 a, sph::Vec2 b, sph::Vec2 normal, double dx) {
+  sph::LoadGroup g;
+  g.name = name;
+  g.normal_only = true;
+  const double len = sph::norm(b - a);
+  const int n = cells_across(len, dx);
+  for (int k = 0; k < n; ++k) {
+    const double f = (k + 0.5) / n;
+    g.points.push_back({a + f * (b - a), normal, len / n});
+  }
+  return g;
+}
+
+std::shared_ptr<const sph::Motion> make_motion(const Scene& s) {
+  const sph::Vec2 c = s.motion.centre ? sph::Vec2{(*s.motion.centre)[0], (*s.motion.centre)[1]}
+                                      : sph::Vec2{0.5 * s.tank.length, 0.5 * s.tank.height};
+  const double deg = M_PI / 180.0;
+  const std::string& t = s.motion.type;
+  if (t == "none") return sph::make_no_motion(c);
+  if (t == "roll") return sph::make_roll(s.motion.amplitude_deg * deg, s.motion.omega, s.motion.phase_deg * deg, c);
+  if (t == "sway") return sph::make_sway(s.motion.amplitude, s.motion.omega, s.motion.phase_deg * deg, c);
+  if (t == "table") return sph::make_table_motion(load_motion_table(s.motion.file), c);
+  throw SceneError(fmt::format("scene: motion.type = {}: unknown", t));
+}
+
+}  // namespace
+
+sph::Problem build_problem(const Scene& s) {
+  sph::Problem p;
+  p.physics = s.physics;
+  p.time = s.time;
+  p.dx = s.dx;
+  p.probe_min_support = s.probe_min_support;
+  p.health_every = s.health_every;
+  const double L = s.tank.length, H = s.tank.height;
+  p.domain_lo = {0.0, 0.0};
+  p.domain_hi = {L, H};
+
+  if (s.fluid.depth) add_fluid_block(p, {0.0, 0.0, L, *s.fluid.depth}, s);
+  for (const auto& b : s.fluid.blocks) add_fluid_block(p, b, s);
+
+  p.body_names.push_back("tank");
+  add_tank_walls(p, s, 0);
+
+  p.motion = make_motion(s);
+
+  constexpr double eps = 1e-9;
+  for (const auto& pd : s.probes) {
+    sph::Vec2 n{0.0, 0.0};
+    if (std::abs(pd.y) < eps) n = {0.0, 1.0};
+    else if (std::abs(pd.y - H) < eps) n = {0.0, -1.0};
+    else if (std::abs(pd.x) < eps) n = {1.0, 0.0};
+    else if (std::abs(pd.x - L) < eps) n = {-1.0, 0.0};
+    p.probes.push_back({pd.name, {pd.x, pd.y}, n});
+  }
+  for (const auto& gd : s.gauges) p.gauges.push_back({gd.name, gd.x, 0.0, H});
+
+  p.loads.push_back(wall_load("left", {0.0, 0.0}, {0.0, H}, {1.0, 0.0}, s.dx));
+  p.loads.push_back(wall_load("right", {L, 0.0}, {L, H}, {-1.0, 0.0}, s.dx));
+  p.loads.push_back(wall_load("bottom", {0.0, 0.0}, {L, 0.0}, {0.0, 1.0}, s.dx));
+  p.loads.push_back(wall_load("top", {0.0, H}, {L, H}, {0.0, -1.0}, s.dx));
+  return p;
+}
+
+std::vector<std::string> body_kinds(const sph::Problem& p) {
+  std::vector<std::string> k;
+  for (const auto& name : p.body_names) k.push_back(name == "tank" ? "wall" : "baffle");
+  return k;
+}
+
+}  // namespace geometry

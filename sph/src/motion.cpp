@@ -1,0 +1,150 @@
+#include "sph/motion.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <fmt/format.h>
+
+namespace sph {
+
+Vec2 Motion::rotate(const RigidState& s, Vec2 v) {
+  const double c = std::cos(s.theta), sn = std::sin(s.theta);
+  return {c * v.x - sn * v.y, sn * v.x + c * v.y};
+}
+
+Vec2 Motion::to_world(const RigidState& s, Vec2 X) const {
+  return centre_ + rotate(s, X - centre_) + s.d;
+}
+
+Vec2 Motion::to_tank(const RigidState& s, Vec2 x) const {
+  const Vec2 r = x - centre_ - s.d;
+  const double c = std::cos(s.theta), sn = std::sin(s.theta);
+  return centre_ + Vec2{c * r.x + sn * r.y, -sn * r.x + c * r.y};
+}
+
+// Rigid body: v = omega k x r + dv, r measured from the moving roll centre.
+Vec2 Motion::velocity(const RigidState& s, Vec2 x) const {
+  const Vec2 r = x - centre_ - s.d;
+  return s.omega * perp(r) + s.dv;
+}
+
+// a = alpha k x r - omega^2 r + da (tangential + centripetal + translation).
+Vec2 Motion::acceleration(const RigidState& s, Vec2 x) const {
+  const Vec2 r = x - centre_ - s.d;
+  return s.alpha * perp(r) - (s.omega * s.omega) * r + s.da;
+}
+
+namespace {
+
+class NoMotion final : public Motion {
+ public:
+  using Motion::Motion;
+  RigidState state(double) const override { return {}; }
+  bool moves() const override { return false; }
+  std::string describe() const override { return "none"; }
+};
+
+class Roll final : public Motion {
+ public:
+  Roll(double amp, double omega, double phase, Vec2 c) : Motion(c), a_(amp), w_(omega), ph_(phase) {}
+  RigidState state(double t) const override {
+    RigidState s;
+    const double arg = w_ * t + ph_;
+    s.theta = a_ * std::sin(arg);
+    s.omega = a_ * w_ * std::cos(arg);
+    s.alpha = -a_ * w_ * w_ * std::sin(arg);
+    return s;
+  }
+  std::string describe() const override {
+    return fmt::format("roll {:.4g} deg at {:.4g} rad/s", a_ * 180.0 / M_PI, w_);
+  }
+
+ private:
+  double a_, w_, ph_;
+};
+
+class Sway final : public Motion {
+ public:
+  Sway(double amp, double omega, double phase, Vec2 c) : Motion(c), a_(amp), w_(omega), ph_(phase) {}
+  RigidState state(double t) const override {
+    RigidState s;
+    const double arg = w_ * t + ph_;
+    s.d = {a_ * std::sin(arg), 0.0};
+    s.dv = {a_ * w_ * std::cos(arg), 0.0};
+    s.da = {-a_ * w_ * w_ * std::sin(arg), 0.0};
+    return s;
+  }
+  std::string describe() const override {
+    return fmt::format("sway {:.4g} m at {:.4g} rad/s", a_, w_);
+  }
+
+ private:
+  double a_, w_, ph_;
+};
+
+class TableMotion final : public Motion {
+ public:
+  TableMotion(const MotionTable& tab, Vec2 c)
+      : Motion(c), roll_(tab.t, tab.roll), sway_(tab.t, tab.sway), heave_(tab.t, tab.heave),
+        n_(tab.t.size()), t0_(tab.t.front()), t1_(tab.t.back()) {}
+  RigidState state(double t) const override {
+    RigidState s;
+    roll_.eval(t, s.theta, s.omega, s.alpha);
+    sway_.eval(t, s.d.x, s.dv.x, s.da.x);
+    heave_.eval(t, s.d.y, s.dv.y, s.da.y);
+    return s;
+  }
+  std::string describe() const override {
+    return fmt::format("table of {} samples, t = {:.4g} .. {:.4g} s", n_, t0_, t1_);
+  }
+
+ private:
+  CubicSpline roll_, sway_, heave_;
+  std::size_t n_;
+  double t0_, t1_;
+};
+
+}  // namespace
+
+CubicSpline::CubicSpline(std::vector<double> x, std::vector<double> y)
+    : x_(std::move(x)), y_(std::move(y)), m_(x_.size(), 0.0) {
+  const std::size_t n = x_.size();
+  if (n < 2 || y_.size() != n) throw std::invalid_argument("spline: need >= 2 matching samples");
+  for (std::size_t i = 1; i < n; ++i)
+    if (!(x_[i] > x_[i - 1])) throw std::invalid_argument("spline: abscissae must increase");
+  if (n == 2) return;
+  // Natural spline: tridiagonal system for the second derivatives (Thomas algorithm).
+  std::vector<double> c(n, 0.0), d(n, 0.0);
+  for (std::size_t i = 1; i + 1 < n; ++i) {
+    const double h0 = x_[i] - x_[i - 1], h1 = x_[i + 1] - x_[i];
+    const double a = h0 / 6.0, b = (h0 + h1) / 3.0, cc = h1 / 6.0;
+    const double r = (y_[i + 1] - y_[i]) / h1 - (y_[i] - y_[i - 1]) / h0;
+    const double denom = b - a * c[i - 1];
+    c[i] = cc / denom;
+    d[i] = (r - a * d[i - 1]) / denom;
+  }
+  for (std::size_t i = n - 2; i >= 1; --i) {
+    m_[i] = d[i] - c[i] * m_[i + 1];
+    if (i == 1) break;
+  }
+}
+
+void CubicSpline::eval(double t, double& f, double& df, double& d2f) const {
+  if (x_.empty()) { f = df = d2f = 0.0; return; }
+  // Hold the end states outside the data: a measured record has no motion beyond it.
+  if (t <= x_.front()) { f = y_.front(); df = d2f = 0.0; return; }
+  if (t >= x_.back()) { f = y_.back(); df = d2f = 0.0; return; }
+  const std::size_t i = static_cast<std::size_t>(std::upper_bound(x_.begin(), x_.end(), t) - x_.begin()) - 1;
+  const double h = x_[i + 1] - x_[i];
+  const double A = (x_[i + 1] - t) / h, B = (t - x_[i]) / h;
+  f = A * y_[i] + B * y_[i + 1] + ((A * A * A - A) * m_[i] + (B * B * B - B) * m_[i + 1]) * h * h / 6.0;
+  df = (y_[i + 1] - y_[i]) / h + (-(3 * A * A - 1) * m_[i] + (3 * B * B - 1) * m_[i + 1]) * h / 6.0;
+  d2f = A * m_[i] + B * m_[i + 1];
+}
+
+std::unique_ptr<Motion> make_no_motion(Vec2 c) { return std::make_unique<NoMotion>(c); }
+std::unique_ptr<Motion> make_roll(double a, double w, double ph, Vec2 c) { return std::make_unique<Roll>(a, w, ph, c); }
+std::unique_ptr<Motion> make_sway(double a, double w, double ph, Vec2 c) { return std::make_unique<Sway>(a, w, ph, c); }
+std::unique_ptr<Motion> make_table_motion(const MotionTable& t, Vec2 c) { return std::make_unique<TableMotion>(t, c); }
+
+}  // namespace sph

@@ -1,0 +1,571 @@
+#include "sph/solver.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <fmt/format.h>
+
+namespace sph {
+
+namespace {
+
+// Scoped wall-clock timer adding into one PhaseTimes field.
+struct PhaseTimer {
+  double& slot;
+  double t0;
+  explicit PhaseTimer(double& s) : slot(s), t0(omp_get_wtime()) {}
+  ~PhaseTimer() { slot += omp_get_wtime() - t0; }
+};
+
+bool finite(double v) { return std::isfinite(v); }
+
+}  // namespace
+
+std::string HealthIssue::message() const {
+  return fmt::format("{} (particle {}, tank-frame position ({:.4f}, {:.4f}) m, t = {:.5f} s, step {})",
+                     what, particle, X.x, X.y, t, step);
+}
+
+Solver::Solver(Problem problem)
+    : prob_(std::move(problem)),
+      kernel_(prob_.physics.h_factor * prob_.dx),
+      eos_(prob_.physics) {
+  if (!prob_.motion) throw std::invalid_argument("solver: problem has no motion");
+  if (prob_.dx <= 0) throw std::invalid_argument(fmt::format("solver: dx = {}: must be > 0", prob_.dx));
+  const double h = kernel_.h();
+  if (prob_.time.dt > 0) {
+    const double limit = prob_.time.cfl * h / prob_.physics.c0;
+    if (prob_.time.dt > limit)
+      throw std::invalid_argument(fmt::format(
+          "time.dt = {:g}: exceeds the CFL limit cfl*h/c0 = {:.4g} s", prob_.time.dt, limit));
+  }
+  moving_ = prob_.motion->moves();
+  rigid_ = prob_.motion->state(0.0);
+
+  // Fluid: at rest in the inertial frame, placed by the tank's pose at t = 0.
+  const std::size_t nf = prob_.fluid.size();
+  fluid_.resize(nf);
+  fluid_.mass = prob_.physics.rho0 * prob_.dx * prob_.dx;
+  for (std::size_t i = 0; i < nf; ++i) {
+    const Vec2 x = prob_.motion->to_world(rigid_, prob_.fluid[i]);
+    fluid_.x[i] = x.x;
+    fluid_.y[i] = x.y;
+    fluid_.rho[i] = i < prob_.fluid_rho.size() ? prob_.fluid_rho[i] : prob_.physics.rho0;
+    fluid_.id[i] = static_cast<std::uint32_t>(i);
+  }
+  const std::size_t nw = prob_.wall.size();
+  wall_.resize(nw);
+  wall_.mass = fluid_.mass;
+  for (std::size_t i = 0; i < nw; ++i) {
+    wall_.X[i] = prob_.wall[i].x;
+    wall_.Y[i] = prob_.wall[i].y;
+    wall_.body[i] = i < prob_.wall_body.size() ? prob_.wall_body[i] : 0;
+    wall_.id[i] = static_cast<std::uint32_t>(i);
+    wall_.rho[i] = prob_.physics.rho0;
+  }
+
+  // The grid covers every position the tank can take: the disc swept by its
+  // bounding box about the roll centre, shifted by the largest translations.
+  double bx0 = prob_.domain_lo.x, by0 = prob_.domain_lo.y, bx1 = prob_.domain_hi.x, by1 = prob_.domain_hi.y;
+  for (const Vec2& w : prob_.wall) {
+    bx0 = std::min(bx0, w.x); by0 = std::min(by0, w.y);
+    bx1 = std::max(bx1, w.x); by1 = std::max(by1, w.y);
+  }
+  const double pad = kernel_.support();
+  if (moving_) {
+    const Vec2 c = prob_.motion->centre();
+    double R = 0;
+    for (Vec2 q : {Vec2{bx0, by0}, Vec2{bx1, by0}, Vec2{bx0, by1}, Vec2{bx1, by1}}) R = std::max(R, norm(q - c));
+    double dx0 = 0, dx1 = 0, dy0 = 0, dy1 = 0;
+    const int samples = 4000;
+    for (int k = 0; k <= samples; ++k) {
+      const RigidState s = prob_.motion->state(prob_.time.end * k / samples);
+      dx0 = std::min(dx0, s.d.x); dx1 = std::max(dx1, s.d.x);
+      dy0 = std::min(dy0, s.d.y); dy1 = std::max(dy1, s.d.y);
+    }
+    grid_ = CellGrid(c.x - R + dx0 - pad, c.y - R + dy0 - pad, c.x + R + dx1 + pad, c.y + R + dy1 + pad,
+                     kernel_.support());
+  } else {
+    grid_ = CellGrid(bx0 - pad, by0 - pad, bx1 + pad, by1 + pad, kernel_.support());
+  }
+
+  // First evaluation at t = 0 so that the first half kick has a(0), drho(0).
+  place_walls(0.0);
+  sort_particles();
+  fluid_.vxs = fluid_.vx;
+  fluid_.vys = fluid_.vy;
+  fluid_.rhos = fluid_.rho;
+  update_eos_from(fluid_.rhos);
+  compute_wall_pressure();
+  compute_interactions();
+  dt_ = next_dt();
+}
+
+void Solver::place_walls(double t) {
+  PhaseTimer timer(times_.motion);
+  rigid_ = prob_.motion->state(t);
+  // A tank at rest pays for its wall kinematics once.
+  if (!moving_ && step_ > 0) return;
+  const Motion& m = *prob_.motion;
+  const RigidState s = rigid_;
+  const std::size_t n = wall_.size();
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec2 x = m.to_world(s, {wall_.X[i], wall_.Y[i]});
+    const Vec2 v = m.velocity(s, x), a = m.acceleration(s, x);
+    wall_.x[i] = x.x; wall_.y[i] = x.y;
+    wall_.vx[i] = v.x; wall_.vy[i] = v.y;
+    wall_.awx[i] = a.x; wall_.awy[i] = a.y;
+  }
+}
+
+void Solver::sort_particles() {
+  PhaseTimer timer(times_.neighbours);
+  const int nc = grid_.ncells();
+  // Fluid: escaped or non-finite particles go to an extra bucket past the last
+  // cell; they interact with nothing and the health check reports them.
+  {
+    const std::size_t n = fluid_.size();
+    cells_scratch_.resize(n);
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < n; ++i) {
+      const int c = grid_.cell_of(fluid_.x[i], fluid_.y[i]);
+      cells_scratch_[i] = c < 0 ? nc : c;
+    }
+    fluid_sort_.sort(cells_scratch_, fluid_.id, nc + 1);
+    const auto& perm = fluid_sort_.perm();
+    for (auto* a : {&fluid_.x, &fluid_.y, &fluid_.vx, &fluid_.vy, &fluid_.rho, &fluid_.ax, &fluid_.ay, &fluid_.drho})
+      permute(*a, perm, dscratch_);
+    permute(fluid_.id, perm, uscratch_);
+  }
+  // Walls move rigidly; a static tank keeps its first order.
+  if (moving_ || step_ == 0) {
+    const std::size_t n = wall_.size();
+    cells_scratch_.resize(n);
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < n; ++i) {
+      const int c = grid_.cell_of(wall_.x[i], wall_.y[i]);
+      cells_scratch_[i] = c < 0 ? nc : c;
+    }
+    wall_sort_.sort(cells_scratch_, wall_.id, nc + 1);
+    const auto& perm = wall_sort_.perm();
+    for (auto* a : {&wall_.X, &wall_.Y, &wall_.x, &wall_.y, &wall_.vx, &wall_.vy, &wall_.awx, &wall_.awy,
+                    &wall_.p, &wall_.rho, &wall_.c})
+      permute(*a, perm, dscratch_);
+    permute(wall_.id, perm, uscratch_);
+    permute(wall_.body, perm, bscratch_);
+  }
+}
+
+void Solver::update_eos_from(const std::vector<double>& rho) {
+  const std::size_t n = fluid_.size();
+  double cmax = 0;
+#pragma omp parallel for schedule(static) reduction(max : cmax)
+  for (std::size_t i = 0; i < n; ++i) {
+    fluid_.p[i] = eos_.pressure(rho[i]);
+    fluid_.c[i] = eos_.sound_speed(rho[i]);
+    cmax = std::max(cmax, fluid_.c[i]);
+  }
+  max_sound_ = cmax;
+}
+
+// Dummy-particle pressure (eqs. 14-16, Adami form with the wall's own
+// acceleration): a kernel-weighted average of the fluid neighbours' pressure,
+// each carried to the wall particle through the local hydrostatic and
+// inertial gradient rho (g - a_w) . (x_w - x_j).
+void Solver::compute_wall_pressure() {
+  PhaseTimer timer(times_.wall_pressure);
+  const std::size_t n = wall_.size();
+  const auto& start = fluid_sort_.start();
+  const int nx = grid_.nx();
+  const double s2 = kernel_.support2();
+  const double gy = -prob_.physics.g;
+  const bool clamp = prob_.physics.clamp_wall_pressure;
+  const double pmin = prob_.physics.wall_pressure_min;
+  const double rho0 = prob_.physics.rho0;
+  const FluidParticles& f = fluid_;
+#pragma omp parallel for schedule(static)
+  for (std::size_t w = 0; w < n; ++w) {
+    const double xw = wall_.x[w], yw = wall_.y[w];
+    const int c = grid_.cell_of(xw, yw);
+    double num = 0, den = 0;
+    if (c >= 0) {
+      const double gax = -wall_.awx[w], gay = gy - wall_.awy[w];
+      for (int row = -1; row <= 1; ++row) {
+        const int c0 = c + row * nx;
+        const std::uint32_t b = start[c0 - 1], e = start[c0 + 2];
+        for (std::uint32_t j = b; j < e; ++j) {
+          const double dx = xw - f.x[j], dy = yw - f.y[j];
+          const double r2 = dx * dx + dy * dy;
+          if (r2 >= s2) continue;
+          const double wk = kernel_.W(r2);
+          num += wk * (f.p[j] + f.rhos[j] * (gax * dx + gay * dy));
+          den += wk;
+        }
+      }
+    }
+    double p = den > 0 ? num / den : 0.0;
+    if (clamp) p = std::max(p, pmin);
+    wall_.p[w] = p;
+    wall_.rho[w] = den > 0 ? eos_.density(p) : rho0;
+    wall_.c[w] = eos_.sound_speed(wall_.rho[w]);
+  }
+}
+
+// Continuity (eq. 8) and momentum with Monaghan viscosity (eqs. 9-10) for every
+// fluid particle, gathering over fluid and dummy neighbours. Each particle sums
+// its own neighbours in a fixed order, so results do not depend on threads.
+void Solver::compute_interactions() {
+  PhaseTimer timer(times_.fluid_forces);
+  const std::size_t n = fluid_.size();
+  const auto& fstart = fluid_sort_.start();
+  const auto& wstart = wall_sort_.start();
+  const int nx = grid_.nx();
+  const double s2 = kernel_.support2();
+  const double h = kernel_.h();
+  const double eta2 = 0.01 * h * h;
+  const double ah = prob_.physics.alpha * h;
+  const double g = prob_.physics.g;
+  const double mf = fluid_.mass, mw = wall_.mass;
+  FluidParticles& f = fluid_;
+  const WallParticles& wl = wall_;
+  double amax = 0;
+#pragma omp parallel for schedule(static) reduction(max : amax)
+  for (std::size_t i = 0; i < n; ++i) {
+    const int c = grid_.cell_of(f.x[i], f.y[i]);
+    if (c < 0) {  // escaped: no neighbours, the health check reports it
+      f.ax[i] = 0; f.ay[i] = -g; f.drho[i] = 0;
+      continue;
+    }
+    const double xi = f.x[i], yi = f.y[i], vxi = f.vxs[i], vyi = f.vys[i];
+    const double rhoi = f.rhos[i], pi = f.p[i], ci = f.c[i];
+    double sdrho = 0, sax = 0, say = 0;
+    for (int row = -1; row <= 1; ++row) {
+      const int c0 = c + row * nx;
+      for (std::uint32_t j = fstart[c0 - 1], e = fstart[c0 + 2]; j < e; ++j) {
+        const double dx = xi - f.x[j], dy = yi - f.y[j];
+        const double r2 = dx * dx + dy * dy;
+        if (r2 >= s2) continue;
+        const double F = kernel_.F(r2);
+        const double vr = (vxi - f.vxs[j]) * dx + (vyi - f.vys[j]) * dy;
+        const double rhoj = f.rhos[j];
+        sdrho += (mf / rhoj) * vr * F;
+        const double visc = vr < 0 ? -ah * (ci + f.c[j]) * vr / ((rhoi + rhoj) * (r2 + eta2)) : 0.0;
+        const double coef = mf * ((pi + f.p[j]) / (rhoi * rhoj) + visc) * F;
+        sax -= coef * dx;
+        say -= coef * dy;
+      }
+      for (std::uint32_t j = wstart[c0 - 1], e = wstart[c0 + 2]; j < e; ++j) {
+        const double dx = xi - wl.x[j], dy = yi - wl.y[j];
+        const double r2 = dx * dx + dy * dy;
+        if (r2 >= s2) continue;
+        const double F = kernel_.F(r2);
+        const double vr = (vxi - wl.vx[j]) * dx + (vyi - wl.vy[j]) * dy;
+        const double rhoj = wl.rho[j];
+        sdrho += (mw / rhoj) * vr * F;
+        const double visc = vr < 0 ? -ah * (ci + wl.c[j]) * vr / ((rhoi + rhoj) * (r2 + eta2)) : 0.0;
+        const double coef = mw * ((pi + wl.p[j]) / (rhoi * rhoj) + visc) * F;
+        sax -= coef * dx;
+        say -= coef * dy;
+      }
+    }
+    f.drho[i] = rhoi * sdrho;
+    f.ax[i] = sax;
+    f.ay[i] = say - g;
+    amax = std::max(amax, sax * sax + (say - g) * (say - g));
+  }
+  max_accel_ = std::sqrt(amax);
+}
+
+// Shepard re-initialisation (eq. 13): rho_i = sum m W / sum (m/rho) W over fluid.
+void Solver::shepard_filter() {
+  PhaseTimer timer(times_.shepard);
+  const std::size_t n = fluid_.size();
+  const auto& start = fluid_sort_.start();
+  const int nx = grid_.nx();
+  const double s2 = kernel_.support2();
+  const FluidParticles& f = fluid_;
+  dscratch_.resize(n);
+  std::vector<double>& out = dscratch_;
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    const int c = grid_.cell_of(f.x[i], f.y[i]);
+    if (c < 0) { out[i] = f.rho[i]; continue; }
+    double num = 0, den = 0;
+    for (int row = -1; row <= 1; ++row) {
+      const int c0 = c + row * nx;
+      for (std::uint32_t j = start[c0 - 1], e = start[c0 + 2]; j < e; ++j) {
+        const double dx = f.x[i] - f.x[j], dy = f.y[i] - f.y[j];
+        const double r2 = dx * dx + dy * dy;
+        if (r2 >= s2) continue;
+        const double w = kernel_.W(r2);
+        num += w;                 // m W with m common to all fluid particles
+        den += w / f.rho[j];
+      }
+    }
+    out[i] = num / den;
+  }
+  fluid_.rho.swap(dscratch_);
+}
+
+double Solver::adaptive_dt() const {
+  const double h = kernel_.h();
+  const double dt_c = prob_.time.cfl * h / (max_sound_ + max_speed_);
+  const double dt_f = max_accel_ > 0 ? prob_.time.force_cfl * std::sqrt(h / max_accel_)
+                                     : std::numeric_limits<double>::infinity();
+  return std::min(dt_c, dt_f);
+}
+
+double Solver::next_dt() const { return prob_.time.dt > 0 ? prob_.time.dt : adaptive_dt(); }
+
+void Solver::step() {
+  const double dt = next_dt();
+  const double hdt = 0.5 * dt;
+  FluidParticles& f = fluid_;
+  const std::size_t n = f.size();
+  {
+    PhaseTimer timer(times_.integration);
+    // half kick + drift
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < n; ++i) {
+      f.vx[i] += hdt * f.ax[i];
+      f.vy[i] += hdt * f.ay[i];
+      f.rho[i] += hdt * f.drho[i];
+      f.x[i] += dt * f.vx[i];
+      f.y[i] += dt * f.vy[i];
+    }
+  }
+  t_ += dt;
+  ++step_;
+  dt_ = dt;
+  place_walls(t_);
+  sort_particles();
+  {
+    PhaseTimer timer(times_.integration);
+    // Predicted velocity and density at the end of the step, for the
+    // velocity- and density-dependent terms of the sums.
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < n; ++i) {
+      f.vxs[i] = f.vx[i] + hdt * f.ax[i];
+      f.vys[i] = f.vy[i] + hdt * f.ay[i];
+      f.rhos[i] = f.rho[i] + hdt * f.drho[i];
+    }
+    update_eos_from(f.rhos);
+  }
+  compute_wall_pressure();
+  compute_interactions();
+  {
+    PhaseTimer timer(times_.integration);
+    double vmax = 0;
+#pragma omp parallel for schedule(static) reduction(max : vmax)
+    for (std::size_t i = 0; i < n; ++i) {
+      f.vx[i] += hdt * f.ax[i];
+      f.vy[i] += hdt * f.ay[i];
+      f.rho[i] += hdt * f.drho[i];
+      vmax = std::max(vmax, f.vx[i] * f.vx[i] + f.vy[i] * f.vy[i]);
+    }
+    max_speed_ = std::sqrt(vmax);
+  }
+  if (prob_.physics.shepard_every > 0 && step_ % prob_.physics.shepard_every == 0) shepard_filter();
+  max_courant_ = std::max(max_courant_, max_sound_ * dt / kernel_.h());
+}
+
+double Solver::surface_pressure(Vec2 X, Vec2 n) const {
+  const Motion& m = *prob_.motion;
+  const Vec2 xs = m.to_world(rigid_, X);
+  const Vec2 nw = Motion::rotate(rigid_, n);
+  const Vec2 a = m.acceleration(rigid_, xs);
+  const double gax = -a.x, gay = -prob_.physics.g - a.y;
+  const int c = grid_.cell_of(xs.x, xs.y);
+  if (c < 0) return 0.0;
+  const auto& start = fluid_sort_.start();
+  const int nx = grid_.nx();
+  const double s2 = kernel_.support2();
+  const bool sided = n.x != 0.0 || n.y != 0.0;
+  double num = 0, den = 0, vol = 0;
+  for (int row = -1; row <= 1; ++row) {
+    const int c0 = c + row * nx;
+    for (std::uint32_t j = start[c0 - 1], e = start[c0 + 2]; j < e; ++j) {
+      const double dx = xs.x - fluid_.x[j], dy = xs.y - fluid_.y[j];
+      const double r2 = dx * dx + dy * dy;
+      if (r2 >= s2) continue;
+      if (sided && (-dx * nw.x - dy * nw.y) <= 0.0) continue;  // only fluid on the probe's side
+      const double w = kernel_.W(r2);
+      const double rho = fluid_.rho[j];
+      num += w * (eos_.pressure(rho) + rho * (gax * dx + gay * dy));
+      den += w;
+      vol += w * fluid_.mass / rho;
+    }
+  }
+  if (den <= 0 || vol < prob_.probe_min_support) return 0.0;  // dry
+  double p = num / den;
+  if (prob_.physics.clamp_wall_pressure) p = std::max(p, prob_.physics.wall_pressure_min);
+  return p;
+}
+
+std::vector<double> Solver::probe_pressures() const {
+  std::vector<double> out;
+  out.reserve(prob_.probes.size());
+  for (const auto& p : prob_.probes) out.push_back(surface_pressure(p.X, p.n));
+  return out;
+}
+
+std::vector<double> Solver::gauge_levels() const {
+  std::vector<double> out;
+  const Motion& m = *prob_.motion;
+  const auto& start = fluid_sort_.start();
+  const int nx = grid_.nx();
+  const double s2 = kernel_.support2();
+  auto support_at = [&](double X, double Y) {
+    const Vec2 xs = m.to_world(rigid_, {X, Y});
+    const int c = grid_.cell_of(xs.x, xs.y);
+    if (c < 0) return 0.0;
+    double vol = 0;
+    for (int row = -1; row <= 1; ++row) {
+      const int c0 = c + row * nx;
+      for (std::uint32_t j = start[c0 - 1], e = start[c0 + 2]; j < e; ++j) {
+        const double dx = xs.x - fluid_.x[j], dy = xs.y - fluid_.y[j];
+        const double r2 = dx * dx + dy * dy;
+        if (r2 < s2) vol += kernel_.W(r2) * fluid_.mass / fluid_.rho[j];
+      }
+    }
+    return vol;
+  };
+  // The free surface is where the fluid kernel sum crosses one half, searched
+  // from the top so that the first crossing met is the highest one.
+  for (const auto& gdef : prob_.gauges) {
+    const double step = 0.5 * prob_.dx;
+    double level = gdef.y0;
+    double prev_y = gdef.y1, prev_v = support_at(gdef.x, gdef.y1);
+    if (prev_v >= 0.5) {
+      level = gdef.y1;
+    } else {
+      for (double y = gdef.y1 - step; y >= gdef.y0 - 1e-12; y -= step) {
+        const double v = support_at(gdef.x, y);
+        if (v >= 0.5) {
+          level = y + (prev_y - y) * (v - 0.5) / (v - prev_v);
+          break;
+        }
+        prev_y = y;
+        prev_v = v;
+      }
+    }
+    out.push_back(level);
+  }
+  return out;
+}
+
+std::vector<std::string> Solver::load_columns() const {
+  std::vector<std::string> cols;
+  for (const auto& g : prob_.loads) {
+    if (g.normal_only) {
+      cols.push_back(g.name);
+    } else {
+      cols.push_back(g.name + "_fx");
+      cols.push_back(g.name + "_fy");
+    }
+  }
+  return cols;
+}
+
+std::vector<double> Solver::loads() const {
+  std::vector<double> out;
+  for (const auto& g : prob_.loads) {
+    double fn = 0, fx = 0, fy = 0;
+    for (const auto& sp : g.points) {
+      const double p = surface_pressure(sp.X, sp.n);
+      fn += p * sp.dl;
+      fx -= p * sp.dl * sp.n.x;  // the fluid pushes the solid along -n
+      fy -= p * sp.dl * sp.n.y;
+    }
+    if (g.normal_only) {
+      out.push_back(fn);
+    } else {
+      out.push_back(fx);
+      out.push_back(fy);
+    }
+  }
+  return out;
+}
+
+double Solver::total_fluid_mass() const {
+  // Particles carry equal, constant mass: the total is count x mass, counted
+  // over particles still inside the grid.
+  const auto& start = fluid_sort_.start();
+  const std::size_t inside = start[static_cast<std::size_t>(grid_.ncells())];
+  return static_cast<double>(inside) * fluid_.mass;
+}
+
+std::array<double, 2> Solver::density_range() const {
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (double r : fluid_.rho) { lo = std::min(lo, r); hi = std::max(hi, r); }
+  return {lo / prob_.physics.rho0, hi / prob_.physics.rho0};
+}
+
+std::optional<HealthIssue> Solver::check_health() const {
+  PhaseTimer timer(const_cast<PhaseTimes&>(times_).health);
+  const Motion& m = *prob_.motion;
+  const double tol = 0.5 * prob_.dx;
+  const double band = prob_.density_band;
+  const double rho0 = prob_.physics.rho0;
+  const std::size_t n = fluid_.size();
+  auto issue = [&](std::string what, std::size_t i) {
+    HealthIssue hi;
+    hi.what = std::move(what);
+    hi.particle = fluid_.id[i];
+    hi.t = t_;
+    hi.step = step_;
+    hi.X = m.to_tank(rigid_, {fluid_.x[i], fluid_.y[i]});
+    return hi;
+  };
+  // Scan in storage order; the first offender by id is reported so the message
+  // does not depend on threads.
+  std::optional<HealthIssue> found;
+  std::uint32_t best = std::numeric_limits<std::uint32_t>::max();
+  for (std::size_t i = 0; i < n; ++i) {
+    std::string what;
+    if (!finite(fluid_.x[i]) || !finite(fluid_.y[i])) what = "non-finite position";
+    else if (!finite(fluid_.vx[i]) || !finite(fluid_.vy[i])) what = "non-finite velocity";
+    else if (!finite(fluid_.rho[i])) what = "non-finite density";
+    else {
+      const Vec2 X = m.to_tank(rigid_, {fluid_.x[i], fluid_.y[i]});
+      if (X.x < prob_.domain_lo.x - tol || X.x > prob_.domain_hi.x + tol || X.y < prob_.domain_lo.y - tol ||
+          X.y > prob_.domain_hi.y + tol) {
+        what = "fluid particle outside the tank";
+      } else {
+        for (const auto& s : prob_.solids) {
+          if (X.x > s.lo.x + tol && X.x < s.hi.x - tol && X.y > s.lo.y + tol && X.y < s.hi.y - tol) {
+            what = fmt::format("fluid particle inside solid '{}'",
+                               s.body < prob_.body_names.size() ? prob_.body_names[s.body] : "?");
+            break;
+          }
+        }
+        if (what.empty()) {
+          const double r = fluid_.rho[i] / rho0;
+          if (r < 1.0 - band || r > 1.0 + band)
+            what = fmt::format("density {:.4g} rho0 outside the weakly compressible band 1 +- {:g}", r, band);
+        }
+      }
+    }
+    if (!what.empty() && fluid_.id[i] < best) {
+      best = fluid_.id[i];
+      found = issue(what, i);
+    }
+  }
+  if (found) return found;
+  const double courant = max_sound_ * dt_ / kernel_.h();
+  if (dt_ > 0 && courant > 2.0 * prob_.time.cfl) {
+    HealthIssue hi;
+    hi.what = fmt::format("Courant number c dt / h = {:.3g} exceeds twice the CFL number {:g}", courant,
+                          prob_.time.cfl);
+    hi.t = t_;
+    hi.step = step_;
+    return hi;
+  }
+  return std::nullopt;
+}
+
+}  // namespace sph

@@ -1,0 +1,51 @@
+#pragma once
+#include <filesystem>
+#include <map>
+#include <string>
+#include <vector>
+#include <nlohmann/json.hpp>
+#include "geometry/scene.hpp"
+#include "studies/peaks.hpp"
+
+namespace studies {
+
+struct RunOptions {
+  std::filesystem::path out;      // output folder; empty = write nothing (in-process use)
+  bool progress = true;           // progress line on stderr when it is a terminal
+  bool snapshots = true;          // honour output.snapshot_every
+};
+
+// The sampled histories of one run, kept in memory for peak statistics.
+struct History {
+  std::vector<double> t;
+  std::vector<std::string> names;
+  std::vector<std::vector<double>> values;  // values[column][sample]
+  const std::vector<double>* column(const std::string& name) const;
+};
+
+struct RunResult {
+  std::string status = "completed";   // completed | unstable
+  std::string diagnosis;              // one line when unstable
+  std::size_t particles = 0, fluid_particles = 0, wall_particles = 0;
+  long steps = 0;
+  double t_end = 0.0, wall_seconds = 0.0, particle_steps_per_second = 0.0;
+  int threads = 1;
+  History probes, gauges, loads;
+  nlohmann::json summary;             // what summary.json holds
+};
+
+// Period of the scene's excitation (2 pi / omega), 0 when it has none.
+double excitation_period(const geometry::Scene& scene);
+
+// Run a scene to its end time (or until it goes unstable) and, when opt.out is
+// set, write probes.csv, gauges.csv, loads.csv, summary.json and snapshots.
+// Throws std::runtime_error (one line) for an output folder that cannot be used.
+RunResult run_scene(const geometry::Scene& scene, const RunOptions& opt);
+
+// Peak statistics of one history column, as stored in summary.json.
+nlohmann::json peak_summary(const History& h, const std::string& column, double period);
+
+// Check that an output folder can be created and written, before any work.
+void prepare_output_dir(const std::filesystem::path& dir);
+
+}  // namespace studies

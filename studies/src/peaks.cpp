@@ -1,0 +1,76 @@
+#include "studies/peaks.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <stdexcept>
+
+namespace studies {
+
+std::vector<Peak> impact_peaks(const std::vector<double>& t, const std::vector<double>& v, const PeakOptions& opt) {
+  if (t.size() != v.size()) throw std::invalid_argument("impact_peaks: t and v differ in length");
+  if (!(opt.period > 0)) throw std::invalid_argument("impact_peaks: period must be > 0");
+  std::vector<Peak> out;
+  const std::size_t n = v.size();
+  if (n < 3) return out;
+  const double mean = std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(n);
+  const double vmax = *std::max_element(v.begin(), v.end());
+  const double threshold = mean + opt.min_rise * (vmax - mean);
+  const double half = 0.5 * opt.period;
+  std::size_t lo = 0, hi = 0;  // window [lo, hi) of samples within +-T/2 of i
+  for (std::size_t i = 0; i < n; ++i) {
+    while (t[lo] < t[i] - half) ++lo;
+    while (hi < n && t[hi] <= t[i] + half) ++hi;
+    if (v[i] <= threshold) continue;
+    bool is_max = true;
+    for (std::size_t k = lo; k < hi && is_max; ++k) {
+      if (v[k] > v[i] || (v[k] == v[i] && k < i)) is_max = false;
+    }
+    if (!is_max) continue;
+    bool falls = false;
+    for (std::size_t k = i + 1; k < n && !falls; ++k) falls = v[k] < threshold;
+    if (!falls) continue;
+    out.push_back({t[i], v[i]});
+  }
+  return out;
+}
+
+double mean_of(const std::vector<Peak>& p) {
+  if (p.empty()) return 0.0;
+  double s = 0;
+  for (const auto& q : p) s += q.value;
+  return s / static_cast<double>(p.size());
+}
+
+double max_of(const std::vector<Peak>& p) {
+  double m = 0;
+  for (const auto& q : p) m = std::max(m, q.value);
+  return m;
+}
+
+std::vector<double> lowpass(const std::vector<double>& v, double dt, double fc) {
+  if (fc <= 0 || v.size() < 3) return v;
+  // Bilinear-transform Butterworth, 2nd order.
+  const double K = std::tan(M_PI * fc * dt);
+  const double norm = 1.0 / (1.0 + std::sqrt(2.0) * K + K * K);
+  const double b0 = K * K * norm, b1 = 2 * b0, b2 = b0;
+  const double a1 = 2 * (K * K - 1) * norm, a2 = (1 - std::sqrt(2.0) * K + K * K) * norm;
+  auto pass = [&](std::vector<double> x) {
+    std::vector<double> y(x.size());
+    // Start from the steady state of the first sample so there is no start-up transient.
+    double x1 = x[0], x2 = x[0], y1 = x[0], y2 = x[0];
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      const double yi = b0 * x[i] + b1 * x1 + b2 * x2 - a1 * y1 - a2 * y2;
+      x2 = x1; x1 = x[i]; y2 = y1; y1 = yi;
+      y[i] = yi;
+    }
+    return y;
+  };
+  std::vector<double> f = pass(v);
+  std::reverse(f.begin(), f.end());
+  f = pass(f);
+  std::reverse(f.begin(), f.end());
+  return f;
+}
+
+}  // namespace studies
