@@ -264,7 +264,7 @@ void parse_time(const YAML::Node& n, sph::TimeControl& time) {
 
 void parse_physics(const YAML::Node& n, sph::Physics& ph) {
   Section s(n, "physics", {"rho0", "c0", "gamma", "alpha", "shepard_every", "g", "h_factor",
-                           "clamp_wall_pressure", "wall_pressure_min"});
+                           "clamp_wall_pressure", "wall_pressure_min", "shepard_walls"});
   s.read("rho0", ph.rho0);
   s.read("c0", ph.c0);
   s.read("gamma", ph.gamma);
@@ -274,6 +274,7 @@ void parse_physics(const YAML::Node& n, sph::Physics& ph) {
   s.read("h_factor", ph.h_factor);
   s.read("clamp_wall_pressure", ph.clamp_wall_pressure);
   s.read("wall_pressure_min", ph.wall_pressure_min);
+  s.read("shepard_walls", ph.shepard_walls);
   if (ph.rho0 <= 0) bad_value(s.path("rho0"), ph.rho0, "must be > 0");
   if (ph.c0 <= 0) bad_value(s.path("c0"), ph.c0, "must be > 0");
   if (ph.gamma <= 1) bad_value(s.path("gamma"), ph.gamma, "must be > 1");

@@ -280,7 +280,13 @@ void Solver::compute_interactions() {
   max_accel_ = std::sqrt(amax);
 }
 
-// Shepard re-initialisation (eq. 13): rho_i = sum m W / sum (m/rho) W over fluid.
+// Shepard re-initialisation (eq. 13): rho_i = sum m W / sum (m/rho) W.
+// Over fluid alone, a particle next to a wall averages a one-sided
+// neighbourhood and loses the hydrostatic density gradient: every filter
+// lowers the density at the bottom, and a tank at rest drifts ~8% below
+// rho g D in 2 s (dx = 0.015). Including the dummy particles, whose density
+// continues the hydrostatic field into the wall, removes that bias
+// (physics.shepard_walls, default on; docs/solver.md).
 void Solver::shepard_filter() {
   PhaseTimer timer(times_.shepard);
   const std::size_t n = fluid_.size();
@@ -288,6 +294,9 @@ void Solver::shepard_filter() {
   const int nx = grid_.nx();
   const double s2 = kernel_.support2();
   const FluidParticles& f = fluid_;
+  const WallParticles& wl = wall_;
+  const auto& wstart = wall_sort_.start();
+  const bool with_walls = prob_.physics.shepard_walls;
   dscratch_.resize(n);
   std::vector<double>& out = dscratch_;
 #pragma omp parallel for schedule(static)
@@ -304,6 +313,16 @@ void Solver::shepard_filter() {
         const double w = kernel_.W(r2);
         num += w;                 // m W with m common to all fluid particles
         den += w / f.rho[j];
+      }
+      if (with_walls) {
+        for (std::uint32_t j = wstart[c0 - 1], e = wstart[c0 + 2]; j < e; ++j) {
+          const double dx = f.x[i] - wl.x[j], dy = f.y[i] - wl.y[j];
+          const double r2 = dx * dx + dy * dy;
+          if (r2 >= s2) continue;
+          const double w = kernel_.W(r2);
+          num += w;               // dummy particles carry the same mass
+          den += w / wl.rho[j];
+        }
       }
     }
     out[i] = num / den;

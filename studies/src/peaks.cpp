@@ -13,15 +13,19 @@ std::vector<Peak> impact_peaks(const std::vector<double>& t, const std::vector<d
   std::vector<Peak> out;
   const std::size_t n = v.size();
   if (n < 3) return out;
-  const double mean = std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(n);
-  const double vmax = *std::max_element(v.begin(), v.end());
+  // Mean and maximum over the candidate part of the record only.
+  std::size_t first = 0;
+  while (first < n && t[first] < opt.t_min) ++first;
+  if (first >= n) return out;
+  const double mean = std::accumulate(v.begin() + static_cast<long>(first), v.end(), 0.0) / static_cast<double>(n - first);
+  const double vmax = *std::max_element(v.begin() + static_cast<long>(first), v.end());
   const double threshold = mean + opt.min_rise * (vmax - mean);
   const double half = 0.5 * opt.period;
   std::size_t lo = 0, hi = 0;  // window [lo, hi) of samples within +-T/2 of i
   for (std::size_t i = 0; i < n; ++i) {
     while (t[lo] < t[i] - half) ++lo;
     while (hi < n && t[hi] <= t[i] + half) ++hi;
-    if (v[i] <= threshold) continue;
+    if (t[i] < opt.t_min || v[i] <= threshold) continue;
     bool is_max = true;
     for (std::size_t k = lo; k < hi && is_max; ++k) {
       if (v[k] > v[i] || (v[k] == v[i] && k < i)) is_max = false;

@@ -48,6 +48,7 @@ nlohmann::json peak_summary(const History& h, const std::string& column, double 
   if (!v || period <= 0) return j;
   PeakOptions opt;
   opt.period = period;
+  opt.t_min = 0.25 * period;
   const auto peaks = impact_peaks(h.t, *v, opt);
   j["peaks"] = nlohmann::json::array();
   for (const auto& p : peaks) j["peaks"].push_back({{"t", p.t}, {"value", p.value}});

@@ -15,6 +15,10 @@ struct PeakOptions {
   // A peak must rise above this fraction of the way from the signal's mean to
   // its maximum; this skips the small bumps of a signal at rest.
   double min_rise = 0.25;
+  // Samples before this time are not candidates. Slosh uses T/4: before the
+  // liquid has moved, the record holds only the acoustic start-up transient of
+  // the weakly compressible model (an impulsive start), not an impact.
+  double t_min = 0.0;
 };
 
 // Impact peaks: one per excitation period. A sample is an impact peak when it

@@ -1,0 +1,73 @@
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include "sph/eos.hpp"
+#include "sph/kernel.hpp"
+
+using sph::GaussianKernel;
+
+TEST_CASE("kernel: sums to one on a regular lattice", "[kernel]") {
+  for (double h_factor : {1.0, 1.23, 1.5}) {
+    const double dx = 0.01, h = h_factor * dx;
+    GaussianKernel k(h);
+    for (double ox : {0.0, 0.3, 0.5}) {
+      double sum = 0;
+      for (int i = -10; i <= 10; ++i)
+        for (int j = -10; j <= 10; ++j) {
+          const double x = (i + ox) * dx, y = (j + 0.5 * ox) * dx;
+          sum += dx * dx * k.W(x * x + y * y);
+        }
+      INFO("h/dx = " << h_factor << ", offset " << ox);
+      CHECK(std::abs(sum - 1.0) < 1e-3);
+    }
+  }
+}
+
+TEST_CASE("kernel: integrates to one and vanishes at the support edge", "[kernel]") {
+  const double h = 0.02;
+  GaussianKernel k(h);
+  // radial integral by the midpoint rule
+  const int n = 20000;
+  const double dr = 3 * h / n;
+  double s = 0;
+  for (int i = 0; i < n; ++i) {
+    const double r = (i + 0.5) * dr;
+    s += 2 * M_PI * r * k.W(r * r) * dr;
+  }
+  CHECK(s == Approx(1.0).epsilon(1e-6));
+  CHECK(std::abs(k.W(9 * h * h * (1 - 1e-12))) < 1e-9 * k.W(0));
+  CHECK(k.W(9 * h * h * 1.0001) == 0.0);
+}
+
+TEST_CASE("kernel: gradient is antisymmetric and matches dW/dr", "[kernel]") {
+  const double h = 0.0123;
+  GaussianKernel k(h);
+  for (double r : {0.1 * h, 0.7 * h, 1.5 * h, 2.9 * h}) {
+    const double ex = 0.6, ey = 0.8;  // a unit direction
+    const double xij = r * ex, yij = r * ey;
+    const double F = k.F(r * r);
+    // grad_i W_ij = F x_ij, grad_j W_ji = F x_ji = -grad_i W_ij
+    const double gix = F * xij, giy = F * yij;
+    const double gjx = F * -xij, gjy = F * -yij;
+    CHECK(gix == -gjx);
+    CHECK(giy == -gjy);
+    // finite-difference dW/dr
+    const double e = 1e-7 * h;
+    const double dWdr = (k.W((r + e) * (r + e)) - k.W((r - e) * (r - e))) / (2 * e);
+    CHECK(F * r == Approx(dWdr).epsilon(1e-6));
+    CHECK(F < 0);  // W decreases outward: the gradient points from j to i reversed
+  }
+}
+
+TEST_CASE("eos: Tait pressure and its inverse agree", "[eos]") {
+  sph::Physics p;
+  sph::TaitEOS eos(p);
+  CHECK(eos.pressure(p.rho0) == 0.0);
+  for (double P : {-500.0, 0.0, 1176.0, 5e4}) CHECK(eos.pressure(eos.density(P)) == Approx(P).margin(1e-6));
+  // gamma = 7 fast path against the generic pow()
+  sph::Physics q = p;
+  q.gamma = 7.0000000001;
+  sph::TaitEOS generic(q);
+  CHECK(eos.pressure(1010.0) == Approx(generic.pressure(1010.0)).epsilon(1e-8));
+  CHECK(eos.sound_speed(1010.0) == Approx(p.c0 * std::pow(1.01, 3.0)).epsilon(1e-12));
+}

@@ -1,0 +1,180 @@
+#include <catch2/catch.hpp>
+
+#include <omp.h>
+
+#include <cmath>
+#include <cstring>
+#include "geometry/build.hpp"
+#include "geometry/scene.hpp"
+#include "sph/solver.hpp"
+
+namespace {
+
+// A coarse tank, fast enough for CI.
+geometry::Scene coarse_scene(double depth, double dx) {
+  geometry::Scene s;
+  s.fluid.depth = depth;
+  s.dx = dx;
+  const double h = s.physics.h_factor * dx;
+  s.time.dt = 0.9 * s.time.cfl * h / s.physics.c0;
+  s.time.end = 1.0;
+  return s;
+}
+
+geometry::Scene rolling_scene() {
+  geometry::Scene s = coarse_scene(0.18, 0.02);
+  s.motion.type = "roll";
+  s.motion.amplitude_deg = 8;
+  s.motion.omega = 3.357;
+  return s;
+}
+
+double mean(const std::vector<double>& v) {
+  double s = 0;
+  for (double x : v) s += x;
+  return s / static_cast<double>(v.size());
+}
+
+}  // namespace
+
+TEST_CASE("solver: a tank at rest settles to hydrostatic pressure", "[solver][physics]") {
+  const double D = 0.18;  // 30% filling
+  geometry::Scene s = coarse_scene(D, 0.015);
+  s.probes = {{"B1", 0.3, 0.0}, {"B2", 0.6, 0.0}, {"B3", 0.9, 0.0}};
+  sph::Solver solver(geometry::build_problem(s));
+  std::vector<double> late;
+  while (solver.time() < 2.0) {
+    solver.step();
+    if (solver.time() > 1.5 && solver.steps() % 20 == 0)
+      for (double p : solver.probe_pressures()) late.push_back(p);
+  }
+  const double expected = s.physics.rho0 * s.physics.g * D;
+  INFO("mean bottom pressure " << mean(late) << " Pa, rho g D = " << expected << " Pa");
+  CHECK(std::abs(mean(late) - expected) < 0.02 * expected);
+  CHECK_FALSE(solver.check_health().has_value());
+  // no particle outside the tank
+  const auto& f = solver.fluid();
+  for (std::size_t i = 0; i < f.size(); ++i) {
+    REQUIRE(f.x[i] > 0.0);
+    REQUIRE(f.x[i] < s.tank.length);
+    REQUIRE(f.y[i] > 0.0);
+    REQUIRE(f.y[i] < s.tank.height);
+  }
+  // the bottom load is the weight of the water per metre
+  const auto cols = solver.load_columns();
+  const auto loads = solver.loads();
+  for (std::size_t k = 0; k < cols.size(); ++k)
+    if (cols[k] == "bottom") CHECK(loads[k] == Approx(expected * s.tank.length).epsilon(0.03));
+}
+
+TEST_CASE("solver: fluid mass is conserved and no particle leaves a rolling tank", "[solver][physics]") {
+  geometry::Scene s = rolling_scene();
+  sph::Solver solver(geometry::build_problem(s));
+  const double m0 = solver.total_fluid_mass();
+  const std::size_t n0 = solver.fluid().size();
+  while (solver.time() < 1.5) {
+    solver.step();
+    if (solver.steps() % 50 == 0) REQUIRE_FALSE(solver.check_health().has_value());
+  }
+  CHECK(solver.fluid().size() == n0);
+  CHECK(solver.total_fluid_mass() == m0);
+  // every particle is inside the tank in the tank frame
+  const auto& f = solver.fluid();
+  const auto& m = *solver.problem().motion;
+  for (std::size_t i = 0; i < f.size(); ++i) {
+    const sph::Vec2 X = m.to_tank(solver.rigid_state(), {f.x[i], f.y[i]});
+    REQUIRE(X.x > 0.0);
+    REQUIRE(X.x < 1.2);
+    REQUIRE(X.y > 0.0);
+    REQUIRE(X.y < 0.6);
+  }
+}
+
+TEST_CASE("solver: probe output is bitwise identical at 1 and 2 threads", "[solver][determinism]") {
+  geometry::Scene s = rolling_scene();
+  s.gauges = {{"G1", 0.05}};
+  auto run = [&](int threads) {
+    omp_set_num_threads(threads);
+    sph::Solver solver(geometry::build_problem(s));
+    std::vector<double> out;
+    while (solver.time() < 0.8) {
+      solver.step();
+      if (solver.steps() % 10 == 0) {
+        for (double p : solver.probe_pressures()) out.push_back(p);
+        for (double g : solver.gauge_levels()) out.push_back(g);
+        for (double l : solver.loads()) out.push_back(l);
+      }
+    }
+    return out;
+  };
+  const int saved = omp_get_max_threads();
+  const auto a = run(1), b = run(2);
+  omp_set_num_threads(saved);
+  REQUIRE(a.size() == b.size());
+  REQUIRE(!a.empty());
+  CHECK(std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0);
+  // and the run did something: the probes moved
+  double lo = a[0], hi = a[0];
+  for (double v : a) { lo = std::min(lo, v); hi = std::max(hi, v); }
+  CHECK(hi - lo > 100.0);
+}
+
+TEST_CASE("solver: a fixed time step above the CFL limit is refused", "[solver][health]") {
+  geometry::Scene s = coarse_scene(0.18, 0.02);
+  sph::Problem p = geometry::build_problem(s);
+  p.time.dt = 1.01 * p.time.cfl * p.physics.h_factor * p.dx / p.physics.c0;
+  try {
+    sph::Solver solver(std::move(p));
+    FAIL("no exception");
+  } catch (const std::invalid_argument& e) {
+    CHECK_THAT(e.what(), Catch::Contains("time.dt") && Catch::Contains("CFL"));
+  }
+}
+
+TEST_CASE("solver: wall pressure clamp keeps dummy pressure non-negative", "[solver][walls]") {
+  // A rolling tank near resonance: fluid leaves the walls and the raw
+  // extrapolation goes negative where it does; with the clamp it never does.
+  auto min_wall_p = [](bool clamp) {
+    geometry::Scene s = rolling_scene();
+    s.physics.clamp_wall_pressure = clamp;
+    sph::Solver solver(geometry::build_problem(s));
+    double lo = 0;
+    while (solver.time() < 1.0) {
+      solver.step();
+      for (double p : solver.walls().p) lo = std::min(lo, p);
+    }
+    return lo;
+  };
+  CHECK(min_wall_p(true) >= 0.0);
+  CHECK(min_wall_p(false) < 0.0);
+}
+
+TEST_CASE("solver: health check catches NaN, leaks and runaway time steps", "[solver][health]") {
+  geometry::Scene s = rolling_scene();
+  SECTION("an injected NaN") {
+    sph::Solver solver(geometry::build_problem(s));
+    for (int k = 0; k < 10; ++k) solver.step();
+    solver.mutable_fluid().vx[7] = std::nan("");
+    const auto id = solver.fluid().id[7];
+    const auto issue = solver.check_health();
+    REQUIRE(issue.has_value());
+    CHECK(issue->what == "non-finite velocity");
+    CHECK(issue->particle == id);
+    CHECK_THAT(issue->message(), Catch::Contains("t = ") && Catch::Contains("particle"));
+  }
+  SECTION("a particle pushed through a wall") {
+    sph::Solver solver(geometry::build_problem(s));
+    solver.step();
+    auto& f = solver.mutable_fluid();
+    f.x[3] -= 2.0;  // far out through the left wall
+    const auto issue = solver.check_health();
+    REQUIRE(issue.has_value());
+    CHECK(issue->what == "fluid particle outside the tank");
+    CHECK(issue->X.x < 0.0);
+  }
+  SECTION("a clean state has no issue") {
+    sph::Solver solver(geometry::build_problem(s));
+    for (int k = 0; k < 20; ++k) solver.step();
+    CHECK_FALSE(solver.check_health().has_value());
+  }
+}
