@@ -42,6 +42,11 @@ void add_tank_walls(sph::Problem& p, const Scene& s, std::uint16_t body) {
       if (i >= 0 && i < nx && j >= 0 && j < ny) continue;
       p.wall.push_back({(i + 0.5) * sx, (j + 0.5) * sy});
       p.wall_body.push_back(body);
+      // normal of the nearest tank face, into the tank; corners point diagonally in
+      const double nx_ = i < 0 ? 1.0 : (i >= nx ? -1.0 : 0.0);
+      const double ny_ = j < 0 ? 1.0 : (j >= ny ? -1.0 : 0.0);
+      const double len = std::sqrt(nx_ * nx_ + ny_ * ny_);
+      p.wall_normal.push_back({nx_ / len, ny_ / len});
     }
   }
   const double t = n * std::max(sx, sy);

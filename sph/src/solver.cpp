@@ -63,6 +63,10 @@ Solver::Solver(Problem problem)
     wall_.X[i] = prob_.wall[i].x;
     wall_.Y[i] = prob_.wall[i].y;
     wall_.body[i] = i < prob_.wall_body.size() ? prob_.wall_body[i] : 0;
+    if (i < prob_.wall_normal.size()) {
+      wall_.NX[i] = prob_.wall_normal[i].x;
+      wall_.NY[i] = prob_.wall_normal[i].y;
+    }
     wall_.id[i] = static_cast<std::uint32_t>(i);
     wall_.rho[i] = prob_.physics.rho0;
   }
@@ -116,6 +120,8 @@ void Solver::place_walls(double t) {
   for (std::size_t i = 0; i < n; ++i) {
     const Vec2 x = m.to_world(s, {wall_.X[i], wall_.Y[i]});
     const Vec2 v = m.velocity(s, x), a = m.acceleration(s, x);
+    const Vec2 nw = Motion::rotate(s, {wall_.NX[i], wall_.NY[i]});
+    wall_.nx[i] = nw.x; wall_.ny[i] = nw.y;
     wall_.x[i] = x.x; wall_.y[i] = x.y;
     wall_.vx[i] = v.x; wall_.vy[i] = v.y;
     wall_.awx[i] = a.x; wall_.awy[i] = a.y;
@@ -153,6 +159,7 @@ void Solver::sort_particles() {
     wall_sort_.sort(cells_scratch_, wall_.id, nc + 1);
     const auto& perm = wall_sort_.perm();
     for (auto* a : {&wall_.X, &wall_.Y, &wall_.x, &wall_.y, &wall_.vx, &wall_.vy, &wall_.awx, &wall_.awy,
+                    &wall_.NX, &wall_.NY, &wall_.nx, &wall_.ny,
                     &wall_.p, &wall_.rho, &wall_.c})
       permute(*a, perm, dscratch_);
     permute(wall_.id, perm, uscratch_);
@@ -167,6 +174,8 @@ void Solver::update_eos_from(const std::vector<double>& rho) {
   for (std::size_t i = 0; i < n; ++i) {
     fluid_.p[i] = eos_.pressure(rho[i]);
     fluid_.c[i] = eos_.sound_speed(rho[i]);
+    fluid_.irho[i] = 1.0 / rho[i];
+    fluid_.prho[i] = fluid_.p[i] / rho[i];
     cmax = std::max(cmax, fluid_.c[i]);
   }
   max_sound_ = cmax;
@@ -194,6 +203,7 @@ void Solver::compute_wall_pressure() {
     double num = 0, den = 0;
     if (c >= 0) {
       const double gax = -wall_.awx[w], gay = gy - wall_.awy[w];
+      const double nwx = wall_.nx[w], nwy = wall_.ny[w];
       for (int row = -1; row <= 1; ++row) {
         const int c0 = c + row * nx;
         const std::uint32_t b = start[c0 - 1], e = start[c0 + 2];
@@ -201,7 +211,8 @@ void Solver::compute_wall_pressure() {
           const double dx = xw - f.x[j], dy = yw - f.y[j];
           const double r2 = dx * dx + dy * dy;
           if (r2 >= s2) continue;
-          const double wk = kernel_.W(r2);
+          if (dx * nwx + dy * nwy > 0.0) continue;  // fluid behind this particle's face
+          const double wk = kernel_.W_inside(r2);
           num += wk * (f.p[j] + f.rhos[j] * (gax * dx + gay * dy));
           den += wk;
         }
@@ -212,6 +223,8 @@ void Solver::compute_wall_pressure() {
     wall_.p[w] = p;
     wall_.rho[w] = den > 0 ? eos_.density(p) : rho0;
     wall_.c[w] = eos_.sound_speed(wall_.rho[w]);
+    wall_.irho[w] = 1.0 / wall_.rho[w];
+    wall_.prho[w] = p * wall_.irho[w];
   }
 }
 
@@ -241,20 +254,21 @@ void Solver::compute_interactions() {
       continue;
     }
     const double xi = f.x[i], yi = f.y[i], vxi = f.vxs[i], vyi = f.vys[i];
-    const double rhoi = f.rhos[i], pi = f.p[i], ci = f.c[i];
-    double sdrho = 0, sax = 0, say = 0;
+    const double rhoi = f.rhos[i], ci = f.c[i], irhoi = f.irho[i], prhoi = f.prho[i];
+    double sdrho = 0, sdrhow = 0, sax = 0, say = 0;
     for (int row = -1; row <= 1; ++row) {
       const int c0 = c + row * nx;
       for (std::uint32_t j = fstart[c0 - 1], e = fstart[c0 + 2]; j < e; ++j) {
         const double dx = xi - f.x[j], dy = yi - f.y[j];
         const double r2 = dx * dx + dy * dy;
         if (r2 >= s2) continue;
-        const double F = kernel_.F(r2);
+        const double F = kernel_.F_inside(r2);
         const double vr = (vxi - f.vxs[j]) * dx + (vyi - f.vys[j]) * dy;
-        const double rhoj = f.rhos[j];
-        sdrho += (mf / rhoj) * vr * F;
-        const double visc = vr < 0 ? -ah * (ci + f.c[j]) * vr / ((rhoi + rhoj) * (r2 + eta2)) : 0.0;
-        const double coef = mf * ((pi + f.p[j]) / (rhoi * rhoj) + visc) * F;
+        sdrho += f.irho[j] * vr * F;
+        // (P_i + P_j)/(rho_i rho_j) = (P_i/rho_i)(1/rho_j) + (P_j/rho_j)(1/rho_i)
+        double term = prhoi * f.irho[j] + f.prho[j] * irhoi;
+        if (vr < 0) term -= ah * (ci + f.c[j]) * vr / ((rhoi + f.rhos[j]) * (r2 + eta2));
+        const double coef = mf * term * F;
         sax -= coef * dx;
         say -= coef * dy;
       }
@@ -262,17 +276,17 @@ void Solver::compute_interactions() {
         const double dx = xi - wl.x[j], dy = yi - wl.y[j];
         const double r2 = dx * dx + dy * dy;
         if (r2 >= s2) continue;
-        const double F = kernel_.F(r2);
+        const double F = kernel_.F_inside(r2);
         const double vr = (vxi - wl.vx[j]) * dx + (vyi - wl.vy[j]) * dy;
-        const double rhoj = wl.rho[j];
-        sdrho += (mw / rhoj) * vr * F;
-        const double visc = vr < 0 ? -ah * (ci + wl.c[j]) * vr / ((rhoi + rhoj) * (r2 + eta2)) : 0.0;
-        const double coef = mw * ((pi + wl.p[j]) / (rhoi * rhoj) + visc) * F;
+        sdrhow += wl.irho[j] * vr * F;
+        double term = prhoi * wl.irho[j] + wl.prho[j] * irhoi;
+        if (vr < 0) term -= ah * (ci + wl.c[j]) * vr / ((rhoi + wl.rho[j]) * (r2 + eta2));
+        const double coef = mw * term * F;
         sax -= coef * dx;
         say -= coef * dy;
       }
     }
-    f.drho[i] = rhoi * sdrho;
+    f.drho[i] = rhoi * (mf * sdrho + mw * sdrhow);
     f.ax[i] = sax;
     f.ay[i] = say - g;
     amax = std::max(amax, sax * sax + (say - g) * (say - g));
@@ -310,7 +324,7 @@ void Solver::shepard_filter() {
         const double dx = f.x[i] - f.x[j], dy = f.y[i] - f.y[j];
         const double r2 = dx * dx + dy * dy;
         if (r2 >= s2) continue;
-        const double w = kernel_.W(r2);
+        const double w = kernel_.W_inside(r2);
         num += w;                 // m W with m common to all fluid particles
         den += w / f.rho[j];
       }
@@ -319,7 +333,7 @@ void Solver::shepard_filter() {
           const double dx = f.x[i] - wl.x[j], dy = f.y[i] - wl.y[j];
           const double r2 = dx * dx + dy * dy;
           if (r2 >= s2) continue;
-          const double w = kernel_.W(r2);
+          const double w = kernel_.W_inside(r2);
           num += w;               // dummy particles carry the same mass
           den += w / wl.rho[j];
         }
@@ -412,7 +426,7 @@ double Solver::surface_pressure(Vec2 X, Vec2 n) const {
       const double r2 = dx * dx + dy * dy;
       if (r2 >= s2) continue;
       if (sided && (-dx * nw.x - dy * nw.y) <= 0.0) continue;  // only fluid on the probe's side
-      const double w = kernel_.W(r2);
+      const double w = kernel_.W_inside(r2);
       const double rho = fluid_.rho[j];
       num += w * (eos_.pressure(rho) + rho * (gax * dx + gay * dy));
       den += w;
@@ -448,7 +462,7 @@ std::vector<double> Solver::gauge_levels() const {
       for (std::uint32_t j = start[c0 - 1], e = start[c0 + 2]; j < e; ++j) {
         const double dx = xs.x - fluid_.x[j], dy = xs.y - fluid_.y[j];
         const double r2 = dx * dx + dy * dy;
-        if (r2 < s2) vol += kernel_.W(r2) * fluid_.mass / fluid_.rho[j];
+        if (r2 < s2) vol += kernel_.W_inside(r2) * fluid_.mass / fluid_.rho[j];
       }
     }
     return vol;

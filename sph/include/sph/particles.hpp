@@ -14,6 +14,7 @@ struct FluidParticles {
   std::vector<double> vxs, vys;    // velocity at which the interaction sums are evaluated
   std::vector<double> rhos;        // density at which they are evaluated
   std::vector<double> p, c;        // pressure and sound speed from rhos
+  std::vector<double> irho, prho;  // 1/rhos and p/rhos, so the pair loop needs no division
   std::vector<double> ax, ay;      // acceleration from the last evaluation
   std::vector<double> drho;        // density rate from the last evaluation
   std::vector<std::uint32_t> id;   // persistent identity
@@ -29,7 +30,10 @@ struct WallParticles {
   std::vector<double> x, y;        // inertial position now
   std::vector<double> vx, vy;      // prescribed rigid-body velocity
   std::vector<double> awx, awy;    // prescribed rigid-body acceleration
+  std::vector<double> NX, NY;      // tank-frame unit normal of the nearest face (into the fluid)
+  std::vector<double> nx, ny;      // the same normal in the inertial frame now
   std::vector<double> p, rho, c;   // extrapolated pressure, inverse-Tait density, sound speed
+  std::vector<double> irho, prho;  // 1/rho and p/rho
   std::vector<std::uint16_t> body; // which solid (tank wall, baffle ...) the particle belongs to
   std::vector<std::uint32_t> id;
   double mass = 0.0;

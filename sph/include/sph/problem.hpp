@@ -57,6 +57,11 @@ struct Problem {
   std::vector<double> fluid_rho;    // initial density per particle
   std::vector<Vec2> wall;           // tank-frame dummy particle positions
   std::vector<std::uint16_t> wall_body;
+  // Unit normal (tank frame) of the solid face nearest each dummy particle,
+  // pointing into the fluid. A dummy particle extrapolates its pressure only
+  // from fluid on that side, so a thin plate's two faces see their own fluid.
+  // Empty: no side filter.
+  std::vector<Vec2> wall_normal;
   std::vector<std::string> body_names;
   std::vector<SolidBox> solids;
 
