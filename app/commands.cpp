@@ -135,21 +135,29 @@ int cmd_validate(const ValidateArgs& a) {
   const auto ref = scene.reference.find("P1");
   if (ref == scene.reference.end()) throw std::runtime_error("validate: the scene has no reference peaks for P1");
   const auto& pj = summary["probes"]["P1"];
-  std::printf("Case 1 (20%% filling, 10 deg, 2.79 rad/s), P1 impact peaks\n");
-  std::printf("%-5s %14s %14s %10s %12s %12s %10s\n", "peak", "experiment/Pa", "paper SPH/Pa", "paper err", "Slosh/Pa",
-              "Slosh err", "t/s");
+  const nlohmann::json none = nlohmann::json::object();
+  const auto& pf = pj.contains("filtered") ? pj["filtered"] : none;
+  auto cell = [](const nlohmann::json& src, std::size_t k, double e, std::string& val, std::string& err, std::string& tt) {
+    val = err = tt = "-";
+    if (src.contains("peaks") && k < src["peaks"].size()) {
+      const double v = src["peaks"][k]["value"];
+      val = fmt::format("{:.1f}", v);
+      err = fmt::format("{:+.2f}%", 100.0 * (v - e) / e);
+      tt = fmt::format("{:.3f}", src["peaks"][k]["t"].get<double>());
+    }
+  };
+  std::printf("Case 1 (20%% filling, 10 deg, 2.79 rad/s), P1 impact peaks (raw, and low-pass %g Hz)\n",
+              pf.contains("filter_hz") ? pf["filter_hz"].get<double>() : 0.0);
+  std::printf("%-5s %13s %13s %9s | %10s %9s %7s | %10s %9s %7s\n", "peak", "experiment/Pa", "paper SPH/Pa",
+              "paper err", "Slosh raw", "err", "t/s", "filtered", "err", "t/s");
   for (std::size_t k = 0; k < ref->second.peaks.size(); ++k) {
     const double e = ref->second.peaks[k];
     const double ps = k < 4 ? paper_sph[k] : 0.0;
-    std::string ours = "-", err = "-", tt = "-";
-    if (pj.contains("peaks") && k < pj["peaks"].size()) {
-      const double v = pj["peaks"][k]["value"];
-      ours = fmt::format("{:.2f}", v);
-      err = fmt::format("{:+.2f}%", 100.0 * (v - e) / e);
-      tt = fmt::format("{:.3f}", pj["peaks"][k]["t"].get<double>());
-    }
-    std::printf("%-5zu %14.2f %14.2f %9.2f%% %12s %12s %10s\n", k + 1, e, ps, 100.0 * std::abs(ps - e) / e,
-                ours.c_str(), err.c_str(), tt.c_str());
+    std::string v1, e1, t1, v2, e2, t2;
+    cell(pj, k, e, v1, e1, t1);
+    cell(pf, k, e, v2, e2, t2);
+    std::printf("%-5zu %13.2f %13.2f %8.2f%% | %10s %9s %7s | %10s %9s %7s\n", k + 1, e, ps,
+                100.0 * (ps - e) / e, v1.c_str(), e1.c_str(), t1.c_str(), v2.c_str(), e2.c_str(), t2.c_str());
   }
   std::printf("particles %d, steps %ld, wall time %.1f s, %.3g particle-steps/s, status %s\n",
               summary["particles"].get<int>(), summary["steps"].get<long>(), summary["wall_seconds"].get<double>(),

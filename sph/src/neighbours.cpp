@@ -4,19 +4,19 @@
 
 namespace sph {
 
-CellGrid::CellGrid(double x0, double y0, double x1, double y1, double cell)
-    : cell_(cell), inv_cell_(1.0 / cell) {
-  // One empty cell on each side so that every real cell has 8 valid neighbours.
-  x0_ = x0 - cell;
-  y0_ = y0 - cell;
-  nx_ = static_cast<int>(std::ceil((x1 - x0) / cell)) + 2;
-  ny_ = static_cast<int>(std::ceil((y1 - y0) / cell)) + 2;
+CellGrid::CellGrid(double x0, double y0, double x1, double y1, double cell, int ring)
+    : cell_(cell), inv_cell_(1.0 / cell), ring_(ring) {
+  // `ring` empty cells on each side so that every real cell's neighbour block is valid.
+  x0_ = x0 - ring * cell;
+  y0_ = y0 - ring * cell;
+  nx_ = static_cast<int>(std::ceil((x1 - x0) / cell)) + 2 * ring;
+  ny_ = static_cast<int>(std::ceil((y1 - y0) / cell)) + 2 * ring;
 }
 
 int CellGrid::cell_of(double x, double y) const {
   const double fx = (x - x0_) * inv_cell_, fy = (y - y0_) * inv_cell_;
   // NaN fails both comparisons and is reported as outside.
-  if (!(fx >= 1.0 && fx < nx_ - 1 && fy >= 1.0 && fy < ny_ - 1)) return -1;
+  if (!(fx >= ring_ && fx < nx_ - ring_ && fy >= ring_ && fy < ny_ - ring_)) return -1;
   return static_cast<int>(fy) * nx_ + static_cast<int>(fx);
 }
 

@@ -12,6 +12,11 @@ namespace sph {
 
 namespace {
 
+// Cells per kernel support: with cells of half the support, the 5x5 block of
+// cells visited covers 2.0x the support disc instead of 2.9x for 3x3 cells of
+// the full support, so fewer candidate pairs fail the distance test.
+constexpr int kReach = 2;
+
 // Scoped wall-clock timer adding into one PhaseTimes field.
 struct PhaseTimer {
   double& slot;
@@ -91,9 +96,9 @@ Solver::Solver(Problem problem)
       dy0 = std::min(dy0, s.d.y); dy1 = std::max(dy1, s.d.y);
     }
     grid_ = CellGrid(c.x - R + dx0 - pad, c.y - R + dy0 - pad, c.x + R + dx1 + pad, c.y + R + dy1 + pad,
-                     kernel_.support());
+                     kernel_.support() / kReach, kReach);
   } else {
-    grid_ = CellGrid(bx0 - pad, by0 - pad, bx1 + pad, by1 + pad, kernel_.support());
+    grid_ = CellGrid(bx0 - pad, by0 - pad, bx1 + pad, by1 + pad, kernel_.support() / kReach, kReach);
   }
 
   // First evaluation at t = 0 so that the first half kick has a(0), drho(0).
@@ -204,9 +209,9 @@ void Solver::compute_wall_pressure() {
     if (c >= 0) {
       const double gax = -wall_.awx[w], gay = gy - wall_.awy[w];
       const double nwx = wall_.nx[w], nwy = wall_.ny[w];
-      for (int row = -1; row <= 1; ++row) {
+      for (int row = -kReach; row <= kReach; ++row) {
         const int c0 = c + row * nx;
-        const std::uint32_t b = start[c0 - 1], e = start[c0 + 2];
+        const std::uint32_t b = start[c0 - kReach], e = start[c0 + kReach + 1];
         for (std::uint32_t j = b; j < e; ++j) {
           const double dx = xw - f.x[j], dy = yw - f.y[j];
           const double r2 = dx * dx + dy * dy;
@@ -243,6 +248,7 @@ void Solver::compute_interactions() {
   const double ah = prob_.physics.alpha * h;
   const double g = prob_.physics.g;
   const double mf = fluid_.mass, mw = wall_.mass;
+  const bool clamp_wall = prob_.physics.clamp_wall_pressure;
   FluidParticles& f = fluid_;
   const WallParticles& wl = wall_;
   double amax = 0;
@@ -255,10 +261,15 @@ void Solver::compute_interactions() {
     }
     const double xi = f.x[i], yi = f.y[i], vxi = f.vxs[i], vyi = f.vys[i];
     const double rhoi = f.rhos[i], ci = f.c[i], irhoi = f.irho[i], prhoi = f.prho[i];
+    // With the wall clamp, a fluid particle's own tension does not act against
+    // a wall either: (P_i + P_w) with P_i < 0 would pull the particle into the
+    // dummy layers (measured: a particle leaked through the right wall of case 1
+    // at t = 5.9 s without this).
+    const double prhoi_wall = clamp_wall ? std::max(prhoi, 0.0) : prhoi;
     double sdrho = 0, sdrhow = 0, sax = 0, say = 0;
-    for (int row = -1; row <= 1; ++row) {
+    for (int row = -kReach; row <= kReach; ++row) {
       const int c0 = c + row * nx;
-      for (std::uint32_t j = fstart[c0 - 1], e = fstart[c0 + 2]; j < e; ++j) {
+      for (std::uint32_t j = fstart[c0 - kReach], e = fstart[c0 + kReach + 1]; j < e; ++j) {
         const double dx = xi - f.x[j], dy = yi - f.y[j];
         const double r2 = dx * dx + dy * dy;
         if (r2 >= s2) continue;
@@ -272,14 +283,14 @@ void Solver::compute_interactions() {
         sax -= coef * dx;
         say -= coef * dy;
       }
-      for (std::uint32_t j = wstart[c0 - 1], e = wstart[c0 + 2]; j < e; ++j) {
+      for (std::uint32_t j = wstart[c0 - kReach], e = wstart[c0 + kReach + 1]; j < e; ++j) {
         const double dx = xi - wl.x[j], dy = yi - wl.y[j];
         const double r2 = dx * dx + dy * dy;
         if (r2 >= s2) continue;
         const double F = kernel_.F_inside(r2);
         const double vr = (vxi - wl.vx[j]) * dx + (vyi - wl.vy[j]) * dy;
         sdrhow += wl.irho[j] * vr * F;
-        double term = prhoi * wl.irho[j] + wl.prho[j] * irhoi;
+        double term = prhoi_wall * wl.irho[j] + wl.prho[j] * irhoi;
         if (vr < 0) term -= ah * (ci + wl.c[j]) * vr / ((rhoi + wl.rho[j]) * (r2 + eta2));
         const double coef = mw * term * F;
         sax -= coef * dx;
@@ -318,9 +329,9 @@ void Solver::shepard_filter() {
     const int c = grid_.cell_of(f.x[i], f.y[i]);
     if (c < 0) { out[i] = f.rho[i]; continue; }
     double num = 0, den = 0;
-    for (int row = -1; row <= 1; ++row) {
+    for (int row = -kReach; row <= kReach; ++row) {
       const int c0 = c + row * nx;
-      for (std::uint32_t j = start[c0 - 1], e = start[c0 + 2]; j < e; ++j) {
+      for (std::uint32_t j = start[c0 - kReach], e = start[c0 + kReach + 1]; j < e; ++j) {
         const double dx = f.x[i] - f.x[j], dy = f.y[i] - f.y[j];
         const double r2 = dx * dx + dy * dy;
         if (r2 >= s2) continue;
@@ -329,7 +340,7 @@ void Solver::shepard_filter() {
         den += w / f.rho[j];
       }
       if (with_walls) {
-        for (std::uint32_t j = wstart[c0 - 1], e = wstart[c0 + 2]; j < e; ++j) {
+        for (std::uint32_t j = wstart[c0 - kReach], e = wstart[c0 + kReach + 1]; j < e; ++j) {
           const double dx = f.x[i] - wl.x[j], dy = f.y[i] - wl.y[j];
           const double r2 = dx * dx + dy * dy;
           if (r2 >= s2) continue;
@@ -419,9 +430,9 @@ double Solver::surface_pressure(Vec2 X, Vec2 n) const {
   const double s2 = kernel_.support2();
   const bool sided = n.x != 0.0 || n.y != 0.0;
   double num = 0, den = 0, vol = 0;
-  for (int row = -1; row <= 1; ++row) {
+  for (int row = -kReach; row <= kReach; ++row) {
     const int c0 = c + row * nx;
-    for (std::uint32_t j = start[c0 - 1], e = start[c0 + 2]; j < e; ++j) {
+    for (std::uint32_t j = start[c0 - kReach], e = start[c0 + kReach + 1]; j < e; ++j) {
       const double dx = xs.x - fluid_.x[j], dy = xs.y - fluid_.y[j];
       const double r2 = dx * dx + dy * dy;
       if (r2 >= s2) continue;
@@ -457,9 +468,9 @@ std::vector<double> Solver::gauge_levels() const {
     const int c = grid_.cell_of(xs.x, xs.y);
     if (c < 0) return 0.0;
     double vol = 0;
-    for (int row = -1; row <= 1; ++row) {
+    for (int row = -kReach; row <= kReach; ++row) {
       const int c0 = c + row * nx;
-      for (std::uint32_t j = start[c0 - 1], e = start[c0 + 2]; j < e; ++j) {
+      for (std::uint32_t j = start[c0 - kReach], e = start[c0 + kReach + 1]; j < e; ++j) {
         const double dx = xs.x - fluid_.x[j], dy = xs.y - fluid_.y[j];
         const double r2 = dx * dx + dy * dy;
         if (r2 < s2) vol += kernel_.W_inside(r2) * fluid_.mass / fluid_.rho[j];

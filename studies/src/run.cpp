@@ -42,18 +42,33 @@ void prepare_output_dir(const fs::path& dir) {
   fs::remove(probe, ec);
 }
 
-nlohmann::json peak_summary(const History& h, const std::string& column, double period) {
+PeakSettings peak_settings(const geometry::Scene& scene) {
+  return {scene.peak_filter_hz, scene.peak_min_rise};
+}
+
+nlohmann::json peak_summary(const History& h, const std::string& column, double period, const PeakSettings& ps) {
   nlohmann::json j;
   const auto* v = h.column(column);
   if (!v || period <= 0) return j;
   PeakOptions opt;
   opt.period = period;
   opt.t_min = 0.25 * period;
-  const auto peaks = impact_peaks(h.t, *v, opt);
-  j["peaks"] = nlohmann::json::array();
-  for (const auto& p : peaks) j["peaks"].push_back({{"t", p.t}, {"value", p.value}});
-  j["mean_peak"] = mean_of(peaks);
-  j["max_peak"] = max_of(peaks);
+  opt.min_rise = ps.min_rise;
+  auto put = [&](nlohmann::json& dst, const std::vector<double>& series) {
+    const auto peaks = impact_peaks(h.t, series, opt);
+    dst["peaks"] = nlohmann::json::array();
+    for (const auto& p : peaks) dst["peaks"].push_back({{"t", p.t}, {"value", p.value}});
+    dst["mean_peak"] = mean_of(peaks);
+    dst["max_peak"] = max_of(peaks);
+  };
+  put(j, *v);
+  if (ps.filter_hz > 0 && h.t.size() > 2) {
+    const double dt = (h.t.back() - h.t.front()) / static_cast<double>(h.t.size() - 1);
+    nlohmann::json f;
+    f["filter_hz"] = ps.filter_hz;
+    put(f, lowpass(*v, dt, ps.filter_hz));
+    j["filtered"] = f;
+  }
   return j;
 }
 
@@ -235,28 +250,33 @@ RunResult run_scene(const geometry::Scene& scene, const RunOptions& opt) {
                         {"integration", pt.integration}, {"shepard", pt.shepard},
                         {"health", pt.health}};
   nlohmann::json probes = nlohmann::json::object();
-  for (const auto& name : r.probes.names) {
-    nlohmann::json pj = peak_summary(r.probes, name, period);
-    auto ref = scene.reference.find(name);
-    if (ref != scene.reference.end() && !ref->second.peaks.empty() && pj.contains("peaks")) {
-      nlohmann::json cmp = nlohmann::json::array();
-      const auto& rp = ref->second.peaks;
-      for (std::size_t k = 0; k < rp.size(); ++k) {
-        nlohmann::json row = {{"reference", rp[k]}};
-        if (k < pj["peaks"].size()) {
-          const double v = pj["peaks"][k]["value"];
-          row["slosh"] = v;
-          row["error_percent"] = 100.0 * (v - rp[k]) / rp[k];
-        }
-        cmp.push_back(row);
+  const PeakSettings ps = peak_settings(scene);
+  auto compare = [](nlohmann::json& pj, const std::vector<double>& rp) {
+    if (!pj.contains("peaks")) return;
+    nlohmann::json cmp = nlohmann::json::array();
+    for (std::size_t k = 0; k < rp.size(); ++k) {
+      nlohmann::json row = {{"reference", rp[k]}};
+      if (k < pj["peaks"].size()) {
+        const double v = pj["peaks"][k]["value"];
+        row["slosh"] = v;
+        row["error_percent"] = 100.0 * (v - rp[k]) / rp[k];
       }
-      pj["reference_peaks"] = cmp;
+      cmp.push_back(row);
+    }
+    pj["reference_peaks"] = cmp;
+  };
+  for (const auto& name : r.probes.names) {
+    nlohmann::json pj = peak_summary(r.probes, name, period, ps);
+    auto ref = scene.reference.find(name);
+    if (ref != scene.reference.end() && !ref->second.peaks.empty()) {
+      compare(pj, ref->second.peaks);
+      if (pj.contains("filtered")) compare(pj["filtered"], ref->second.peaks);
     }
     probes[name] = pj;
   }
   s["probes"] = probes;
   nlohmann::json loads = nlohmann::json::object();
-  for (const auto& name : r.loads.names) loads[name] = peak_summary(r.loads, name, period);
+  for (const auto& name : r.loads.names) loads[name] = peak_summary(r.loads, name, period, ps);
   s["loads"] = loads;
 
   if (write) {

@@ -5,14 +5,14 @@
 namespace sph {
 
 // Uniform cell grid over a fixed inertial-frame box, cell side >= kernel
-// support, so a particle's neighbours lie in its own and the 8 adjacent cells.
-// A ring of empty cells around the box removes edge tests from the hot loops:
-// the three cells of one grid row are contiguous, so a neighbour visit is
-// three index ranges per particle set.
+// support / ring, so a particle's neighbours lie within `ring` cells of its
+// own. A ring of empty cells around the box removes edge tests from the hot
+// loops: the cells of one grid row are contiguous, so a neighbour visit is one
+// index range per row and particle set.
 class CellGrid {
  public:
   CellGrid() = default;
-  CellGrid(double x0, double y0, double x1, double y1, double cell);
+  CellGrid(double x0, double y0, double x1, double y1, double cell, int ring = 1);
 
   int nx() const { return nx_; }
   int ny() const { return ny_; }
@@ -26,6 +26,7 @@ class CellGrid {
  private:
   double x0_ = 0, y0_ = 0, cell_ = 1, inv_cell_ = 1;
   int nx_ = 0, ny_ = 0;  // including the empty ring
+  int ring_ = 1;
 };
 
 // Sorting of one particle set into the grid. After sort(), particles of cell k

@@ -42,8 +42,16 @@ double excitation_period(const geometry::Scene& scene);
 // Throws std::runtime_error (one line) for an output folder that cannot be used.
 RunResult run_scene(const geometry::Scene& scene, const RunOptions& opt);
 
-// Peak statistics of one history column, as stored in summary.json.
-nlohmann::json peak_summary(const History& h, const std::string& column, double period);
+// How peaks are measured (docs/peaks.md); from the scene's measurement keys.
+struct PeakSettings {
+  double filter_hz = 20.0;
+  double min_rise = 0.25;
+};
+PeakSettings peak_settings(const geometry::Scene& scene);
+
+// Peak statistics of one history column, as stored in summary.json: raw
+// impact peaks, and the same on the zero-phase low-pass filtered history.
+nlohmann::json peak_summary(const History& h, const std::string& column, double period, const PeakSettings& ps);
 
 // Check that an output folder can be created and written, before any work.
 void prepare_output_dir(const std::filesystem::path& dir);
