@@ -248,7 +248,7 @@ void Solver::compute_interactions() {
   const double ah = prob_.physics.alpha * h;
   const double g = prob_.physics.g;
   const double mf = fluid_.mass, mw = wall_.mass;
-  const bool clamp_wall = prob_.physics.clamp_wall_pressure;
+  const bool no_tension = !prob_.physics.wall_tension;
   FluidParticles& f = fluid_;
   const WallParticles& wl = wall_;
   double amax = 0;
@@ -265,7 +265,7 @@ void Solver::compute_interactions() {
     // a wall either: (P_i + P_w) with P_i < 0 would pull the particle into the
     // dummy layers (measured: a particle leaked through the right wall of case 1
     // at t = 5.9 s without this).
-    const double prhoi_wall = clamp_wall ? std::max(prhoi, 0.0) : prhoi;
+    const double prhoi_wall = no_tension ? std::max(prhoi, 0.0) : prhoi;
     double sdrho = 0, sdrhow = 0, sax = 0, say = 0;
     for (int row = -kReach; row <= kReach; ++row) {
       const int c0 = c + row * nx;
@@ -552,7 +552,7 @@ std::array<double, 2> Solver::density_range() const {
 std::optional<HealthIssue> Solver::check_health() const {
   PhaseTimer timer(const_cast<PhaseTimes&>(times_).health);
   const Motion& m = *prob_.motion;
-  const double tol = 0.5 * prob_.dx;
+  const double tol = prob_.leak_tolerance * prob_.dx;
   const double band = prob_.density_band;
   const double rho0 = prob_.physics.rho0;
   const std::size_t n = fluid_.size();
@@ -576,6 +576,9 @@ std::optional<HealthIssue> Solver::check_health() const {
     else if (!finite(fluid_.rho[i])) what = "non-finite density";
     else {
       const Vec2 X = m.to_tank(rigid_, {fluid_.x[i], fluid_.y[i]});
+      const double pen = std::max({prob_.domain_lo.x - X.x, X.x - prob_.domain_hi.x, prob_.domain_lo.y - X.y,
+                                   X.y - prob_.domain_hi.y, 0.0});
+      max_penetration_ = std::max(max_penetration_, pen);
       if (X.x < prob_.domain_lo.x - tol || X.x > prob_.domain_hi.x + tol || X.y < prob_.domain_lo.y - tol ||
           X.y > prob_.domain_hi.y + tol) {
         what = "fluid particle outside the tank";

@@ -92,11 +92,12 @@ std::string hms(double s) {
 
 RunResult run_scene(const geometry::Scene& scene, const RunOptions& opt) {
   const bool write = !opt.out.empty();
-  if (write) prepare_output_dir(opt.out);
-
+  // Everything that can reject the input happens before the output folder is
+  // touched, so bad input leaves nothing behind.
   sph::Problem problem = geometry::build_problem(scene);
   const auto kinds = geometry::body_kinds(problem);
   sph::Solver solver(std::move(problem));
+  if (write) prepare_output_dir(opt.out);
   const sph::Problem& P = solver.problem();
 
   RunResult r;
@@ -242,6 +243,8 @@ RunResult run_scene(const geometry::Scene& scene, const RunOptions& opt) {
                  {"density_max_over_rho0", dr[1]},
                  {"density_band", P.density_band},
                  {"max_courant", solver.max_courant()},
+                 {"max_wall_penetration_dx", solver.max_penetration() / scene.dx},
+                 {"leak_tolerance_dx", P.leak_tolerance},
                  {"fluid_mass_initial", mass0},
                  {"fluid_mass_final", solver.total_fluid_mass()}};
   const auto& pt = solver.phase_times();

@@ -13,7 +13,10 @@ struct Physics {
   double g = 9.8;             // gravity magnitude, acting along -y of the inertial frame
   double h_factor = 1.23;     // smoothing length h = h_factor * dx
   int shepard_every = 20;     // Shepard density re-initialisation period in steps (0 = never)
-  bool shepard_walls = true;  // include dummy particles in the Shepard sums (see solver.cpp)
+  bool shepard_walls = true;
+  // false: in the fluid-dummy pressure term a fluid particle's negative
+  // pressure counts as zero, so a wall never pulls fluid in (docs/solver.md).
+  bool wall_tension = true;  // include dummy particles in the Shepard sums (see solver.cpp)
   // Wall pressure extrapolated below this value is raised to it. Zero stops the
   // tensile wall pull that makes fluid stick to walls and roofs (docs/solver.md).
   bool clamp_wall_pressure = true;

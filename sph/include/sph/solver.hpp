@@ -70,6 +70,8 @@ class Solver {
   std::optional<HealthIssue> check_health() const;
   double total_fluid_mass() const;
   double max_courant() const { return max_courant_; }
+  // Deepest a fluid particle has been found beyond a tank wall surface (m), over the health checks so far.
+  double max_penetration() const { return max_penetration_; }
   std::array<double, 2> density_range() const;   // min, max of fluid rho / rho0
 
   const PhaseTimes& phase_times() const { return times_; }
@@ -102,6 +104,7 @@ class Solver {
   long step_ = 0;
   double max_accel_ = 0.0, max_sound_ = 0.0, max_speed_ = 0.0;
   double max_courant_ = 0.0;
+  mutable double max_penetration_ = 0.0;
   PhaseTimes times_;
   bool moving_ = true;
 };

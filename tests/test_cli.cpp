@@ -1,0 +1,118 @@
+// End-to-end checks of the slosh program: what an engineer sees for good and bad input.
+#include <catch2/catch.hpp>
+
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <nlohmann/json.hpp>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Result {
+  int code;
+  std::string err, out;
+};
+
+fs::path tmpdir(const std::string& name) {
+  fs::path d = fs::temp_directory_path() / ("slosh-cli-" + name + "-" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream f(p);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+Result slosh(const std::string& args, const fs::path& dir) {
+  const std::string cmd = std::string(SLOSH_BINARY) + " " + args + " >" + (dir / "stdout.txt").string() + " 2>" +
+                          (dir / "stderr.txt").string();
+  const int rc = std::system(cmd.c_str());
+  return {WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, slurp(dir / "stderr.txt"), slurp(dir / "stdout.txt")};
+}
+
+void write(const fs::path& p, const std::string& text) {
+  std::ofstream f(p);
+  f << text;
+}
+
+const char* kSmallScene = R"(
+tank: {length: 0.6, height: 0.4}
+fluid: {depth: 0.12}
+resolution: {dx: 0.02}
+time: {end: 0.3, dt: 1.5e-4}
+motion: {type: roll, amplitude_deg: 5, omega: 4.0}
+probes: [{name: P1, x: 0.57, y: 0.0}, {name: P3, x: 0.6, y: 0.1}]
+gauges: [{name: G1, x: 0.05}]
+output: {snapshot_every: 0.1, formats: [vtp, csv], probe_every: 0.005}
+)";
+
+}  // namespace
+
+TEST_CASE("cli: run writes complete outputs and a summary", "[cli]") {
+  const fs::path d = tmpdir("run");
+  write(d / "s.yaml", kSmallScene);
+  const Result r = slosh("run " + (d / "s.yaml").string() + " --out " + (d / "out").string() + " --no-progress", d);
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  for (const char* f : {"probes.csv", "gauges.csv", "loads.csv", "summary.json", "snapshots/particles.pvd",
+                        "snapshots/snap_00000.vtp", "snapshots/snap_00000.csv"})
+    CHECK(fs::exists(d / "out" / f));
+  for (const auto& e : fs::recursive_directory_iterator(d / "out")) CHECK(e.path().extension() != ".part");
+  const std::string probes = slurp(d / "out" / "probes.csv");
+  CHECK(probes.rfind("t,P1,P3\n", 0) == 0);
+  CHECK(slurp(d / "out" / "loads.csv").rfind("t,left,right,bottom,top\n", 0) == 0);
+  CHECK(slurp(d / "out" / "snapshots" / "snap_00000.csv").rfind("x,y,vx,vy,rho,p,kind\n", 0) == 0);
+  const auto s = nlohmann::json::parse(slurp(d / "out" / "summary.json"));
+  for (const char* k : {"particles", "steps", "wall_seconds", "particle_steps_per_second", "status"})
+    CHECK(s.contains(k));
+  CHECK(s["status"] == "completed");
+  CHECK(s["steps"].get<long>() >= 2000);
+  fs::remove_all(d);
+}
+
+TEST_CASE("cli: a malformed scene is one line naming the field, with no output", "[cli]") {
+  const fs::path d = tmpdir("bad");
+  std::string bad = kSmallScene;
+  bad.replace(bad.find("dx: 0.02"), 8, "dx: -0.02");
+  write(d / "bad.yaml", bad);
+  const Result r = slosh("run " + (d / "bad.yaml").string() + " --out " + (d / "out").string(), d);
+  CHECK(r.code != 0);
+  CHECK_THAT(r.err, Catch::Contains("resolution.dx") && Catch::Contains("-0.02"));
+  CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
+  CHECK_FALSE(fs::exists(d / "out"));
+  fs::remove_all(d);
+}
+
+TEST_CASE("cli: an oversized time step and an unknown --set key are refused", "[cli]") {
+  const fs::path d = tmpdir("dt");
+  write(d / "s.yaml", kSmallScene);
+  Result r = slosh("run " + (d / "s.yaml").string() + " --out " + (d / "out").string() + " --set time.dt=1e-3", d);
+  CHECK(r.code != 0);
+  CHECK_THAT(r.err, Catch::Contains("time.dt") && Catch::Contains("CFL"));
+  r = slosh("run " + (d / "s.yaml").string() + " --out " + (d / "out").string() + " --set tank.lenght=2", d);
+  CHECK(r.code != 0);
+  CHECK_THAT(r.err, Catch::Contains("tank.lenght"));
+  CHECK_FALSE(fs::exists(d / "out"));
+  fs::remove_all(d);
+}
+
+TEST_CASE("cli: an unwritable output folder is refused before any work", "[cli]") {
+  const fs::path d = tmpdir("unwritable");
+  write(d / "s.yaml", kSmallScene);
+  write(d / "afile", "x");
+  const Result r = slosh("run " + (d / "s.yaml").string() + " --out " + (d / "afile" / "out").string(), d);
+  CHECK(r.code != 0);
+  CHECK_THAT(r.err, Catch::Contains("output folder"));
+  CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
+  fs::remove_all(d);
+}
