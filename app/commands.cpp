@@ -15,6 +15,7 @@
 #include "sph/solver.hpp"
 #include "studies/plot.hpp"
 #include "studies/run.hpp"
+#include "studies/study_file.hpp"
 
 namespace fs = std::filesystem;
 
@@ -32,8 +33,17 @@ std::string source_root() {
 namespace {
 
 geometry::Scene load(const std::string& file, const std::string& case_name, const std::vector<std::string>& overrides) {
+  if (studies::is_study_file(file)) {
+    const studies::Study study = studies::load_study(file);
+    if (case_name.empty())
+      throw std::runtime_error(fmt::format("{} is a study file (study {}): give --case NAME (cases: {})", file,
+                                           study.name, fmt::join(study.case_names, ", ")));
+    return studies::load_study_case(study, case_name, overrides);
+  }
   if (!case_name.empty())
-    throw std::runtime_error(fmt::format("--case {}: study files are not supported yet", case_name));
+    throw std::runtime_error(fmt::format("--case {}: {} is a scene file, not a study file (a study has the top-level "
+                                         "keys study, base and cases)",
+                                         case_name, file));
   return geometry::load_scene(file, overrides);
 }
 

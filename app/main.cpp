@@ -10,6 +10,7 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 #include "commands.hpp"
+#include "draw.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"slosh: 2D SPH sloshing in rolling tanks, and baffle design"};
@@ -41,6 +42,10 @@ int main(int argc, char** argv) {
   validate->add_flag("--reuse", val_args.reuse, "reuse a finished run in the output folder if its scene matches");
   validate->add_option("--plot", val_args.plot, "write a PNG of the P1 history here");
 
+  slosh::DrawArgs draw_args;
+  auto* draw = app.add_subcommand("draw", "draw a scene's layout to scale, or a snapshot coloured by pressure (PNG)");
+  slosh::add_draw_options(*draw, draw_args);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -51,6 +56,7 @@ int main(int argc, char** argv) {
     if (*run) return slosh::cmd_run(run_args);
     if (*bench) return slosh::cmd_bench(bench_args);
     if (*validate) return slosh::cmd_validate(val_args);
+    if (*draw) return slosh::cmd_draw(draw_args);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "slosh: error: %s\n", e.what());
     return 1;

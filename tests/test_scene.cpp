@@ -96,7 +96,7 @@ output: {snapshot_every: 0.1, formats: [vtp, csv], probe_every: 1.0e-3}
 reference: {P1: {peaks: [3281.14, 3093.10]}, P3: {series: ref.csv}}
 measurement: {probe_min_support: 0.2}
 health: {every: 10}
-baffles: [{anything: goes, for: now}]
+baffles: [{type: vertical, x: 0.5, height: 0.2, thickness: 0.02}]
 )";
   const auto sc = parse(yaml, dir.path);
   CHECK(sc.name == "case01");

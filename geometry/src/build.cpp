@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
+#include "geometry/layout.hpp"
 #include "geometry/motion_table.hpp"
 
 namespace geometry {
@@ -69,6 +70,53 @@ sph::LoadGroup wall_load(const std::string& name, sph::Vec2 a, sph::Vec2 b, sph:
   return g;
 }
 
+// Fluid lattice points inside a plate or within dx/2 of one are removed: a
+// fluid particle then stands at least dx/2 off every plate face, as it does
+// off the tank walls, and never starts inside a solid.
+void remove_fluid_in_plates(sph::Problem& p, const Scene& s) {
+  if (s.baffles.empty()) return;
+  const double keep = 0.5 * s.dx * (1.0 - 1e-6);  // exactly dx/2 off a face is kept
+  std::size_t out = 0;
+  for (std::size_t i = 0; i < p.fluid.size(); ++i) {
+    bool near = false;
+    for (const Baffle& b : s.baffles) {
+      for (const Plate& pl : b.plates)
+        if (distance_to_plate(p.fluid[i], pl) < keep) { near = true; break; }
+      if (near) break;
+    }
+    if (near) continue;
+    p.fluid[out] = p.fluid[i];
+    p.fluid_rho[out] = p.fluid_rho[i];
+    ++out;
+  }
+  p.fluid.resize(out);
+  p.fluid_rho.resize(out);
+}
+
+// Dummy particles, solids and the load group of one baffle (one body).
+void add_baffle(sph::Problem& p, const Scene& s, const Baffle& b, std::uint16_t body) {
+  p.body_names.push_back(b.name);
+  const BaffleDummies d = baffle_dummies(b, s.tank, s.dx);
+  for (std::size_t k = 0; k < d.X.size(); ++k) {
+    p.wall.push_back(d.X[k]);
+    p.wall_body.push_back(body);
+    p.wall_normal.push_back(d.n[k]);
+  }
+  for (const Plate& pl : b.plates) p.solids.push_back({{pl.x0, pl.y0}, {pl.x1, pl.y1}, body});
+  sph::LoadGroup g;
+  g.name = b.name;
+  g.normal_only = false;
+  for (const Face& f : exposed_faces(b, s.tank)) {
+    const double len = f.length();
+    const int n = cells_across(len, s.dx);
+    for (int k = 0; k < n; ++k) {
+      const double t = (k + 0.5) / n;
+      g.points.push_back({f.a + t * (f.b - f.a), f.n, len / n});
+    }
+  }
+  p.loads.push_back(std::move(g));
+}
+
 std::shared_ptr<const sph::Motion> make_motion(const Scene& s) {
   const sph::Vec2 c = s.motion.centre ? sph::Vec2{(*s.motion.centre)[0], (*s.motion.centre)[1]}
                                       : sph::Vec2{0.5 * s.tank.length, 0.5 * s.tank.height};
@@ -84,18 +132,23 @@ std::shared_ptr<const sph::Motion> make_motion(const Scene& s) {
 }  // namespace
 
 sph::Problem build_problem(const Scene& s) {
+  check_layout(s);  // a Scene made in code has not been through parse_scene
   sph::Problem p;
   p.physics = s.physics;
   p.time = s.time;
   p.dx = s.dx;
   p.probe_min_support = s.probe_min_support;
   p.health_every = s.health_every;
+  p.leak_tolerance = s.leak_tolerance;
+  p.density_band = s.density_band;
   const double L = s.tank.length, H = s.tank.height;
   p.domain_lo = {0.0, 0.0};
   p.domain_hi = {L, H};
 
   if (s.fluid.depth) add_fluid_block(p, {0.0, 0.0, L, *s.fluid.depth}, s);
   for (const auto& b : s.fluid.blocks) add_fluid_block(p, b, s);
+
+  remove_fluid_in_plates(p, s);
 
   p.body_names.push_back("tank");
   add_tank_walls(p, s, 0);
@@ -117,6 +170,9 @@ sph::Problem build_problem(const Scene& s) {
   p.loads.push_back(wall_load("right", {L, 0.0}, {L, H}, {-1.0, 0.0}, s.dx));
   p.loads.push_back(wall_load("bottom", {0.0, 0.0}, {L, 0.0}, {0.0, 1.0}, s.dx));
   p.loads.push_back(wall_load("top", {0.0, H}, {L, H}, {0.0, -1.0}, s.dx));
+
+  // Baffles: body i + 1, after the tank so that body 0 stays the tank.
+  for (std::size_t i = 0; i < s.baffles.size(); ++i) add_baffle(p, s, s.baffles[i], static_cast<std::uint16_t>(i + 1));
   return p;
 }
 

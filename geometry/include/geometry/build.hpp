@@ -8,7 +8,12 @@ namespace geometry {
 
 // Discretise a scene into the solver's Problem: fluid lattice with hydrostatic
 // initial density, dummy wall layers around the tank, probes on the surfaces
-// they sit on, load groups for the four tank walls, and the motion.
+// they sit on, load groups for the four tank walls, and the motion. Each
+// baffle becomes body i + 1 (named after it): dummy particles filling its
+// plates with the normal of the nearest exposed face, one SolidBox per plate,
+// and a load group (`<name>_fx`, `<name>_fy`) over its exposed faces; fluid
+// lattice points inside or within dx/2 of a plate are left out. The layout is
+// checked first (check_layout).
 sph::Problem build_problem(const Scene& scene);
 
 // Kind of each body of a built problem: "wall" for the tank, "baffle" otherwise.

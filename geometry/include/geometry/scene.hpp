@@ -5,6 +5,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 #include "sph/config.hpp"
 
@@ -63,6 +64,34 @@ struct ReferenceSpec {
   std::filesystem::path series;
 };
 
+// One plate of a baffle: an axis-aligned solid rectangle in the tank frame (m).
+// Its surfaces sit at these nominal coordinates at any dx; the dummy particles
+// fill it half a spacing inside (geometry/layout.hpp).
+struct Plate {
+  double x0 = 0.0, y0 = 0.0, x1 = 0.0, y1 = 0.0;
+  bool upright = true;                      // long axis vertical: the thickness is the x extent
+  std::string role = "plate";               // "vertical", "top", "horizontal", "hanging", ... (messages, drawings)
+  std::string thickness_key = "thickness";  // the baffle parameter that sets the thickness (messages)
+  std::string length_key = "height";        // ... and the one that sets the length
+
+  double width() const { return x1 - x0; }
+  double height() const { return y1 - y0; }
+  double thickness() const { return upright ? width() : height(); }
+  double length() const { return upright ? height() : width(); }
+};
+
+// A baffle: one rigid body of one or more plates moving with the tank, with one
+// load (`<name>_fx`, `<name>_fy` in loads.csv). Plates of one baffle may touch or
+// overlap: they are joined. docs/geometry.md lists the types and their parameters.
+struct Baffle {
+  std::string name;   // "b<index>" unless given
+  std::string type;   // vertical, T, horizontal, hanging, double_T, vertical_horizontal,
+                      // double_vertical_horizontal, triple_vertical, plate, plates
+  std::vector<Plate> plates;
+  // The numeric parameters as used, defaults filled in (for reports and drawings).
+  std::vector<std::pair<std::string, double>> params;
+};
+
 // One scene struct holds every physical constant and scene parameter.
 struct Scene {
   std::string name;                      // from the file name or the study case
@@ -77,7 +106,12 @@ struct Scene {
   OutputSpec output;
   std::map<std::string, ReferenceSpec> reference;
   double probe_min_support = 0.1;
+  double peak_filter_hz = 20.0;          // measurement.peak_filter_hz: low-pass cut-off for filtered peaks (0 = none)
+  double peak_min_rise = 0.25;           // measurement.peak_min_rise (docs/peaks.md)
   int health_every = 20;
+  double leak_tolerance = 0.5;           // health.leak_tolerance: dx beyond a wall surface that counts as a leak
+  double density_band = 0.2;             // health.density_band: |rho/rho0 - 1| that stops the run
+  std::vector<Baffle> baffles;           // body i + 1 of the built problem (the tank is body 0)
 };
 
 // Parse a YAML scene. Unknown keys, missing required keys, wrong types and

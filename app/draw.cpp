@@ -1,0 +1,475 @@
+// slosh draw: pictures of a scene's layout, to scale, and of particle
+// snapshots coloured by pressure. Both are gnuplot scripts run here; the image
+// is drawn under "<stem>.part<ext>" and renamed into place when gnuplot
+// succeeded, so a failed drawing never leaves a complete-looking file.
+#include "draw.hpp"
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+#include <string_view>
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+#include "geometry/build.hpp"
+#include "geometry/layout.hpp"
+#include "geometry/scene.hpp"
+#include "studies/study_file.hpp"
+
+namespace fs = std::filesystem;
+
+namespace slosh {
+namespace {
+
+constexpr const char* kNoGnuplot =
+    "gnuplot not found: install the Debian package gnuplot-nox (apt-get install -y gnuplot-nox)";
+
+std::string gq(std::string_view s) {  // a gnuplot string literal
+  std::string out = "'";
+  for (char c : s) {
+    if (c == '\'') out += '\'';
+    out += c;
+  }
+  return out + "'";
+}
+
+std::string sh(std::string_view s) {  // a /bin/sh word
+  std::string out = "'";
+  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+std::string g(double v) { return fmt::format("{:.4g}", v); }
+
+geometry::Scene load_any(const DrawArgs& a) {
+  if (studies::is_study_file(a.scene)) {
+    const studies::Study st = studies::load_study(a.scene);
+    if (a.case_name.empty())
+      throw std::runtime_error(fmt::format("{} is a study file: give --case NAME (cases: {})", a.scene,
+                                           fmt::join(st.case_names, ", ")));
+    return studies::load_study_case(st, a.case_name, a.overrides);
+  }
+  if (!a.case_name.empty())
+    throw std::runtime_error(fmt::format("--case {}: {} is a scene file, not a study file", a.case_name, a.scene));
+  return geometry::load_scene(a.scene, a.overrides);
+}
+
+// Run a gnuplot script that writes `part`, then move it to `out`.
+void render(const std::string& script, const fs::path& part, const fs::path& out) {
+  std::string tmpl = (fs::temp_directory_path() / "slosh-draw-XXXXXX").string();
+  const int fd = ::mkstemp(tmpl.data());
+  if (fd < 0) throw std::runtime_error(fmt::format("cannot create '{}': {}", tmpl, std::strerror(errno)));
+  ::close(fd);
+  {
+    std::ofstream f(tmpl);
+    f << script;
+    if (!f) throw std::runtime_error(fmt::format("cannot write '{}'", tmpl));
+  }
+  std::FILE* pipe = ::popen(("gnuplot " + sh(tmpl) + " 2>&1").c_str(), "r");
+  std::string output;
+  int status = -1;
+  if (pipe) {
+    char buf[4096];
+    std::size_t n;
+    while ((n = std::fread(buf, 1, sizeof buf, pipe)) > 0) output.append(buf, n);
+    status = ::pclose(pipe);
+  }
+  std::error_code ec;
+  fs::remove(tmpl, ec);
+  const int code = status != -1 && WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  if (code == 127) {
+    fs::remove(part, ec);
+    throw std::runtime_error(kNoGnuplot);
+  }
+  std::replace(output.begin(), output.end(), '\n', ' ');
+  if (code != 0 || !fs::exists(part, ec) || fs::file_size(part, ec) == 0) {
+    fs::remove(part, ec);
+    throw std::runtime_error(fmt::format("gnuplot failed drawing '{}': {}", out.string(),
+                                         output.empty() ? std::string("no output") : output.substr(0, 400)));
+  }
+  fs::rename(part, out, ec);
+  if (ec) throw std::runtime_error(fmt::format("cannot rename '{}' to '{}': {}", part.string(), out.string(), ec.message()));
+}
+
+fs::path part_of(const fs::path& out) {
+  fs::path p = out;
+  p.replace_filename(out.stem().string() + ".part" + out.extension().string());
+  return p;
+}
+
+void check_png(const fs::path& out) {
+  if (out.extension() != ".png") throw std::runtime_error(fmt::format("--out {}: expected a .png file", out.string()));
+  if (out.has_parent_path()) fs::create_directories(out.parent_path());
+}
+
+// ---- layout ----------------------------------------------------------------
+
+class Script {
+ public:
+  void line(const std::string& s) { s_ += s + '\n'; }
+  void rect(double x0, double y0, double x1, double y1, const char* colour, const char* layer, const char* border = "",
+            bool filled = true) {
+    line(fmt::format("set object {} rect from {},{} to {},{} fc rgb '{}' fs {} {} {}", ++objects_, x0, y0, x1, y1,
+                     colour, filled ? "solid 1.0" : "empty",
+                     border[0] ? fmt::format("border lc rgb '{}'", border) : std::string("noborder"), layer));
+  }
+  void label(const std::string& text, double x, double y, const char* how = "center", const char* colour = "#000000") {
+    line(fmt::format("set label {} at {},{} {} tc rgb '{}' front", gq(text), x, y, how, colour));
+  }
+  // A dimension line with arrow heads at both ends.
+  void dim(double x0, double y0, double x1, double y1, const char* colour = "#8b0000") {
+    line(fmt::format("set arrow from {},{} to {},{} heads size screen 0.006,25 lw 1.2 lc rgb '{}' front", x0, y0, x1, y1,
+                     colour));
+  }
+  void segment(double x0, double y0, double x1, double y1, const char* colour, const char* dash = "") {
+    line(fmt::format("set arrow from {},{} to {},{} nohead lw 1 lc rgb '{}' {} front", x0, y0, x1, y1, colour, dash));
+  }
+  const std::string& text() const { return s_; }
+
+ private:
+  std::string s_;
+  int objects_ = 0;
+};
+
+std::string datablock(const std::string& name, const std::vector<std::array<double, 4>>& rows, int cols) {
+  std::string s = "$" + name + " << EOD\n";
+  for (const auto& r : rows) {
+    for (int c = 0; c < cols; ++c) s += fmt::format("{}{}", c ? " " : "", r[static_cast<std::size_t>(c)]);
+    s += '\n';
+  }
+  return s + "EOD\n";
+}
+
+int draw_layout(const DrawArgs& a) {
+  const geometry::Scene sc = load_any(a);
+  const fs::path out = a.out;
+  check_png(out);
+  const double L = sc.tank.length, H = sc.tank.height;
+  const double tw = sc.tank.wall_layers * sc.dx;  // drawn wall = the dummy layers, to scale
+  const double s = std::max(L, H);                // annotation offsets scale with the tank
+  const double xa = -tw - 0.11 * s, xb = L + tw + 0.09 * s, ya = -tw - 0.08 * s, yb = H + tw + 0.035 * s;
+  const int width = a.width;
+  const int height = static_cast<int>(std::lround(width * (yb - ya) / (xb - xa))) + 40;
+
+  Script S;
+  S.line(fmt::format("set terminal pngcairo size {},{} noenhanced font ',11'", width, height));
+  S.line("set output " + gq(part_of(out).string()));
+  S.line(fmt::format("set xrange [{}:{}]", xa, xb));
+  S.line(fmt::format("set yrange [{}:{}]", ya, yb));
+  S.line("set size ratio -1");
+  S.line("unset border; unset xtics; unset ytics; unset key");
+  S.line("set lmargin 0; set rmargin 0; set bmargin 0; set tmargin 2");
+
+  const geometry::Material m = geometry::material(sc);
+  std::string kinds;
+  for (const auto& b : sc.baffles) kinds += (kinds.empty() ? "" : ", ") + b.type;
+  S.line("set title " +
+         gq(fmt::format("{}: {}   |   dx = {} m, plates {:.5f} m^2/m, {:.4g} m long", sc.name,
+                        kinds.empty() ? std::string("no baffles") : kinds, g(sc.dx), m.area, m.length)));
+
+  // tank: wall band, interior, fluid
+  S.rect(-tw, -tw, L + tw, H + tw, "#9e9e9e", "back");
+  S.rect(0, 0, L, H, "#ffffff", "back");
+  std::vector<std::array<double, 4>> fluid = sc.fluid.blocks;
+  if (sc.fluid.depth) fluid.push_back({0.0, 0.0, L, *sc.fluid.depth});
+  for (const auto& f : fluid) S.rect(f[0], f[1], f[2], f[3], "#a6cee3", "back");
+
+  // dimensions of the tank and the fluid
+  const double off = 0.03 * s;
+  S.dim(0, -tw - 0.035 * s, L, -tw - 0.035 * s, "#404040");
+  S.label(fmt::format("L = {} m", g(L)), 0.5 * L, -tw - 0.06 * s, "center", "#404040");
+  S.dim(L + tw + off, 0, L + tw + off, H, "#404040");
+  S.label(fmt::format("H = {} m", g(H)), L + tw + off + 0.018 * s, 0.5 * H, "center rotate by 90", "#404040");
+  if (sc.fluid.depth) {
+    S.dim(-tw - off, 0, -tw - off, *sc.fluid.depth, "#1f5fa0");
+    S.label(fmt::format("D = {} m", g(*sc.fluid.depth)), -tw - off - 0.02 * s, 0.5 * *sc.fluid.depth,
+            "center rotate by 90", "#1f5fa0");
+  }
+
+  // baffles: plates, then their dimensions
+  const double eps = 1e-9;
+  for (std::size_t i = 0; i < sc.baffles.size(); ++i) {
+    const geometry::Baffle& b = sc.baffles[i];
+    double bx0 = 1e9, bx1 = -1e9, by1 = -1e9;
+    for (const auto& p : b.plates) {
+      S.rect(p.x0, p.y0, p.x1, p.y1, "#2b2b2b", "front", "#000000", !a.particles);  // outline over particles
+      bx0 = std::min(bx0, p.x0);
+      bx1 = std::max(bx1, p.x1);
+      by1 = std::max(by1, p.y1);
+    }
+    double thick = b.plates.front().thickness();
+    for (const auto& [k, v] : b.params)
+      if (k == "thickness") thick = v;
+    const bool spans = bx1 - bx0 > 0.5 * L;  // combined baffles: name over the middle
+    S.label(fmt::format("{}: {}, d = {} m", b.name, b.type, g(thick)), spans ? 0.5 * L : 0.5 * (bx0 + bx1),
+            std::min(by1 + 0.05 * s, H - 0.02 * s), "center", "#000000");
+    for (const auto& p : b.plates) {
+      const double xc = 0.5 * (p.x0 + p.x1);
+      const bool top_plate = p.role.rfind("top", 0) == 0;
+      if (p.upright && p.y0 < eps) {
+        // standing on the bottom: the height of everything stacked on it
+        double top = p.y1, right = p.x1;
+        for (const auto& o : b.plates)
+          if (o.x0 <= xc + eps && o.x1 >= xc - eps && o.y0 <= top + eps) {
+            top = std::max(top, o.y1);
+            right = std::max(right, o.x1);
+          }
+        const double xd = right + 0.014 * s;
+        S.dim(xd, 0, xd, top);
+        if (right > p.x1 + eps) S.segment(right, top, xd + 0.005 * s, top, "#8b0000", "dt 2");
+        S.label(fmt::format("H_b = {}", g(top)), xd + 0.013 * s, 0.5 * top, "center rotate by 90", "#8b0000");
+        S.segment(xc, -tw, xc, -tw - 0.012 * s, "#000000");
+        S.label(fmt::format("x = {}", g(xc)), xc, -tw - 0.02 * s, "center", "#000000");
+      } else if (p.upright && p.y1 > H - eps) {
+        // hanging from the roof
+        const double xd = p.x1 + 0.014 * s;
+        S.dim(xd, H, xd, p.y0);
+        S.label(fmt::format("l = {}", g(H - p.y0)), xd + 0.013 * s, 0.5 * (H + p.y0), "center rotate by 90",
+                "#8b0000");
+        S.segment(xc, H + tw, xc, H + tw + 0.012 * s, "#000000");
+        S.label(fmt::format("x = {}", g(xc)), xc, H + tw + 0.022 * s, "center", "#000000");
+      } else if (top_plate) {
+        S.dim(p.x0, p.y1 + 0.015 * s, p.x1, p.y1 + 0.015 * s);
+        S.label(fmt::format("w = {}", g(p.width())), xc, p.y1 + 0.03 * s, "center", "#8b0000");
+      } else if (!p.upright) {
+        // horizontal plate: its top height at the free end, its length below it
+        const bool at_left = p.x0 < eps, at_right = p.x1 > L - eps;
+        const double xd = at_left && !at_right ? p.x1 + 0.014 * s : p.x0 - 0.014 * s;
+        S.dim(xd, 0, xd, p.y1);
+        S.label(fmt::format("y = {}", g(p.y1)), xd + (xd > p.x1 ? 0.013 : -0.013) * s, 0.5 * p.y1,
+                "center rotate by 90", "#8b0000");
+        S.dim(p.x0, p.y0 - 0.015 * s, p.x1, p.y0 - 0.015 * s);
+        S.label(fmt::format("{}", g(p.width())), xc, p.y0 - 0.03 * s, "center", "#8b0000");
+      } else {
+        // a free upright plate: its span
+        const double xd = p.x1 + 0.014 * s;
+        S.dim(xd, p.y0, xd, p.y1);
+        S.label(fmt::format("y {} .. {}", g(p.y0), g(p.y1)), xd + 0.013 * s, 0.5 * (p.y0 + p.y1),
+                "center rotate by 90", "#8b0000");
+      }
+    }
+  }
+
+  // probes (and, on request, the built particles and baffle load points)
+  std::string data;
+  std::vector<std::string> plots;
+  if (a.particles) {
+    const sph::Problem pb = geometry::build_problem(sc);
+    std::vector<std::array<double, 4>> fl, tank, baf, pts;
+    for (const auto& X : pb.fluid) fl.push_back({X.x, X.y, 0, 0});
+    for (std::size_t k = 0; k < pb.wall.size(); ++k)
+      (pb.wall_body[k] == 0 ? tank : baf).push_back({pb.wall[k].x, pb.wall[k].y, 0, 0});
+    const double nl = 1.2 * sc.dx;
+    for (const auto& lg : pb.loads)
+      if (!lg.normal_only)
+        for (const auto& sp : lg.points) pts.push_back({sp.X.x, sp.X.y, nl * sp.n.x, nl * sp.n.y});
+    const double ps = std::clamp(0.12 * width / (xb - xa) * sc.dx, 0.1, 1.2);
+    data += datablock("fluid", fl, 2) + datablock("tank", tank, 2) + datablock("baffle", baf, 2) +
+            datablock("loads", pts, 4);
+    plots.push_back(fmt::format("$tank using 1:2 with points pt 7 ps {} lc rgb '#606060'", ps));
+    plots.push_back(fmt::format("$fluid using 1:2 with points pt 7 ps {} lc rgb '#1f78b4'", ps));
+    plots.push_back(fmt::format("$baffle using 1:2 with points pt 7 ps {} lc rgb '#ff7f00'", ps));
+    plots.push_back("$loads using 1:2:3:4 with vectors head size screen 0.003,30 lc rgb '#d00000'");
+    S.line("set label " + gq(fmt::format("{} fluid, {} tank and {} baffle particles (orange); red: baffle load points "
+                                         "and normals",
+                                         fl.size(), tank.size(), baf.size())) +
+           fmt::format(" at {},{} left front", xa + 0.01 * s, yb - 0.02 * s));
+  }
+  std::vector<std::array<double, 4>> probes;
+  for (const auto& p : sc.probes) {
+    probes.push_back({p.x, p.y, 0, 0});
+    const bool right = p.x > L - 1e-9, left = p.x < 1e-9;
+    S.label(p.name, p.x + (right ? 0.03 : left ? -0.03 : 0.0) * s, p.y + (right || left ? 0.0 : 0.03 * s), "center",
+            "#c00000");
+  }
+  data += datablock("probes", probes, 2);
+  plots.push_back("$probes using 1:2 with points pt 7 ps 1.6 lc rgb '#e00000'");
+
+  std::string script = data + S.text() + "plot " + fmt::format("{}", fmt::join(plots, ", \\\n     ")) + "\nunset output\n";
+  render(script, part_of(out), out);
+  std::printf("%s: %s (%zu baffles, plates %.5f m^2/m, %.4g m)\n", sc.name.c_str(), out.c_str(), sc.baffles.size(),
+              m.area, m.length);
+  return 0;
+}
+
+// ---- snapshots -------------------------------------------------------------
+
+struct Snapshot {
+  std::vector<double> x, y, p;
+  std::vector<int> kind;  // 0 fluid, 1 wall, 2 baffle
+  double t = std::numeric_limits<double>::quiet_NaN();
+};
+
+// The numbers of the DataArray named `name` in a VTP file written by sph::io.
+std::vector<double> vtp_array(const std::string& text, const std::string& name, const std::string& file) {
+  const std::string tag = "Name=\"" + name + "\"";
+  const std::size_t at = text.find(tag);
+  if (at == std::string::npos) throw std::runtime_error(fmt::format("{}: no DataArray '{}'", file, name));
+  const std::size_t begin = text.find('>', at);
+  const std::size_t end = text.find("</DataArray>", begin);
+  if (begin == std::string::npos || end == std::string::npos)
+    throw std::runtime_error(fmt::format("{}: DataArray '{}' is not closed", file, name));
+  if (text.substr(at, begin - at).find("format=\"ascii\"") == std::string::npos)
+    throw std::runtime_error(fmt::format("{}: DataArray '{}' is not ASCII", file, name));
+  std::istringstream in(text.substr(begin + 1, end - begin - 1));
+  std::vector<double> v;
+  double d;
+  while (in >> d) v.push_back(d);
+  if (!in.eof()) throw std::runtime_error(fmt::format("{}: DataArray '{}' holds a value that is not a number", file, name));
+  return v;
+}
+
+Snapshot read_vtp(const fs::path& file) {
+  std::ifstream f(file);
+  if (!f) throw std::runtime_error(fmt::format("cannot read '{}': {}", file.string(), std::strerror(errno)));
+  std::stringstream ss;
+  ss << f.rdbuf();
+  const std::string text = ss.str();
+  Snapshot s;
+  const auto pts = vtp_array(text, "Points", file.string());
+  const auto p = vtp_array(text, "p", file.string());
+  const auto kind = vtp_array(text, "kind", file.string());
+  if (pts.size() != 3 * p.size() || kind.size() != p.size())
+    throw std::runtime_error(fmt::format("{}: {} points but {} pressures and {} kinds", file.string(), pts.size() / 3,
+                                         p.size(), kind.size()));
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    s.x.push_back(pts[3 * i]);
+    s.y.push_back(pts[3 * i + 1]);
+    s.p.push_back(p[i]);
+    s.kind.push_back(static_cast<int>(kind[i]));
+  }
+  if (text.find("Name=\"TimeValue\"") != std::string::npos) {
+    const auto t = vtp_array(text, "TimeValue", file.string());
+    if (!t.empty()) s.t = t[0];
+  }
+  return s;
+}
+
+// The particle CSV of sph::io: x,y,vx,vy,rho,p,kind (kind as text).
+Snapshot read_csv(const fs::path& file) {
+  std::ifstream f(file);
+  if (!f) throw std::runtime_error(fmt::format("cannot read '{}': {}", file.string(), std::strerror(errno)));
+  std::string line;
+  std::getline(f, line);
+  if (line.rfind("x,y,vx,vy,rho,p,kind", 0) != 0)
+    throw std::runtime_error(fmt::format("{}: expected the header x,y,vx,vy,rho,p,kind", file.string()));
+  Snapshot s;
+  int row = 1;
+  while (std::getline(f, line)) {
+    ++row;
+    if (line.empty()) continue;
+    std::vector<std::string> cell;
+    std::stringstream ls(line);
+    std::string c;
+    while (std::getline(ls, c, ',')) cell.push_back(c);
+    if (cell.size() != 7) throw std::runtime_error(fmt::format("{}:{}: expected 7 columns", file.string(), row));
+    try {
+      s.x.push_back(std::stod(cell[0]));
+      s.y.push_back(std::stod(cell[1]));
+      s.p.push_back(std::stod(cell[5]));
+    } catch (const std::exception&) {
+      throw std::runtime_error(fmt::format("{}:{}: not a number", file.string(), row));
+    }
+    s.kind.push_back(cell[6] == "fluid" ? 0 : cell[6] == "wall" ? 1 : 2);
+  }
+  return s;
+}
+
+int draw_snapshot(const DrawArgs& a) {
+  const fs::path file = a.snapshot, out = a.out;
+  check_png(out);
+  const Snapshot s = file.extension() == ".csv" ? read_csv(file) : read_vtp(file);
+  if (s.x.empty()) throw std::runtime_error(fmt::format("{}: no particles", file.string()));
+  double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300, pmax = 0;
+  for (std::size_t i = 0; i < s.x.size(); ++i) {
+    x0 = std::min(x0, s.x[i]);
+    x1 = std::max(x1, s.x[i]);
+    y0 = std::min(y0, s.y[i]);
+    y1 = std::max(y1, s.y[i]);
+    if (s.kind[i] == 0) pmax = std::max(pmax, s.p[i]);
+  }
+  // particle spacing from nearest neighbours of a sample: sets the dot size
+  std::vector<double> nn;
+  const std::size_t stride = std::max<std::size_t>(1, s.x.size() / 200);
+  for (std::size_t i = 0; i < s.x.size(); i += stride) {
+    double best = 1e300;
+    for (std::size_t j = 0; j < s.x.size(); ++j)
+      if (j != i) best = std::min(best, std::hypot(s.x[i] - s.x[j], s.y[i] - s.y[j]));
+    nn.push_back(best);
+  }
+  std::nth_element(nn.begin(), nn.begin() + static_cast<std::ptrdiff_t>(nn.size() / 2), nn.end());
+  const double spacing = nn[nn.size() / 2];
+  const double pad = 0.04 * std::max(x1 - x0, y1 - y0);
+  x0 -= pad, x1 += pad, y0 -= pad, y1 += pad;
+  const int width = a.width;
+  const int height = static_cast<int>(std::lround(0.86 * width * (y1 - y0) / (x1 - x0))) + 70;
+  const double ps = std::clamp(0.86 * width / (x1 - x0) * spacing / 6.0, 0.08, 1.5);
+
+  std::string lo = "0", hi = pmax > 0 ? g(pmax) : "1";
+  if (!a.prange.empty()) {
+    const auto c = a.prange.find(':');
+    if (c == std::string::npos) throw std::runtime_error(fmt::format("--prange {}: expected lo:hi", a.prange));
+    lo = a.prange.substr(0, c);
+    hi = a.prange.substr(c + 1);
+    try {
+      if (!(std::stod(hi) > std::stod(lo))) throw std::invalid_argument("order");
+    } catch (const std::exception&) {
+      throw std::runtime_error(fmt::format("--prange {}: expected two numbers lo:hi with lo < hi", a.prange));
+    }
+  }
+  std::string script = "$fluid << EOD\n";
+  for (std::size_t i = 0; i < s.x.size(); ++i)
+    if (s.kind[i] == 0) script += fmt::format("{} {} {}\n", s.x[i], s.y[i], s.p[i]);
+  script += "EOD\n$solid << EOD\n";
+  for (std::size_t i = 0; i < s.x.size(); ++i)
+    if (s.kind[i] != 0) script += fmt::format("{} {} {}\n", s.x[i], s.y[i], s.kind[i]);
+  script += "EOD\n";
+  script += fmt::format("set terminal pngcairo size {},{} noenhanced font ',11'\n", width, height);
+  script += "set output " + gq(part_of(out).string()) + "\n";
+  script += fmt::format("set xrange [{}:{}]\nset yrange [{}:{}]\nset size ratio -1\n", x0, x1, y0, y1);
+  script += "unset key\nset xlabel 'x [m]'\nset ylabel 'y [m]'\nset grid\n";
+  script += "set palette defined (0 '#313695', 1 '#4575b4', 2 '#74add1', 3 '#abd9e9', 4 '#fee090', 5 '#fdae61', "
+            "6 '#f46d43', 7 '#d73027', 8 '#a50026')\n";
+  script += fmt::format("set cbrange [{}:{}]\nset cblabel 'p [Pa]'\n", lo, hi);
+  const std::string when = std::isnan(s.t) ? std::string() : fmt::format(", t = {:.4f} s", s.t);
+  script += "set title " + gq(fmt::format("{}{}  ({} particles; walls grey, baffles black)", file.filename().string(),
+                                          when, s.x.size())) + "\n";
+  script += fmt::format(
+      "plot $solid using 1:2:($3 == 1 ? 0x9e9e9e : 0x202020) with points pt 7 ps {0} lc rgb variable, \\\n"
+      "     $fluid using 1:2:3 with points pt 7 ps {0} lc palette\nunset output\n",
+      ps);
+  render(script, part_of(out), out);
+  std::printf("%s: %s (%zu particles%s)\n", file.c_str(), out.c_str(), s.x.size(), when.c_str());
+  return 0;
+}
+
+}  // namespace
+
+void add_draw_options(CLI::App& sub, DrawArgs& a) {
+  sub.add_option("scene", a.scene, "scene or study YAML file (layout drawing)")->check(CLI::ExistingFile);
+  sub.add_option("--out", a.out, "PNG file to write")->required();
+  sub.add_option("--case", a.case_name, "case of a study file");
+  sub.add_option("--set", a.overrides, "override a scene key: key.path=value (repeatable)");
+  sub.add_flag("--particles", a.particles, "overlay the built particles and the baffle load points");
+  sub.add_option("--snapshot", a.snapshot, "draw this snapshot (.vtp, or particle .csv) coloured by pressure")
+      ->check(CLI::ExistingFile);
+  sub.add_option("--prange", a.prange, "snapshot colour range lo:hi in Pa (default 0 to the fluid maximum)");
+  sub.add_option("--width", a.width, "image width in pixels")->check(CLI::Range(300, 6000));
+}
+
+int cmd_draw(const DrawArgs& a) {
+  if (a.snapshot.empty() == a.scene.empty())
+    throw std::runtime_error("draw: give either a scene (or study) file or --snapshot FILE");
+  return a.snapshot.empty() ? draw_layout(a) : draw_snapshot(a);
+}
+
+}  // namespace slosh

@@ -1,0 +1,54 @@
+#pragma once
+#include <filesystem>
+#include <string>
+#include <vector>
+#include <yaml-cpp/yaml.h>
+#include "geometry/scene.hpp"
+
+// Study files: a base scene and named variations of it, so that a family of
+// cases (the paper's Table 2, Table 4) is written once.
+//
+//   study: table4
+//   description: ...            (optional)
+//   base: { ...a full scene... }
+//   cases:
+//     case06: {}                              the base as it is
+//     case10: {baffles: [{type: vertical, x: 0.6, height: 0.18}]}
+//
+// A case is deep-merged onto the base: maps merge key by key, lists and
+// scalars replace, and a null value (~) removes the key. The scene's name is
+// the case name. Command-line overrides apply after the merge.
+namespace studies {
+
+struct Study {
+  std::string name;                     // the 'study' key
+  std::string description;
+  std::filesystem::path file;           // as given to load_study
+  std::vector<std::string> case_names;  // in file order
+  YAML::Node base;                      // the base scene document
+  std::vector<YAML::Node> cases;        // the variation of each case, parallel to case_names
+};
+
+// Read and check a study file's structure (not yet its scenes). Errors are
+// geometry::SceneError with a one-line message starting "study: ".
+Study load_study(const std::filesystem::path& file);
+
+// Deep merge of over onto base (a new document; neither input changes).
+YAML::Node merge_documents(const YAML::Node& base, const YAML::Node& over);
+
+// The merged scene document of one case (name set to the case name), before
+// overrides. An unknown case name throws, listing the available ones.
+YAML::Node case_document(const Study& study, const std::string& case_name);
+
+// One case as a validated scene: merged, overrides applied, parsed. Scene
+// errors are prefixed with the study file and case.
+geometry::Scene load_study_case(const std::filesystem::path& file, const std::string& case_name,
+                                const std::vector<std::string>& overrides = {});
+geometry::Scene load_study_case(const Study& study, const std::string& case_name,
+                                const std::vector<std::string>& overrides = {});
+
+// Whether a YAML file is a study (a map with the top-level key 'study')
+// rather than a scene. False for a file that cannot be read or parsed.
+bool is_study_file(const std::filesystem::path& file);
+
+}  // namespace studies
