@@ -388,6 +388,19 @@ probes: [{name: L, x: 0.135, y: 0.0}, {name: R, x: 0.465, y: 0.0}]
   CHECK_FALSE(solver.check_health().has_value());
 }
 
+TEST_CASE("geometry: slosh draw without gnuplot names the package to install", "[geometry][cli]") {
+  TempDir dir;  // an empty PATH: no gnuplot on it
+  const std::string cmd = "PATH=" + dir.path.string() + " " + std::string(SLOSH_BINARY) + " draw " + kTable4.string() +
+                          " --case case10 --out " + (dir.path / "x.png").string() + " > " +
+                          (dir.path / "log").string() + " 2>&1";
+  CHECK(std::system(cmd.c_str()) != 0);
+  std::ifstream log(dir.path / "log");
+  const std::string text((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
+  CHECK_THAT(text, Contains("gnuplot not found") && Contains("gnuplot-nox"));
+  CHECK_FALSE(fs::exists(dir.path / "x.png"));
+  CHECK_FALSE(fs::exists(dir.path / "x.part.png"));
+}
+
 TEST_CASE("geometry: slosh draw writes a layout and a snapshot picture", "[geometry][cli]") {
   if (std::system("gnuplot --version >/dev/null 2>&1") != 0) {
     WARN("gnuplot not installed (Debian package gnuplot-nox): slosh draw not tested");
