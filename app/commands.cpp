@@ -75,57 +75,6 @@ int cmd_run(const RunArgs& a) {
   return 0;
 }
 
-int cmd_bench(const BenchArgs& a) {
-  const std::string file = a.scene.empty() ? source_root() + "/studies/paper/case01.yaml" : a.scene;
-  geometry::Scene scene = geometry::load_scene(file);
-  scene.time.end = 1e9;  // the benchmark decides how many steps
-  nlohmann::json out;
-  out["scene"] = file;
-  out["steps"] = a.steps;
-  out["repeat"] = a.repeat;
-  double base = 0;
-  std::printf("%-8s %12s %14s %10s   phase shares (neighbours / wall p / fluid / integrate / shepard)\n", "threads",
-              "particles", "p-steps/s", "speed-up");
-  for (int nt : a.threads) {
-    omp_set_num_threads(nt);
-    std::vector<double> rates;
-    sph::PhaseTimes share{};
-    std::size_t particles = 0;
-    for (int rep = 0; rep < a.repeat; ++rep) {
-      sph::Solver solver(geometry::build_problem(scene));
-      particles = solver.particle_count();
-      for (int k = 0; k < 20; ++k) solver.step();  // warm caches and the first sorts
-      const sph::PhaseTimes before = solver.phase_times();
-      const double t0 = omp_get_wtime();
-      for (long k = 0; k < a.steps; ++k) solver.step();
-      const double el = omp_get_wtime() - t0;
-      rates.push_back(static_cast<double>(a.steps) * static_cast<double>(particles) / el);
-      const sph::PhaseTimes& pt = solver.phase_times();
-      share.neighbours = (pt.neighbours - before.neighbours) / el;
-      share.wall_pressure = (pt.wall_pressure - before.wall_pressure) / el;
-      share.fluid_forces = (pt.fluid_forces - before.fluid_forces) / el;
-      share.integration = (pt.integration - before.integration) / el;
-      share.shepard = (pt.shepard - before.shepard) / el;
-    }
-    std::sort(rates.begin(), rates.end());
-    const double med = rates[rates.size() / 2];
-    if (base == 0) base = med;
-    std::printf("%-8d %12zu %14.4g %10.2f   %.0f%% / %.0f%% / %.0f%% / %.0f%% / %.0f%%\n", nt, particles, med,
-                med / base, 100 * share.neighbours, 100 * share.wall_pressure, 100 * share.fluid_forces,
-                100 * share.integration, 100 * share.shepard);
-    out["results"].push_back({{"threads", nt},
-                              {"particles", particles},
-                              {"particle_steps_per_second", med},
-                              {"all_rates", rates},
-                              {"speedup", med / base}});
-  }
-  if (!a.json.empty()) {
-    std::ofstream f(a.json);
-    f << out.dump(2) << "\n";
-  }
-  return 0;
-}
-
 int cmd_validate(const ValidateArgs& a) {
   // The paper's own SPH peaks (Table 1), for the side-by-side print.
   static const double paper_sph[] = {3118.88, 3197.19, 3371.71, 3197.32};

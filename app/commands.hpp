@@ -17,6 +17,7 @@ struct BenchArgs {
   int repeat = 3;
   std::vector<int> threads = {1, 2};
   std::string json;
+  bool scaling = false;  // also time tanks of 1e3 .. 1e6 particles
 };
 int cmd_bench(const BenchArgs& a);
 

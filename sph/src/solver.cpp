@@ -17,6 +17,33 @@ namespace {
 // the full support, so fewer candidate pairs fail the distance test.
 constexpr int kReach = 2;
 
+// Collect the particles of the (2 kReach + 1)^2 cells around cell c that lie
+// within the support of (xi, yi), in storage order, with their offsets.
+inline std::size_t gather(NeighbourScratch& s, const std::vector<std::uint32_t>& start,
+                          const std::vector<double>& x, const std::vector<double>& y, int c, int nx, double xi,
+                          double yi, double s2) {
+  std::size_t cand = 0;
+  for (int row = -kReach; row <= kReach; ++row) {
+    const int c0 = c + row * nx;
+    cand += start[c0 + kReach + 1] - start[c0 - kReach];
+  }
+  if (s.idx.size() < cand) s.resize(2 * cand);
+  std::size_t n = 0;
+  for (int row = -kReach; row <= kReach; ++row) {
+    const int c0 = c + row * nx;
+    for (std::uint32_t j = start[c0 - kReach], e = start[c0 + kReach + 1]; j < e; ++j) {
+      const double dx = xi - x[j], dy = yi - y[j];
+      const double r2 = dx * dx + dy * dy;
+      s.idx[n] = j;
+      s.dx[n] = dx;
+      s.dy[n] = dy;
+      s.r2[n] = r2;
+      n += r2 < s2 ? 1 : 0;
+    }
+  }
+  return n;
+}
+
 // Scoped wall-clock timer adding into one PhaseTimes field.
 struct PhaseTimer {
   double& slot;
@@ -49,6 +76,7 @@ Solver::Solver(Problem problem)
   }
   moving_ = prob_.motion->moves();
   rigid_ = prob_.motion->state(0.0);
+  scratch_.resize(static_cast<std::size_t>(std::max(1, omp_get_max_threads())));
 
   // Fluid: at rest in the inertial frame, placed by the tank's pose at t = 0.
   const std::size_t nf = prob_.fluid.size();
@@ -111,6 +139,13 @@ Solver::Solver(Problem problem)
   compute_wall_pressure();
   compute_interactions();
   dt_ = next_dt();
+}
+
+void NeighbourScratch::resize(std::size_t n) {
+  idx.resize(n);
+  dx.resize(n);
+  dy.resize(n);
+  r2.resize(n);
 }
 
 void Solver::place_walls(double t) {
@@ -249,58 +284,71 @@ void Solver::compute_interactions() {
   const double g = prob_.physics.g;
   const double mf = fluid_.mass, mw = wall_.mass;
   const bool no_tension = !prob_.physics.wall_tension;
+  const double diff = 2.0 * prob_.physics.delta * h * prob_.physics.c0;
+  const double hydro = prob_.physics.rho0 * g / (prob_.physics.c0 * prob_.physics.c0);
   FluidParticles& f = fluid_;
   const WallParticles& wl = wall_;
   double amax = 0;
-#pragma omp parallel for schedule(static) reduction(max : amax)
-  for (std::size_t i = 0; i < n; ++i) {
-    const int c = grid_.cell_of(f.x[i], f.y[i]);
-    if (c < 0) {  // escaped: no neighbours, the health check reports it
-      f.ax[i] = 0; f.ay[i] = -g; f.drho[i] = 0;
-      continue;
-    }
-    const double xi = f.x[i], yi = f.y[i], vxi = f.vxs[i], vyi = f.vys[i];
-    const double rhoi = f.rhos[i], ci = f.c[i], irhoi = f.irho[i], prhoi = f.prho[i];
-    // With the wall clamp, a fluid particle's own tension does not act against
-    // a wall either: (P_i + P_w) with P_i < 0 would pull the particle into the
-    // dummy layers (measured: a particle leaked through the right wall of case 1
-    // at t = 5.9 s without this).
-    const double prhoi_wall = no_tension ? std::max(prhoi, 0.0) : prhoi;
-    double sdrho = 0, sdrhow = 0, sax = 0, say = 0;
-    for (int row = -kReach; row <= kReach; ++row) {
-      const int c0 = c + row * nx;
-      for (std::uint32_t j = fstart[c0 - kReach], e = fstart[c0 + kReach + 1]; j < e; ++j) {
-        const double dx = xi - f.x[j], dy = yi - f.y[j];
-        const double r2 = dx * dx + dy * dy;
-        if (r2 >= s2) continue;
+  const auto threads = static_cast<std::size_t>(std::max(1, omp_get_max_threads()));
+  if (scratch_.size() < threads) scratch_.resize(threads);
+#pragma omp parallel reduction(max : amax)
+  {
+    // Two passes per particle: gather the candidates inside the support into
+    // a compact list (branch-free), then evaluate the pair terms over the list
+    // with no distance test; the order of the sum is unchanged.
+    NeighbourScratch& fs = scratch_[static_cast<std::size_t>(omp_get_thread_num())].fluid;
+    NeighbourScratch& ws = scratch_[static_cast<std::size_t>(omp_get_thread_num())].wall;
+#pragma omp for schedule(static)
+    for (std::size_t i = 0; i < n; ++i) {
+      const int c = grid_.cell_of(f.x[i], f.y[i]);
+      if (c < 0) {  // escaped: no neighbours, the health check reports it
+        f.ax[i] = 0; f.ay[i] = -g; f.drho[i] = 0;
+        continue;
+      }
+      const double xi = f.x[i], yi = f.y[i], vxi = f.vxs[i], vyi = f.vys[i];
+      const double rhoi = f.rhos[i], ci = f.c[i], irhoi = f.irho[i], prhoi = f.prho[i];
+      // physics.wall_tension = false: a fluid particle's own tension does not
+      // act against a wall, (P_i + P_w) with P_i < 0 would pull it towards the dummies.
+      const double prhoi_wall = no_tension ? std::max(prhoi, 0.0) : prhoi;
+      const std::size_t nf = gather(fs, fstart, f.x, f.y, c, nx, xi, yi, s2);
+      const std::size_t nw = gather(ws, wstart, wl.x, wl.y, c, nx, xi, yi, s2);
+      double sdrho = 0, sdrhow = 0, sdiff = 0, sax = 0, say = 0;
+      for (std::size_t k = 0; k < nf; ++k) {
+        const std::uint32_t j = fs.idx[k];
+        const double dx = fs.dx[k], dy = fs.dy[k], r2 = fs.r2[k];
         const double F = kernel_.F_inside(r2);
         const double vr = (vxi - f.vxs[j]) * dx + (vyi - f.vys[j]) * dy;
         sdrho += f.irho[j] * vr * F;
-        // (P_i + P_j)/(rho_i rho_j) = (P_i/rho_i)(1/rho_j) + (P_j/rho_j)(1/rho_i)
-        double term = prhoi * f.irho[j] + f.prho[j] * irhoi;
-        if (vr < 0) term -= ah * (ci + f.c[j]) * vr / ((rhoi + f.rhos[j]) * (r2 + eta2));
+        // psi_ij . grad W = -2 (rho_j - rho_i - rho_ji^H) F; the hydrostatic part
+        // rho0 g (y_i - y_j) / c0^2 is what a fluid at rest must keep.
+        sdiff -= f.irho[j] * (f.rhos[j] - rhoi - hydro * dy) * F;
+        // (P_i + P_j)/(rho_i rho_j) = (P_i/rho_i)(1/rho_j) + (P_j/rho_j)(1/rho_i);
+        // viscosity only for approaching pairs (vr < 0)
+        const double approach = vr < 0 ? vr : 0.0;
+        const double term = prhoi * f.irho[j] + f.prho[j] * irhoi -
+                            ah * (ci + f.c[j]) * approach / ((rhoi + f.rhos[j]) * (r2 + eta2));
         const double coef = mf * term * F;
         sax -= coef * dx;
         say -= coef * dy;
       }
-      for (std::uint32_t j = wstart[c0 - kReach], e = wstart[c0 + kReach + 1]; j < e; ++j) {
-        const double dx = xi - wl.x[j], dy = yi - wl.y[j];
-        const double r2 = dx * dx + dy * dy;
-        if (r2 >= s2) continue;
+      for (std::size_t k = 0; k < nw; ++k) {
+        const std::uint32_t j = ws.idx[k];
+        const double dx = ws.dx[k], dy = ws.dy[k], r2 = ws.r2[k];
         const double F = kernel_.F_inside(r2);
         const double vr = (vxi - wl.vx[j]) * dx + (vyi - wl.vy[j]) * dy;
         sdrhow += wl.irho[j] * vr * F;
-        double term = prhoi_wall * wl.irho[j] + wl.prho[j] * irhoi;
-        if (vr < 0) term -= ah * (ci + wl.c[j]) * vr / ((rhoi + wl.rho[j]) * (r2 + eta2));
+        const double approach = vr < 0 ? vr : 0.0;
+        const double term = prhoi_wall * wl.irho[j] + wl.prho[j] * irhoi -
+                            ah * (ci + wl.c[j]) * approach / ((rhoi + wl.rho[j]) * (r2 + eta2));
         const double coef = mw * term * F;
         sax -= coef * dx;
         say -= coef * dy;
       }
+      f.drho[i] = rhoi * (mf * sdrho + mw * sdrhow) + diff * mf * sdiff;
+      f.ax[i] = sax;
+      f.ay[i] = say - g;
+      amax = std::max(amax, sax * sax + (say - g) * (say - g));
     }
-    f.drho[i] = rhoi * (mf * sdrho + mw * sdrhow);
-    f.ax[i] = sax;
-    f.ay[i] = say - g;
-    amax = std::max(amax, sax * sax + (say - g) * (say - g));
   }
   max_accel_ = std::sqrt(amax);
 }

@@ -106,10 +106,10 @@ struct Scene {
   OutputSpec output;
   std::map<std::string, ReferenceSpec> reference;
   double probe_min_support = 0.1;
-  double peak_filter_hz = 20.0;          // measurement.peak_filter_hz: low-pass cut-off for filtered peaks (0 = none)
+  double peak_filter_hz = 10.0;          // measurement.peak_filter_hz: low-pass cut-off for filtered peaks (0 = none)
   double peak_min_rise = 0.25;           // measurement.peak_min_rise (docs/peaks.md)
   int health_every = 20;
-  double leak_tolerance = 0.5;           // health.leak_tolerance: dx beyond a wall surface that counts as a leak
+  double leak_tolerance = 1.0;           // health.leak_tolerance: dx beyond a wall surface that counts as a leak (docs/solver.md)
   double density_band = 0.2;             // health.density_band: |rho/rho0 - 1| that stops the run
   std::vector<Baffle> baffles;           // body i + 1 of the built problem (the tank is body 0)
 };

@@ -16,7 +16,12 @@ struct Physics {
   bool shepard_walls = true;
   // false: in the fluid-dummy pressure term a fluid particle's negative
   // pressure counts as zero, so a wall never pulls fluid in (docs/solver.md).
-  bool wall_tension = true;  // include dummy particles in the Shepard sums (see solver.cpp)
+  bool wall_tension = true;
+  // Density diffusion (delta-SPH, Molteni & Colagrossi 2009, with Fourtakas et
+  // al. 2019's hydrostatic correction): drho_i/dt += delta h c0 sum_j V_j psi_ij.
+  // Not in the paper: 0 (off) reproduces its model; ~0.1 damps the acoustic
+  // noise of impacts (docs/solver.md).
+  double delta = 0.0;  // include dummy particles in the Shepard sums (see solver.cpp)
   // Wall pressure extrapolated below this value is raised to it. Zero stops the
   // tensile wall pull that makes fluid stick to walls and roofs (docs/solver.md).
   bool clamp_wall_pressure = true;

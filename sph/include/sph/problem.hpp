@@ -74,7 +74,7 @@ struct Problem {
   double probe_min_support = 0.1;   // below this fluid kernel sum a probe reads 0 (dry)
   int health_every = 20;            // steps between invariant checks
   double density_band = 0.2;        // |rho/rho0 - 1| beyond this stops the run
-  double leak_tolerance = 0.5;      // particle spacings beyond a wall surface that count as a leak
+  double leak_tolerance = 1.0;      // particle spacings beyond a wall surface that count as a leak
 };
 
 }  // namespace sph

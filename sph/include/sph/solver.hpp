@@ -22,6 +22,13 @@ struct HealthIssue {
   std::string message() const;
 };
 
+// Per-thread buffers of one particle's neighbours (index, offset, squared distance).
+struct NeighbourScratch {
+  std::vector<std::uint32_t> idx;
+  std::vector<double> dx, dy, r2;
+  void resize(std::size_t n);
+};
+
 // Wall-clock seconds spent per phase, for the benchmark.
 struct PhaseTimes {
   double motion = 0, neighbours = 0, wall_pressure = 0, fluid_forces = 0, integration = 0,
@@ -99,6 +106,10 @@ class Solver {
   std::vector<std::uint16_t> bscratch_;
   FluidParticles fluid_;
   WallParticles wall_;
+  struct ThreadScratch {
+    NeighbourScratch fluid, wall;
+  };
+  std::vector<ThreadScratch> scratch_;
   RigidState rigid_;
   double t_ = 0.0, dt_ = 0.0;
   long step_ = 0;

@@ -44,7 +44,7 @@ RunResult run_scene(const geometry::Scene& scene, const RunOptions& opt);
 
 // How peaks are measured (docs/peaks.md); from the scene's measurement keys.
 struct PeakSettings {
-  double filter_hz = 20.0;
+  double filter_hz = 10.0;
   double min_rise = 0.25;
 };
 PeakSettings peak_settings(const geometry::Scene& scene);

@@ -1,0 +1,144 @@
+// slosh bench: particle-steps per second, thread scaling, phase shares and
+// memory per particle (docs/performance.md). A benchmark, not a test: it
+// reports rates and ratios, and asserts nothing.
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <string>
+#include <vector>
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+#include "commands.hpp"
+#include "geometry/build.hpp"
+#include "geometry/scene.hpp"
+#include "sph/solver.hpp"
+
+namespace slosh {
+
+namespace {
+
+// Resident memory of this process in bytes (Linux /proc/self/statm).
+double resident_bytes() {
+  std::ifstream f("/proc/self/statm");
+  long pages = 0, resident = 0;
+  f >> pages >> resident;
+  return static_cast<double>(resident) * 4096.0;
+}
+
+struct Sample {
+  std::size_t particles = 0;
+  double rate = 0;              // median particle-steps per second
+  std::vector<double> rates;
+  sph::PhaseTimes share{};      // fraction of the step per phase (last repetition)
+  double bytes_per_particle = 0;
+};
+
+Sample time_scene(const geometry::Scene& scene, int threads, long steps, int repeat) {
+  omp_set_num_threads(threads);
+  Sample s;
+  for (int rep = 0; rep < repeat; ++rep) {
+    const double before_build = resident_bytes();
+    sph::Solver solver(geometry::build_problem(scene));
+    for (int k = 0; k < 5; ++k) solver.step();  // first sorts and page faults out of the timing
+    s.bytes_per_particle = (resident_bytes() - before_build) / static_cast<double>(solver.particle_count());
+    s.particles = solver.particle_count();
+    const sph::PhaseTimes b = solver.phase_times();
+    const double t0 = omp_get_wtime();
+    for (long k = 0; k < steps; ++k) solver.step();
+    const double el = omp_get_wtime() - t0;
+    s.rates.push_back(static_cast<double>(steps) * static_cast<double>(s.particles) / el);
+    const sph::PhaseTimes& e = solver.phase_times();
+    s.share.neighbours = (e.neighbours - b.neighbours) / el;
+    s.share.wall_pressure = (e.wall_pressure - b.wall_pressure) / el;
+    s.share.fluid_forces = (e.fluid_forces - b.fluid_forces) / el;
+    s.share.integration = (e.integration - b.integration) / el;
+    s.share.shepard = (e.shepard - b.shepard) / el;
+    s.share.motion = (e.motion - b.motion) / el;
+  }
+  std::vector<double> r = s.rates;
+  std::sort(r.begin(), r.end());
+  s.rate = r[r.size() / 2];
+  return s;
+}
+
+nlohmann::json to_json(const Sample& s, int threads) {
+  return {{"threads", threads},
+          {"particles", s.particles},
+          {"particle_steps_per_second", s.rate},
+          {"all_rates", s.rates},
+          {"bytes_per_particle", s.bytes_per_particle},
+          {"phase_share",
+           {{"motion", s.share.motion},
+            {"neighbours", s.share.neighbours},
+            {"wall_pressure", s.share.wall_pressure},
+            {"fluid_forces", s.share.fluid_forces},
+            {"integration", s.share.integration},
+            {"shepard", s.share.shepard}}}};
+}
+
+void print_row(const char* label, int threads, const Sample& s, double base) {
+  std::printf("%-10s %7d %10zu %12.4g %8.2f %9.0f   %3.0f%% %3.0f%% %3.0f%% %3.0f%% %3.0f%% %3.0f%%\n", label, threads,
+              s.particles, s.rate, base > 0 ? s.rate / base : 1.0, s.bytes_per_particle, 100 * s.share.motion,
+              100 * s.share.neighbours, 100 * s.share.wall_pressure, 100 * s.share.fluid_forces,
+              100 * s.share.integration, 100 * s.share.shepard);
+  std::fflush(stdout);
+}
+
+}  // namespace
+
+int cmd_bench(const BenchArgs& a) {
+  const std::string file = a.scene.empty() ? source_root() + "/studies/paper/case01.yaml" : a.scene;
+  geometry::Scene scene = geometry::load_scene(file);
+  scene.time.end = 1e9;  // the benchmark decides how many steps
+  nlohmann::json out;
+  out["scene"] = file;
+  out["steps"] = a.steps;
+  out["repeat"] = a.repeat;
+  std::printf("%-10s %7s %10s %12s %8s %9s   phase shares: motion neighbours wall-p fluid integrate shepard\n",
+              "case", "threads", "particles", "p-steps/s", "ratio", "B/part");
+  double base = 0;
+  for (int nt : a.threads) {
+    const Sample s = time_scene(scene, nt, a.steps, a.repeat);
+    if (base == 0) base = s.rate;
+    print_row("case01", nt, s, base);
+    out["case01"].push_back(to_json(s, nt));
+  }
+  if (a.scaling) {
+    // The same tank and filling at finer and coarser spacing: about 1e3 to 1e6
+    // particles. Steps per size keep each timing to a few seconds.
+    for (double target : {1e3, 1e4, 1e5, 1e6}) {
+      geometry::Scene g = scene;
+      // particles ~ (L + 8dx)(H + 8dx)/dx^2 - (L H - fluid): solve roughly for dx
+      const double area = g.tank.length * g.tank.height;
+      double dx = std::sqrt(area / target);
+      for (int it = 0; it < 30; ++it) {
+        const double n_wall = ((g.tank.length + 2 * g.tank.wall_layers * dx) * (g.tank.height + 2 * g.tank.wall_layers * dx) - area) / (dx * dx);
+        const double n_fluid = g.tank.length * g.fluid.depth.value_or(0.12) / (dx * dx);
+        dx *= std::sqrt((n_wall + n_fluid) / target);
+      }
+      g.dx = dx;
+      g.time.dt = 0.9 * g.time.cfl * g.physics.h_factor * dx / g.physics.c0;
+      const long steps = std::max<long>(5, static_cast<long>(3e7 / target));
+      double base_t = 0;
+      for (int nt : a.threads) {
+        const Sample s = time_scene(g, nt, steps, target >= 1e6 ? 1 : a.repeat);
+        if (base_t == 0) base_t = s.rate;
+        print_row(fmt::format("{:.0e}", target).c_str(), nt, s, base_t);
+        nlohmann::json j = to_json(s, nt);
+        j["dx"] = dx;
+        j["steps"] = steps;
+        out["scaling"].push_back(j);
+      }
+    }
+  }
+  if (!a.json.empty()) {
+    std::ofstream f(a.json);
+    f << out.dump(2) << "\n";
+  }
+  return 0;
+}
+
+}  // namespace slosh
