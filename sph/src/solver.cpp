@@ -44,6 +44,35 @@ inline std::size_t gather(NeighbourScratch& s, const std::vector<std::uint32_t>&
   return n;
 }
 
+// The same for dummy particles, skipping a dummy whose face the fluid
+// particle lies more than half a spacing behind: in a plate only a few layers
+// thick, the far layers belong to the other face and carry the other side's
+// pressure, and must not act through the plate. (Half a spacing of slack keeps
+// a particle pressed into the first dummy row in contact with it.)
+inline std::size_t gather_walls(NeighbourScratch& s, const std::vector<std::uint32_t>& start, const WallParticles& w,
+                                int c, int nx, double xi, double yi, double s2, double behind) {
+  std::size_t cand = 0;
+  for (int row = -kReach; row <= kReach; ++row) {
+    const int c0 = c + row * nx;
+    cand += start[c0 + kReach + 1] - start[c0 - kReach];
+  }
+  if (s.idx.size() < cand) s.resize(2 * cand);
+  std::size_t n = 0;
+  for (int row = -kReach; row <= kReach; ++row) {
+    const int c0 = c + row * nx;
+    for (std::uint32_t j = start[c0 - kReach], e = start[c0 + kReach + 1]; j < e; ++j) {
+      const double dx = xi - w.x[j], dy = yi - w.y[j];
+      const double r2 = dx * dx + dy * dy;
+      s.idx[n] = j;
+      s.dx[n] = dx;
+      s.dy[n] = dy;
+      s.r2[n] = r2;
+      n += (r2 < s2 && dx * w.nx[j] + dy * w.ny[j] > behind) ? 1 : 0;
+    }
+  }
+  return n;
+}
+
 // Scoped wall-clock timer adding into one PhaseTimes field.
 struct PhaseTimer {
   double& slot;
@@ -286,6 +315,7 @@ void Solver::compute_interactions() {
   const bool no_tension = !prob_.physics.wall_tension;
   const double diff = 2.0 * prob_.physics.delta * h * prob_.physics.c0;
   const double hydro = prob_.physics.rho0 * g / (prob_.physics.c0 * prob_.physics.c0);
+  const double behind = -0.5 * prob_.dx;
   FluidParticles& f = fluid_;
   const WallParticles& wl = wall_;
   double amax = 0;
@@ -311,7 +341,7 @@ void Solver::compute_interactions() {
       // act against a wall, (P_i + P_w) with P_i < 0 would pull it towards the dummies.
       const double prhoi_wall = no_tension ? std::max(prhoi, 0.0) : prhoi;
       const std::size_t nf = gather(fs, fstart, f.x, f.y, c, nx, xi, yi, s2);
-      const std::size_t nw = gather(ws, wstart, wl.x, wl.y, c, nx, xi, yi, s2);
+      const std::size_t nw = gather_walls(ws, wstart, wl, c, nx, xi, yi, s2, behind);
       double sdrho = 0, sdrhow = 0, sdiff = 0, sax = 0, say = 0;
       for (std::size_t k = 0; k < nf; ++k) {
         const std::uint32_t j = fs.idx[k];
@@ -370,6 +400,7 @@ void Solver::shepard_filter() {
   const WallParticles& wl = wall_;
   const auto& wstart = wall_sort_.start();
   const bool with_walls = prob_.physics.shepard_walls;
+  const double behind = -0.5 * prob_.dx;
   dscratch_.resize(n);
   std::vector<double>& out = dscratch_;
 #pragma omp parallel for schedule(static)
@@ -391,7 +422,7 @@ void Solver::shepard_filter() {
         for (std::uint32_t j = wstart[c0 - kReach], e = wstart[c0 + kReach + 1]; j < e; ++j) {
           const double dx = f.x[i] - wl.x[j], dy = f.y[i] - wl.y[j];
           const double r2 = dx * dx + dy * dy;
-          if (r2 >= s2) continue;
+          if (r2 >= s2 || dx * wl.nx[j] + dy * wl.ny[j] <= behind) continue;  // as in gather_walls
           const double w = kernel_.W_inside(r2);
           num += w;               // dummy particles carry the same mass
           den += w / wl.rho[j];
