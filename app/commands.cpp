@@ -13,6 +13,7 @@
 #include "geometry/build.hpp"
 #include "geometry/scene.hpp"
 #include "sph/solver.hpp"
+#include "studies/peaks.hpp"
 #include "studies/plot.hpp"
 #include "studies/run.hpp"
 #include "studies/study_file.hpp"
@@ -122,11 +123,44 @@ int cmd_validate(const ValidateArgs& a) {
               summary["particles"].get<int>(), summary["steps"].get<long>(), summary["wall_seconds"].get<double>(),
               summary["particle_steps_per_second"].get<double>(), summary["status"].get<std::string>().c_str());
   if (!a.plot.empty()) {
+    // Raw and filtered P1 histories, and the experiment's peaks drawn at the
+    // times of ours (the experiment's times are not published).
+    const fs::path csv = out / "p1_history.csv";
+    {
+      std::ifstream in(out / "probes.csv");
+      std::string line;
+      std::getline(in, line);
+      std::vector<double> t, p;
+      while (std::getline(in, line)) {
+        const auto c1 = line.find(',');
+        const auto c2 = line.find(',', c1 + 1);
+        t.push_back(std::stod(line.substr(0, c1)));
+        p.push_back(std::stod(line.substr(c1 + 1, c2 - c1 - 1)));
+      }
+      const double dt = t.size() > 1 ? (t.back() - t.front()) / static_cast<double>(t.size() - 1) : 1.0;
+      const double fc = pf.contains("filter_hz") ? pf["filter_hz"].get<double>() : 0.0;
+      const std::vector<double> f = studies::lowpass(p, dt, fc);
+      std::ofstream o(csv);
+      o << "t,raw,filtered\n";
+      for (std::size_t i = 0; i < t.size(); ++i) o << fmt::format("{},{},{}\n", t[i], p[i], f[i]);
+    }
+    const fs::path ref_csv = out / "p1_experiment_peaks.csv";
+    {
+      std::ofstream o(ref_csv);
+      o << "t,experiment\n";
+      for (std::size_t k = 0; k < ref->second.peaks.size() && pf.contains("peaks") && k < pf["peaks"].size(); ++k)
+        o << fmt::format("{},{}\n", pf["peaks"][k]["t"].get<double>(), ref->second.peaks[k]);
+    }
     studies::PlotSpec spec;
-    spec.title = "Case 1: pressure at P1";
+    spec.title = "Case 1: pressure at P1 (20% filling, 10 deg, 2.79 rad/s, dx = 0.006 m)";
     spec.xlabel = "t [s]";
     spec.ylabel = "p [Pa]";
-    spec.series.push_back({(out / "probes.csv").string(), 1, 2, "Slosh P1", "lines"});
+    spec.series.push_back({csv.string(), 1, 2, "Slosh, raw", "lines lc rgb '#b0b0b0'"});
+    spec.series.push_back({csv.string(), 1, 3, fmt::format("Slosh, low-pass {:g} Hz", pf.value("filter_hz", 0.0)),
+                           "lines lw 2 lc rgb '#1f5fbf'"});
+    spec.series.push_back({ref_csv.string(), 1, 2, "experiment peak values (at our peak times)",
+                           "points pt 7 ps 1.5 lc rgb '#d62728'"});
+    spec.extra.push_back("set yrange [0:6000]");
     studies::plot_png(spec, a.plot);
     std::printf("plot: %s\n", a.plot.c_str());
   }
