@@ -18,10 +18,13 @@ namespace {
 constexpr int kReach = 2;
 
 // Collect the particles of the (2 kReach + 1)^2 cells around cell c that lie
-// within the support of (xi, yi), in storage order, with their offsets.
+// within the support of (xi, yi) and that `keep(j, dx, dy)` accepts, in storage
+// order, with their offsets. Branch-free: every candidate is written and the
+// count advances only for the kept ones.
+template <class Keep>
 inline std::size_t gather(NeighbourScratch& s, const std::vector<std::uint32_t>& start,
                           const std::vector<double>& x, const std::vector<double>& y, int c, int nx, double xi,
-                          double yi, double s2) {
+                          double yi, double s2, Keep keep) {
   std::size_t cand = 0;
   for (int row = -kReach; row <= kReach; ++row) {
     const int c0 = c + row * nx;
@@ -38,39 +41,19 @@ inline std::size_t gather(NeighbourScratch& s, const std::vector<std::uint32_t>&
       s.dx[n] = dx;
       s.dy[n] = dy;
       s.r2[n] = r2;
-      n += r2 < s2 ? 1 : 0;
+      n += (r2 < s2 && keep(j, dx, dy)) ? 1 : 0;
     }
   }
   return n;
 }
 
-// The same for dummy particles, skipping a dummy whose face the fluid
-// particle lies more than half a spacing behind: in a plate only a few layers
-// thick, the far layers belong to the other face and carry the other side's
-// pressure, and must not act through the plate. (Half a spacing of slack keeps
-// a particle pressed into the first dummy row in contact with it.)
-inline std::size_t gather_walls(NeighbourScratch& s, const std::vector<std::uint32_t>& start, const WallParticles& w,
-                                int c, int nx, double xi, double yi, double s2, double behind) {
-  std::size_t cand = 0;
-  for (int row = -kReach; row <= kReach; ++row) {
-    const int c0 = c + row * nx;
-    cand += start[c0 + kReach + 1] - start[c0 - kReach];
-  }
-  if (s.idx.size() < cand) s.resize(2 * cand);
-  std::size_t n = 0;
-  for (int row = -kReach; row <= kReach; ++row) {
-    const int c0 = c + row * nx;
-    for (std::uint32_t j = start[c0 - kReach], e = start[c0 + kReach + 1]; j < e; ++j) {
-      const double dx = xi - w.x[j], dy = yi - w.y[j];
-      const double r2 = dx * dx + dy * dy;
-      s.idx[n] = j;
-      s.dx[n] = dx;
-      s.dy[n] = dy;
-      s.r2[n] = r2;
-      n += (r2 < s2 && dx * w.nx[j] + dy * w.ny[j] > behind) ? 1 : 0;
-    }
-  }
-  return n;
+// A dummy acts on a fluid particle unless the particle lies more than half a
+// spacing behind the dummy's face: in a plate only a few layers thick, the far
+// layers belong to the other face and carry the other side's pressure, and must
+// not act through the plate. (Half a spacing of slack keeps a particle pressed
+// into the first dummy row in contact with it.)
+inline bool dummy_faces(const WallParticles& w, std::uint32_t j, double dx, double dy, double behind) {
+  return dx * w.nx[j] + dy * w.ny[j] > behind;
 }
 
 // Scoped wall-clock timer adding into one PhaseTimes field.
@@ -340,8 +323,11 @@ void Solver::compute_interactions() {
       // physics.wall_tension = false: a fluid particle's own tension does not
       // act against a wall, (P_i + P_w) with P_i < 0 would pull it towards the dummies.
       const double prhoi_wall = no_tension ? std::max(prhoi, 0.0) : prhoi;
-      const std::size_t nf = gather(fs, fstart, f.x, f.y, c, nx, xi, yi, s2);
-      const std::size_t nw = gather_walls(ws, wstart, wl, c, nx, xi, yi, s2, behind);
+      const std::size_t nf = gather(fs, fstart, f.x, f.y, c, nx, xi, yi, s2,
+                                    [](std::uint32_t, double, double) { return true; });
+      const std::size_t nw = gather(ws, wstart, wl.x, wl.y, c, nx, xi, yi, s2, [&](std::uint32_t j, double dx, double dy) {
+        return dummy_faces(wl, j, dx, dy, behind);
+      });
       double sdrho = 0, sdrhow = 0, sdiff = 0, sax = 0, say = 0;
       for (std::size_t k = 0; k < nf; ++k) {
         const std::uint32_t j = fs.idx[k];
@@ -422,7 +408,7 @@ void Solver::shepard_filter() {
         for (std::uint32_t j = wstart[c0 - kReach], e = wstart[c0 + kReach + 1]; j < e; ++j) {
           const double dx = f.x[i] - wl.x[j], dy = f.y[i] - wl.y[j];
           const double r2 = dx * dx + dy * dy;
-          if (r2 >= s2 || dx * wl.nx[j] + dy * wl.ny[j] <= behind) continue;  // as in gather_walls
+          if (r2 >= s2 || !dummy_faces(wl, j, dx, dy, behind)) continue;
           const double w = kernel_.W_inside(r2);
           num += w;               // dummy particles carry the same mass
           den += w / wl.rho[j];
