@@ -47,11 +47,12 @@ inline std::size_t gather(NeighbourScratch& s, const std::vector<std::uint32_t>&
   return n;
 }
 
-// A dummy acts on a fluid particle unless the particle lies more than half a
-// spacing behind the dummy's face: in a plate only a few layers thick, the far
+// A dummy acts on a fluid particle unless the particle lies more than 1.5
+// spacings behind the dummy's face: in a plate only a few layers thick, the far
 // layers belong to the other face and carry the other side's pressure, and must
-// not act through the plate. (Half a spacing of slack keeps a particle pressed
-// into the first dummy row in contact with it.)
+// not act through the plate (from the near face they are >= 3 dx behind). The
+// slack keeps the dummies near a plate's corner acting on fluid turning round
+// it: with 0.5 dx, case 10 put a particle into its baffle's top corner at 0.36 s.
 inline bool dummy_faces(const WallParticles& w, std::uint32_t j, double dx, double dy, double behind) {
   return dx * w.nx[j] + dy * w.ny[j] > behind;
 }
@@ -298,7 +299,7 @@ void Solver::compute_interactions() {
   const bool no_tension = !prob_.physics.wall_tension;
   const double diff = 2.0 * prob_.physics.delta * h * prob_.physics.c0;
   const double hydro = prob_.physics.rho0 * g / (prob_.physics.c0 * prob_.physics.c0);
-  const double behind = -0.5 * prob_.dx;
+  const double behind = -1.5 * prob_.dx;
   FluidParticles& f = fluid_;
   const WallParticles& wl = wall_;
   double amax = 0;
@@ -386,7 +387,7 @@ void Solver::shepard_filter() {
   const WallParticles& wl = wall_;
   const auto& wstart = wall_sort_.start();
   const bool with_walls = prob_.physics.shepard_walls;
-  const double behind = -0.5 * prob_.dx;
+  const double behind = -1.5 * prob_.dx;
   dscratch_.resize(n);
   std::vector<double>& out = dscratch_;
 #pragma omp parallel for schedule(static)
