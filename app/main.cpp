@@ -11,6 +11,7 @@
 #include <fmt/format.h>
 #include "commands.hpp"
 #include "draw.hpp"
+#include "plot_cmd.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"slosh: 2D SPH sloshing in rolling tanks, and baffle design"};
@@ -43,6 +44,10 @@ int main(int argc, char** argv) {
   validate->add_flag("--reuse", val_args.reuse, "reuse a finished run in the output folder if its scene matches");
   validate->add_option("--plot", val_args.plot, "write a PNG of the P1 history here");
 
+  slosh::PlotArgs plot_args;
+  auto* plot = app.add_subcommand("plot", "plot columns of run outputs (CSV) against time on one figure (PNG)");
+  slosh::add_plot_options(*plot, plot_args);
+
   slosh::DrawArgs draw_args;
   auto* draw = app.add_subcommand("draw", "draw a scene's layout to scale, or a snapshot coloured by pressure (PNG)");
   slosh::add_draw_options(*draw, draw_args);
@@ -58,6 +63,7 @@ int main(int argc, char** argv) {
     if (*bench) return slosh::cmd_bench(bench_args);
     if (*validate) return slosh::cmd_validate(val_args);
     if (*draw) return slosh::cmd_draw(draw_args);
+    if (*plot) return slosh::cmd_plot(plot_args);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "slosh: error: %s\n", e.what());
     return 1;

@@ -1,0 +1,70 @@
+// slosh plot: time histories from run outputs on one figure, for reports.
+#include <stdexcept>
+#include <string>
+#include <vector>
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+#include "plot_cmd.hpp"
+#include "studies/plot.hpp"
+
+namespace slosh {
+
+void add_plot_options(CLI::App& cmd, PlotArgs& a) {
+  cmd.add_option("--series", a.series,
+                 "FILE.csv:COLUMN[:TITLE] (repeatable); COLUMN is a header name, e.g. out/case10/loads.csv:right")
+      ->required();
+  cmd.add_option("--out", a.out, "PNG to write")->required();
+  cmd.add_option("--title", a.title, "figure title");
+  cmd.add_option("--xlabel", a.xlabel, "x axis label");
+  cmd.add_option("--ylabel", a.ylabel, "y axis label");
+  cmd.add_option("--xrange", a.xrange, "x range as lo:hi");
+}
+
+namespace {
+
+int column_index(const std::string& csv, const std::string& name) {
+  std::FILE* f = std::fopen(csv.c_str(), "r");
+  if (!f) throw std::runtime_error(fmt::format("plot: cannot open '{}'", csv));
+  char buf[4096];
+  const bool ok = std::fgets(buf, sizeof buf, f) != nullptr;
+  std::fclose(f);
+  if (!ok) throw std::runtime_error(fmt::format("plot: '{}' is empty", csv));
+  std::string header(buf);
+  while (!header.empty() && (header.back() == '\n' || header.back() == '\r')) header.pop_back();
+  int k = 1;
+  std::size_t pos = 0;
+  while (true) {
+    const std::size_t e = header.find(',', pos);
+    if (header.substr(pos, e - pos) == name) return k;
+    if (e == std::string::npos) break;
+    pos = e + 1;
+    ++k;
+  }
+  throw std::runtime_error(fmt::format("plot: '{}' has no column '{}' (header: {})", csv, name, header));
+}
+
+}  // namespace
+
+int cmd_plot(const PlotArgs& a) {
+  studies::PlotSpec spec;
+  spec.title = a.title;
+  spec.xlabel = a.xlabel;
+  spec.ylabel = a.ylabel;
+  for (const std::string& s : a.series) {
+    const auto c1 = s.find(':');
+    if (c1 == std::string::npos) throw std::runtime_error(fmt::format("plot: --series '{}': expected FILE:COLUMN[:TITLE]", s));
+    const auto c2 = s.find(':', c1 + 1);
+    const std::string file = s.substr(0, c1);
+    const std::string col = s.substr(c1 + 1, c2 == std::string::npos ? std::string::npos : c2 - c1 - 1);
+    const std::string title = c2 == std::string::npos ? file + ":" + col : s.substr(c2 + 1);
+    const int k = column_index(file, col);
+    studies::Series ser{file, 1, k, title, "lines lw 1.5"};
+    spec.series.push_back(ser);
+  }
+  if (!a.xrange.empty()) spec.extra.push_back(fmt::format("set xrange [{}]", a.xrange));
+  studies::plot_png(spec, a.out);
+  fmt::print("plot: {}\n", a.out);
+  return 0;
+}
+
+}  // namespace slosh
