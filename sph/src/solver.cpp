@@ -41,7 +41,7 @@ inline std::size_t gather(NeighbourScratch& s, const std::vector<std::uint32_t>&
       s.dx[n] = dx;
       s.dy[n] = dy;
       s.r2[n] = r2;
-      n += (r2 < s2 && keep(j, dx, dy)) ? 1 : 0;
+      n += static_cast<std::size_t>((r2 < s2) & keep(j, dx, dy));
     }
   }
   return n;
