@@ -1,6 +1,8 @@
 // Baffles: layout, validity, material, particles, loads, and a baffle that
 // keeps two fluid bodies apart at rest.
 #include <catch2/catch.hpp>
+
+#include "support.hpp"
 #include <yaml-cpp/yaml.h>
 
 #include <atomic>
@@ -75,18 +77,8 @@ double total_dl(const sph::LoadGroup& g) {
 
 int layers(double extent, double dx) { return std::max(1, static_cast<int>(std::lround(extent / dx))); }
 
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    static std::atomic<int> counter{0};
-    const auto stamp = std::chrono::steady_clock::now().time_since_epoch().count();
-    path = fs::temp_directory_path() / ("slosh_geometry_test_" + std::to_string(stamp) + "_" + std::to_string(counter++));
-    fs::create_directories(path);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
+struct TempDir : test_support::TempDir {
+  TempDir() : test_support::TempDir("slosh_geometry_test_") {}
 };
 
 const fs::path kTable4 = fs::path(SLOSH_SOURCE_DIR) / "studies/paper/table4.yaml";

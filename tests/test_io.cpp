@@ -1,5 +1,7 @@
 #include <catch2/catch.hpp>
 
+#include "support.hpp"
+
 #include <unistd.h>
 
 #include <algorithm>
@@ -26,25 +28,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// A fresh directory under the system temp directory, removed afterwards.
-// Unique per process and per instance, so tests may run in parallel.
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    static std::atomic<int> counter{0};
-    std::random_device rd;
-    path = fs::temp_directory_path() /
-           ("slosh-test-io-" + std::to_string(::getpid()) + "-" + std::to_string(counter++) +
-            "-" + std::to_string(rd()));
-    fs::create_directories(path);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  fs::path operator/(const std::string& name) const { return path / name; }
+struct TempDir : test_support::TempDir {
+  TempDir() : test_support::TempDir("slosh-test-io-") {}
 };
 
 std::string slurp(const fs::path& p) {

@@ -1,5 +1,7 @@
 // Scene files: parsing, defaults, overrides, validation messages, motion tables.
 #include <catch2/catch.hpp>
+
+#include "support.hpp"
 #include <yaml-cpp/yaml.h>
 
 #include <atomic>
@@ -20,24 +22,8 @@ using geometry::SceneError;
 
 namespace {
 
-// A fresh directory per use, removed at the end of the test.
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    static std::atomic<int> counter{0};
-    const auto stamp = std::chrono::steady_clock::now().time_since_epoch().count();
-    path = fs::temp_directory_path() / ("slosh_scene_test_" + std::to_string(stamp) + "_" + std::to_string(counter++));
-    fs::create_directories(path);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-  fs::path write(const std::string& name, const std::string& text) const {
-    const fs::path p = path / name;
-    std::ofstream(p) << text;
-    return p;
-  }
+struct TempDir : test_support::TempDir {
+  TempDir() : test_support::TempDir("slosh_scene_test_") {}
 };
 
 geometry::Scene parse(const std::string& yaml, const fs::path& base = fs::temp_directory_path()) {

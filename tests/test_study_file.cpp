@@ -1,5 +1,7 @@
 // Study files: a base scene and named variations (studies/study_file.hpp).
 #include <catch2/catch.hpp>
+
+#include "support.hpp"
 #include <yaml-cpp/yaml.h>
 
 #include <atomic>
@@ -18,23 +20,8 @@ using Catch::Matchers::Contains;
 
 namespace {
 
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    static std::atomic<int> counter{0};
-    const auto stamp = std::chrono::steady_clock::now().time_since_epoch().count();
-    path = fs::temp_directory_path() / ("slosh_study_test_" + std::to_string(stamp) + "_" + std::to_string(counter++));
-    fs::create_directories(path);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-  fs::path write(const std::string& name, const std::string& text) const {
-    const fs::path p = path / name;
-    std::ofstream(p) << text;
-    return p;
-  }
+struct TempDir : test_support::TempDir {
+  TempDir() : test_support::TempDir("slosh_study_test_") {}
 };
 
 const std::string kStudy = R"(

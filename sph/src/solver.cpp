@@ -181,19 +181,26 @@ void Solver::place_walls(double t) {
   }
 }
 
+// Cell of every particle of a set into cells_scratch_; points outside the grid
+// go to the extra bucket ncells.
+void Solver::bin(const std::vector<double>& x, const std::vector<double>& y) {
+  const int nc = grid_.ncells();
+  const std::size_t n = x.size();
+  cells_scratch_.resize(n);
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    const int c = grid_.cell_of(x[i], y[i]);
+    cells_scratch_[i] = c < 0 ? nc : c;
+  }
+}
+
 void Solver::sort_particles() {
   PhaseTimer timer(times_.neighbours);
   const int nc = grid_.ncells();
   // Fluid: escaped or non-finite particles go to an extra bucket past the last
   // cell; they interact with nothing and the health check reports them.
   {
-    const std::size_t n = fluid_.size();
-    cells_scratch_.resize(n);
-#pragma omp parallel for schedule(static)
-    for (std::size_t i = 0; i < n; ++i) {
-      const int c = grid_.cell_of(fluid_.x[i], fluid_.y[i]);
-      cells_scratch_[i] = c < 0 ? nc : c;
-    }
+    bin(fluid_.x, fluid_.y);
     fluid_sort_.sort(cells_scratch_, fluid_.id, nc + 1);
     const auto& perm = fluid_sort_.perm();
     for (auto* a : {&fluid_.x, &fluid_.y, &fluid_.vx, &fluid_.vy, &fluid_.rho, &fluid_.ax, &fluid_.ay, &fluid_.drho})
@@ -202,13 +209,7 @@ void Solver::sort_particles() {
   }
   // Walls move rigidly; a static tank keeps its first order.
   if (moving_ || step_ == 0) {
-    const std::size_t n = wall_.size();
-    cells_scratch_.resize(n);
-#pragma omp parallel for schedule(static)
-    for (std::size_t i = 0; i < n; ++i) {
-      const int c = grid_.cell_of(wall_.x[i], wall_.y[i]);
-      cells_scratch_[i] = c < 0 ? nc : c;
-    }
+    bin(wall_.x, wall_.y);
     wall_sort_.sort(cells_scratch_, wall_.id, nc + 1);
     const auto& perm = wall_sort_.perm();
     for (auto* a : {&wall_.X, &wall_.Y, &wall_.x, &wall_.y, &wall_.vx, &wall_.vy, &wall_.awx, &wall_.awy,
