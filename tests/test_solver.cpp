@@ -7,6 +7,7 @@
 #include "geometry/build.hpp"
 #include "geometry/scene.hpp"
 #include "sph/solver.hpp"
+#include "support.hpp"
 
 namespace {
 
@@ -177,4 +178,41 @@ TEST_CASE("solver: health check catches NaN, leaks and runaway time steps", "[so
     for (int k = 0; k < 20; ++k) solver.step();
     CHECK_FALSE(solver.check_health().has_value());
   }
+}
+
+TEST_CASE("solver: a motion table reproduces the analytic roll it samples", "[solver][motion]") {
+  // Measured ship motion comes as a table; sampled at 200 Hz from the roll
+  // theta0 sin(omega t), its spline must drive the tank like the roll itself.
+  test_support::TempDir dir("slosh_table_test_");
+  const double amp = 8.0, omega = 3.357;
+  std::string csv = "t,roll_deg,sway,heave\n";
+  for (int k = 0; k <= 400; ++k) {
+    const double t = 0.005 * k;
+    csv += std::to_string(t) + "," + std::to_string(amp * std::sin(omega * t)) + ",0,0\n";
+  }
+  const auto table = dir.write("roll.csv", csv);
+  geometry::Scene roll = rolling_scene();
+  geometry::Scene tab = roll;
+  tab.motion.type = "table";
+  tab.motion.file = table;
+  auto run = [](const geometry::Scene& s) {
+    sph::Solver solver(geometry::build_problem(s));
+    CHECK(solver.problem().motion->describe().rfind(s.motion.type, 0) == 0);  // the table really drives it
+    std::vector<double> p3;
+    while (solver.time() < 1.2) {
+      solver.step();
+      if (solver.steps() % 50 == 0) p3.push_back(solver.loads()[1]);  // right-wall force
+    }
+    return p3;
+  };
+  const auto a = run(roll), b = run(tab);
+  REQUIRE(a.size() == b.size());
+  double diff = 0, scale = 0;
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    diff = std::max(diff, std::abs(a[k] - b[k]));
+    scale = std::max(scale, std::abs(a[k]));
+  }
+  INFO("max |difference| " << diff << " N/m of max " << scale << " N/m");
+  CHECK(diff < 0.05 * scale);
+  CHECK(scale > 50.0);
 }
