@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <optional>
 #include <string>
 #include <vector>
 #include <fmt/format.h>
@@ -36,14 +37,17 @@ struct Sample {
   double bytes_per_particle = 0;
 };
 
-Sample time_scene(const geometry::Scene& scene, int threads, long steps, int repeat) {
+// Time `steps` steps of the scene. With a warm state given, each repetition
+// starts from a copy of it (a sloshing liquid, not the tank at rest).
+Sample time_scene(const geometry::Scene& scene, int threads, long steps, int repeat, const sph::Solver* warm = nullptr) {
   omp_set_num_threads(threads);
   Sample s;
   for (int rep = 0; rep < repeat; ++rep) {
     const double before_build = resident_bytes();
-    sph::Solver solver(geometry::build_problem(scene));
+    sph::Solver solver = warm ? *warm : sph::Solver(geometry::build_problem(scene));
     for (int k = 0; k < 5; ++k) solver.step();  // first sorts and page faults out of the timing
-    s.bytes_per_particle = (resident_bytes() - before_build) / static_cast<double>(solver.particle_count());
+    // Memory is measured on a fresh build only: a copy of a warm state reuses freed pages.
+    s.bytes_per_particle = warm ? 0.0 : (resident_bytes() - before_build) / static_cast<double>(solver.particle_count());
     s.particles = solver.particle_count();
     const sph::PhaseTimes b = solver.phase_times();
     const double t0 = omp_get_wtime();
@@ -80,8 +84,9 @@ nlohmann::json to_json(const Sample& s, int threads) {
 }
 
 void print_row(const char* label, int threads, const Sample& s, double base) {
-  std::printf("%-10s %7d %10zu %12.4g %8.2f %9.0f   %3.0f%% %3.0f%% %3.0f%% %3.0f%% %3.0f%% %3.0f%%\n", label, threads,
-              s.particles, s.rate, base > 0 ? s.rate / base : 1.0, s.bytes_per_particle, 100 * s.share.motion,
+  const std::string bytes = s.bytes_per_particle > 0 ? fmt::format("{:.0f}", s.bytes_per_particle) : "-";
+  std::printf("%-10s %7d %10zu %12.4g %8.2f %9s   %3.0f%% %3.0f%% %3.0f%% %3.0f%% %3.0f%% %3.0f%%\n", label, threads,
+              s.particles, s.rate, base > 0 ? s.rate / base : 1.0, bytes.c_str(), 100 * s.share.motion,
               100 * s.share.neighbours, 100 * s.share.wall_pressure, 100 * s.share.fluid_forces,
               100 * s.share.integration, 100 * s.share.shepard);
   std::fflush(stdout);
@@ -99,11 +104,18 @@ int cmd_bench(const BenchArgs& a) {
   out["repeat"] = a.repeat;
   std::printf("%-10s %7s %10s %12s %8s %9s   phase shares: motion neighbours wall-p fluid integrate shepard\n",
               "case", "threads", "particles", "p-steps/s", "ratio", "B/part");
+  std::optional<sph::Solver> warm;
+  if (a.warm > 0) {
+    // Advance case 1 into sloshing once; every timing starts from this state.
+    warm.emplace(geometry::build_problem(scene));
+    while (warm->time() < a.warm) warm->step();
+    out["warm_time"] = a.warm;
+  }
   double base = 0;
   for (int nt : a.threads) {
-    const Sample s = time_scene(scene, nt, a.steps, a.repeat);
+    const Sample s = time_scene(scene, nt, a.steps, a.repeat, warm ? &*warm : nullptr);
     if (base == 0) base = s.rate;
-    print_row("case01", nt, s, base);
+    print_row(a.warm > 0 ? "case01*" : "case01", nt, s, base);
     out["case01"].push_back(to_json(s, nt));
   }
   if (a.scaling) {
@@ -134,6 +146,7 @@ int cmd_bench(const BenchArgs& a) {
       }
     }
   }
+  if (a.warm > 0) std::printf("case01*: timed from the sloshing state at t = %g s\n", a.warm);
   if (!a.json.empty()) {
     std::ofstream f(a.json);
     f << out.dump(2) << "\n";

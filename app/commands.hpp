@@ -18,6 +18,7 @@ struct BenchArgs {
   std::vector<int> threads = {1, 2};
   std::string json;
   bool scaling = false;  // also time tanks of 1e3 .. 1e6 particles
+  double warm = 0.0;     // time case 1 from the state at this simulated time (s)
 };
 int cmd_bench(const BenchArgs& a);
 

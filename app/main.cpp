@@ -35,6 +35,8 @@ int main(int argc, char** argv) {
   bench->add_option("--threads-list", bench_args.threads, "thread counts to time");
   bench->add_option("--json", bench_args.json, "also write the results as JSON here");
   bench->add_flag("--scaling", bench_args.scaling, "also time tanks of about 1e3 to 1e6 particles");
+  bench->add_option("--warm", bench_args.warm, "time case 1 from its sloshing state at this simulated time, s")
+      ->check(CLI::NonNegativeNumber);
 
   slosh::ValidateArgs val_args;
   auto* validate = app.add_subcommand("validate", "run the paper's case 1 and print its Table 1 beside ours");
