@@ -250,7 +250,9 @@ void Solver::compute_wall_pressure() {
   const double pmin = prob_.physics.wall_pressure_min;
   const double rho0 = prob_.physics.rho0;
   const FluidParticles& f = fluid_;
-#pragma omp parallel for schedule(static)
+  // Dynamic chunks: the dummies with fluid nearby are bunched where the liquid
+  // lies (the bottom rows), so equal static halves leave one thread idle.
+#pragma omp parallel for schedule(dynamic, 64)
   for (std::size_t w = 0; w < n; ++w) {
     const double xw = wall_.x[w], yw = wall_.y[w];
     const int c = grid_.cell_of(xw, yw);
@@ -313,7 +315,10 @@ void Solver::compute_interactions() {
     // with no distance test; the order of the sum is unchanged.
     NeighbourScratch& fs = scratch_[static_cast<std::size_t>(omp_get_thread_num())].fluid;
     NeighbourScratch& ws = scratch_[static_cast<std::size_t>(omp_get_thread_num())].wall;
-#pragma omp for schedule(static)
+    // Dynamic chunks: particles at the free surface have half the neighbours
+    // of those below, and static halves of the cell-ordered list split the
+    // liquid into a bottom and a top part.
+#pragma omp for schedule(dynamic, 128)
     for (std::size_t i = 0; i < n; ++i) {
       const int c = grid_.cell_of(f.x[i], f.y[i]);
       if (c < 0) {  // escaped: no neighbours, the health check reports it
