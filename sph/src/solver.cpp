@@ -47,14 +47,34 @@ inline std::size_t gather(NeighbourScratch& s, const std::vector<std::uint32_t>&
   return n;
 }
 
+// Call fn(j, dx, dy, r2) for every particle j of a set within the support of
+// (px, py), cell c, in storage order; dx, dy = p - x_j. The loops that are not
+// hot enough for gather()'s compaction use this.
+template <class Fn>
+inline void for_each_within(const std::vector<std::uint32_t>& start, const std::vector<double>& x,
+                            const std::vector<double>& y, int c, int nx, double px, double py, double s2, Fn fn) {
+  for (int row = -kReach; row <= kReach; ++row) {
+    const int c0 = c + row * nx;
+    for (std::uint32_t j = start[c0 - kReach], e = start[c0 + kReach + 1]; j < e; ++j) {
+      const double dx = px - x[j], dy = py - y[j];
+      const double r2 = dx * dx + dy * dy;
+      if (r2 < s2) fn(j, dx, dy, r2);
+    }
+  }
+}
+
+// How far (in particle spacings) a fluid particle may lie behind a dummy's
+// face and still feel it (see dummy_faces).
+constexpr double kFaceSlack = 1.5;
+
 // A dummy acts on a fluid particle unless the particle lies more than 1.5
 // spacings behind the dummy's face: in a plate only a few layers thick, the far
 // layers belong to the other face and carry the other side's pressure, and must
 // not act through the plate (from the near face they are >= 3 dx behind). The
 // slack keeps the dummies near a plate's corner acting on fluid turning round
 // it: with 0.5 dx, case 10 put a particle into its baffle's top corner at 0.36 s.
-inline bool dummy_faces(const WallParticles& w, std::uint32_t j, double dx, double dy, double behind) {
-  return dx * w.nx[j] + dy * w.ny[j] > behind;
+inline bool dummy_faces(const WallParticles& w, std::uint32_t j, double dx, double dy, double dx_spacing) {
+  return dx * w.nx[j] + dy * w.ny[j] > -kFaceSlack * dx_spacing;
 }
 
 // Scoped wall-clock timer adding into one PhaseTimes field.
@@ -260,19 +280,12 @@ void Solver::compute_wall_pressure() {
     if (c >= 0) {
       const double gax = -wall_.awx[w], gay = gy - wall_.awy[w];
       const double nwx = wall_.nx[w], nwy = wall_.ny[w];
-      for (int row = -kReach; row <= kReach; ++row) {
-        const int c0 = c + row * nx;
-        const std::uint32_t b = start[c0 - kReach], e = start[c0 + kReach + 1];
-        for (std::uint32_t j = b; j < e; ++j) {
-          const double dx = xw - f.x[j], dy = yw - f.y[j];
-          const double r2 = dx * dx + dy * dy;
-          if (r2 >= s2) continue;
-          if (dx * nwx + dy * nwy > 0.0) continue;  // fluid behind this particle's face
-          const double wk = kernel_.W_inside(r2);
-          num += wk * (f.p[j] + f.rhos[j] * (gax * dx + gay * dy));
-          den += wk;
-        }
-      }
+      for_each_within(start, f.x, f.y, c, nx, xw, yw, s2, [&](std::uint32_t j, double dx, double dy, double r2) {
+        if (dx * nwx + dy * nwy > 0.0) return;  // fluid behind this particle's face
+        const double wk = kernel_.W_inside(r2);
+        num += wk * (f.p[j] + f.rhos[j] * (gax * dx + gay * dy));
+        den += wk;
+      });
     }
     double p = den > 0 ? num / den : 0.0;
     if (clamp) p = std::max(p, pmin);
@@ -302,7 +315,7 @@ void Solver::compute_interactions() {
   const bool no_tension = !prob_.physics.wall_tension;
   const double diff = 2.0 * prob_.physics.delta * h * prob_.physics.c0;
   const double hydro = prob_.physics.rho0 * g / (prob_.physics.c0 * prob_.physics.c0);
-  const double behind = -1.5 * prob_.dx;
+  const double spacing = prob_.dx;
   FluidParticles& f = fluid_;
   const WallParticles& wl = wall_;
   double amax = 0;
@@ -333,7 +346,7 @@ void Solver::compute_interactions() {
       const std::size_t nf = gather(fs, fstart, f.x, f.y, c, nx, xi, yi, s2,
                                     [](std::uint32_t, double, double) { return true; });
       const std::size_t nw = gather(ws, wstart, wl.x, wl.y, c, nx, xi, yi, s2, [&](std::uint32_t j, double dx, double dy) {
-        return dummy_faces(wl, j, dx, dy, behind);
+        return dummy_faces(wl, j, dx, dy, spacing);
       });
       double sdrho = 0, sdrhow = 0, sdiff = 0, sax = 0, say = 0;
       for (std::size_t k = 0; k < nf; ++k) {
@@ -393,7 +406,7 @@ void Solver::shepard_filter() {
   const WallParticles& wl = wall_;
   const auto& wstart = wall_sort_.start();
   const bool with_walls = prob_.physics.shepard_walls;
-  const double behind = -1.5 * prob_.dx;
+  const double spacing = prob_.dx;
   dscratch_.resize(n);
   std::vector<double>& out = dscratch_;
 #pragma omp parallel for schedule(static)
@@ -415,7 +428,7 @@ void Solver::shepard_filter() {
         for (std::uint32_t j = wstart[c0 - kReach], e = wstart[c0 + kReach + 1]; j < e; ++j) {
           const double dx = f.x[i] - wl.x[j], dy = f.y[i] - wl.y[j];
           const double r2 = dx * dx + dy * dy;
-          if (r2 >= s2 || !dummy_faces(wl, j, dx, dy, behind)) continue;
+          if (r2 >= s2 || !dummy_faces(wl, j, dx, dy, spacing)) continue;
           const double w = kernel_.W_inside(r2);
           num += w;               // dummy particles carry the same mass
           den += w / wl.rho[j];
@@ -502,20 +515,14 @@ double Solver::surface_pressure(Vec2 X, Vec2 n) const {
   const double s2 = kernel_.support2();
   const bool sided = n.x != 0.0 || n.y != 0.0;
   double num = 0, den = 0, vol = 0;
-  for (int row = -kReach; row <= kReach; ++row) {
-    const int c0 = c + row * nx;
-    for (std::uint32_t j = start[c0 - kReach], e = start[c0 + kReach + 1]; j < e; ++j) {
-      const double dx = xs.x - fluid_.x[j], dy = xs.y - fluid_.y[j];
-      const double r2 = dx * dx + dy * dy;
-      if (r2 >= s2) continue;
-      if (sided && (-dx * nw.x - dy * nw.y) <= 0.0) continue;  // only fluid on the probe's side
-      const double w = kernel_.W_inside(r2);
-      const double rho = fluid_.rho[j];
-      num += w * (eos_.pressure(rho) + rho * (gax * dx + gay * dy));
-      den += w;
-      vol += w * fluid_.mass / rho;
-    }
-  }
+  for_each_within(start, fluid_.x, fluid_.y, c, nx, xs.x, xs.y, s2, [&](std::uint32_t j, double dx, double dy, double r2) {
+    if (sided && (-dx * nw.x - dy * nw.y) <= 0.0) return;  // only fluid on the probe's side
+    const double w = kernel_.W_inside(r2);
+    const double rho = fluid_.rho[j];
+    num += w * (eos_.pressure(rho) + rho * (gax * dx + gay * dy));
+    den += w;
+    vol += w * fluid_.mass / rho;
+  });
   if (den <= 0 || vol < prob_.probe_min_support) return 0.0;  // dry
   double p = num / den;
   if (prob_.physics.clamp_wall_pressure) p = std::max(p, prob_.physics.wall_pressure_min);
@@ -540,14 +547,9 @@ std::vector<double> Solver::gauge_levels() const {
     const int c = grid_.cell_of(xs.x, xs.y);
     if (c < 0) return 0.0;
     double vol = 0;
-    for (int row = -kReach; row <= kReach; ++row) {
-      const int c0 = c + row * nx;
-      for (std::uint32_t j = start[c0 - kReach], e = start[c0 + kReach + 1]; j < e; ++j) {
-        const double dx = xs.x - fluid_.x[j], dy = xs.y - fluid_.y[j];
-        const double r2 = dx * dx + dy * dy;
-        if (r2 < s2) vol += kernel_.W_inside(r2) * fluid_.mass / fluid_.rho[j];
-      }
-    }
+    for_each_within(start, fluid_.x, fluid_.y, c, nx, xs.x, xs.y, s2, [&](std::uint32_t j, double, double, double r2) {
+      vol += kernel_.W_inside(r2) * fluid_.mass / fluid_.rho[j];
+    });
     return vol;
   };
   // The free surface is where the fluid kernel sum crosses one half, searched
