@@ -14,6 +14,7 @@
 #include "geometry/build.hpp"
 #include "sph/io.hpp"
 #include "sph/solver.hpp"
+#include "studies/scene_record.hpp"
 
 namespace studies {
 
@@ -223,6 +224,8 @@ RunResult run_scene(const geometry::Scene& scene, const RunOptions& opt) {
   const double period = excitation_period(scene);
   nlohmann::json& s = r.summary;
   s["scene"] = scene.name;
+  s["scene_hash"] = scene_hash(scene);
+  s["resolved_scene"] = scene_record(scene);
   s["status"] = r.status;
   if (issue) s["diagnosis"] = r.diagnosis;
   s["particles"] = r.particles;
