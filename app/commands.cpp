@@ -31,9 +31,7 @@ std::string source_root() {
 #endif
 }
 
-namespace {
-
-geometry::Scene load(const std::string& file, const std::string& case_name, const std::vector<std::string>& overrides) {
+geometry::Scene load_scene_or_case(const std::string& file, const std::string& case_name, const std::vector<std::string>& overrides) {
   if (studies::is_study_file(file)) {
     const studies::Study study = studies::load_study(file);
     if (case_name.empty())
@@ -48,6 +46,8 @@ geometry::Scene load(const std::string& file, const std::string& case_name, cons
   return geometry::load_scene(file, overrides);
 }
 
+namespace {
+
 void print_peaks(const studies::RunResult& r) {
   for (const auto& [name, pj] : r.summary["probes"].items()) {
     if (!pj.contains("peaks")) continue;
@@ -60,7 +60,7 @@ void print_peaks(const studies::RunResult& r) {
 }  // namespace
 
 int cmd_run(const RunArgs& a) {
-  const geometry::Scene scene = load(a.scene, a.case_name, a.overrides);
+  const geometry::Scene scene = load_scene_or_case(a.scene, a.case_name, a.overrides);
   studies::RunOptions opt;
   opt.out = a.out;
   opt.progress = !a.no_progress;

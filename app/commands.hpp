@@ -1,6 +1,7 @@
 #pragma once
 #include <string>
 #include <vector>
+#include "geometry/scene.hpp"
 
 namespace slosh {
 
@@ -28,6 +29,10 @@ struct ValidateArgs {
   bool reuse = false;
 };
 int cmd_validate(const ValidateArgs& a);
+
+// A scene file, or one case of a study file, with key=value overrides applied.
+geometry::Scene load_scene_or_case(const std::string& file, const std::string& case_name,
+                                   const std::vector<std::string>& overrides);
 
 // Source tree root (for default scene paths), from SLOSH_ROOT or the build.
 std::string source_root();

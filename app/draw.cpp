@@ -3,6 +3,7 @@
 // is drawn under "<stem>.part<ext>" and renamed into place when gnuplot
 // succeeded, so a failed drawing never leaves a complete-looking file.
 #include "draw.hpp"
+#include "commands.hpp"
 
 #include <sys/wait.h>
 #include <unistd.h>
@@ -49,19 +50,6 @@ std::string sh(std::string_view s) {  // a /bin/sh word
 }
 
 std::string g(double v) { return fmt::format("{:.4g}", v); }
-
-geometry::Scene load_any(const DrawArgs& a) {
-  if (studies::is_study_file(a.scene)) {
-    const studies::Study st = studies::load_study(a.scene);
-    if (a.case_name.empty())
-      throw std::runtime_error(fmt::format("{} is a study file: give --case NAME (cases: {})", a.scene,
-                                           fmt::join(st.case_names, ", ")));
-    return studies::load_study_case(st, a.case_name, a.overrides);
-  }
-  if (!a.case_name.empty())
-    throw std::runtime_error(fmt::format("--case {}: {} is a scene file, not a study file", a.case_name, a.scene));
-  return geometry::load_scene(a.scene, a.overrides);
-}
 
 // Run a gnuplot script that writes `part`, then move it to `out`.
 void render(const std::string& script, const fs::path& part, const fs::path& out) {
@@ -150,7 +138,7 @@ std::string datablock(const std::string& name, const std::vector<std::array<doub
 }
 
 int draw_layout(const DrawArgs& a) {
-  const geometry::Scene sc = load_any(a);
+  const geometry::Scene sc = load_scene_or_case(a.scene, a.case_name, a.overrides);
   const fs::path out = a.out;
   check_png(out);
   const double L = sc.tank.length, H = sc.tank.height;

@@ -10,6 +10,8 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 #include "commands.hpp"
+#include "convergence_cmd.hpp"
+#include "stability_cmd.hpp"
 #include "draw.hpp"
 #include "plot_cmd.hpp"
 
@@ -54,6 +56,14 @@ int main(int argc, char** argv) {
   auto* draw = app.add_subcommand("draw", "draw a scene's layout to scale, or a snapshot coloured by pressure (PNG)");
   slosh::add_draw_options(*draw, draw_args);
 
+  slosh::ConvergenceArgs conv_args;
+  auto* convergence = app.add_subcommand("convergence", "run a scene at several spacings: error against run time");
+  slosh::add_convergence_options(*convergence, conv_args);
+
+  slosh::StabilityArgs stab_args;
+  auto* stability = app.add_subcommand("stability", "run the stiff and extreme scenes: each completes or is caught");
+  slosh::add_stability_options(*stability, stab_args);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -66,6 +76,8 @@ int main(int argc, char** argv) {
     if (*validate) return slosh::cmd_validate(val_args);
     if (*draw) return slosh::cmd_draw(draw_args);
     if (*plot) return slosh::cmd_plot(plot_args);
+    if (*convergence) return slosh::cmd_convergence(conv_args);
+    if (*stability) return slosh::cmd_stability(stab_args);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "slosh: error: %s\n", e.what());
     return 1;

@@ -48,6 +48,8 @@ void add_tank_walls(sph::Problem& p, const Scene& s, std::uint16_t body) {
       const double ny_ = j < 0 ? 1.0 : (j >= ny ? -1.0 : 0.0);
       const double len = std::sqrt(nx_ * nx_ + ny_ * ny_);
       p.wall_normal.push_back({nx_ / len, ny_ / len});
+      // nothing lies behind a tank wall; the solver's default reach
+      p.wall_reach.push_back(1.5 * s.dx);
     }
   }
   const double t = n * std::max(sx, sy);
@@ -101,6 +103,7 @@ void add_baffle(sph::Problem& p, const Scene& s, const Baffle& b, std::uint16_t 
     p.wall.push_back(d.X[k]);
     p.wall_body.push_back(body);
     p.wall_normal.push_back(d.n[k]);
+    p.wall_reach.push_back(d.reach[k]);
   }
   for (const Plate& pl : b.plates) p.solids.push_back({{pl.x0, pl.y0}, {pl.x1, pl.y1}, body});
   sph::LoadGroup g;

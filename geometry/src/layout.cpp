@@ -250,6 +250,29 @@ std::vector<sph::Vec2> plate_lattice(const Plate& p, double dx) {
   return pts;
 }
 
+namespace {
+
+bool inside_or_on(sph::Vec2 q, const Plate& p) {
+  return q.x >= p.x0 - kEps && q.x <= p.x1 + kEps && q.y >= p.y0 - kEps && q.y <= p.y1 + kEps;
+}
+
+// Distance from X along the unit direction u to where it leaves the baffle
+// (the union of its plates), marched in steps of dx / 64.
+double exit_distance(const Baffle& b, sph::Vec2 X, sph::Vec2 u, double dx) {
+  const double h = dx / 64.0;
+  double t = 0.0;
+  for (int it = 0; it < 1 << 20; ++it) {
+    const sph::Vec2 P = X + t * u;
+    bool in = false;
+    for (const Plate& p : b.plates) in = in || inside_or_on(P, p);
+    if (!in) return t;
+    t += h;
+  }
+  return t;
+}
+
+}  // namespace
+
 BaffleDummies baffle_dummies(const Baffle& b, const TankSpec& tank, double dx) {
   BaffleDummies d;
   const std::vector<Face> faces = exposed_faces(b, tank);
@@ -289,8 +312,44 @@ BaffleDummies baffle_dummies(const Baffle& b, const TankSpec& tank, double dx) {
       if (sph::norm(first_end) > 0 && sph::norm(n_end) < 1e-6) n_end = first_end;
       const sph::Vec2 n = sph::norm(first_face) > 0 ? n_face : n_end;
       const double len = sph::norm(n);
+      const sph::Vec2 un = len > 0 ? (1.0 / len) * n : sph::Vec2{0, 0};
       d.X.push_back(X);
-      d.n.push_back(len > 0 ? (1.0 / len) * n : sph::Vec2{0, 0});
+      d.n.push_back(un);
+      // Face to face through X along n is best + exit; the mid-plane lies
+      // (exit - best) / 2 behind X.
+      d.reach.push_back(len > 0 ? 0.5 * (exit_distance(b, X, -1.0 * un, dx) - best) : 1e9);
+      d.far_side.push_back(false);
+    }
+  }
+  // Far-side layers: continue each plate's lattice through its exposed faces.
+  const int layers = std::max(1, tank.wall_layers);
+  for (const Face& f : faces) {
+    const Plate& pl = b.plates[f.plate];
+    const int nx = std::max(1, static_cast<int>(std::lround(pl.width() / dx)));
+    const int ny = std::max(1, static_cast<int>(std::lround(pl.height() / dx)));
+    const double sx = pl.width() / nx, sy = pl.height() / ny;
+    const bool vertical_face = std::abs(f.n.x) > 0.5;  // normal along x: tangent along y
+    const double step = vertical_face ? sx : sy;       // lattice spacing along the normal
+    const int nt = vertical_face ? ny : nx;
+    const double lo = vertical_face ? std::min(f.a.y, f.b.y) : std::min(f.a.x, f.b.x);
+    const double hi = vertical_face ? std::max(f.a.y, f.b.y) : std::max(f.a.x, f.b.x);
+    const sph::Vec2 inward = -1.0 * f.n;
+    for (int j = 0; j < nt; ++j) {
+      const double t = vertical_face ? pl.y0 + (j + 0.5) * sy : pl.x0 + (j + 0.5) * sx;
+      if (t < lo - kEps || t > hi + kEps) continue;
+      const sph::Vec2 q = vertical_face ? sph::Vec2{f.a.x, t} : sph::Vec2{t, f.a.y};  // on the face
+      const double thick = exit_distance(b, q + (0.5 * step) * inward, inward, dx) + 0.5 * step;
+      for (int k = 0; k < layers; ++k) {
+        const double depth = (k + 0.5) * step;
+        const sph::Vec2 P = q + depth * inward;
+        bool in_plate = false;
+        for (const Plate& other : b.plates) in_plate = in_plate || inside_or_on(P, other);
+        if (in_plate) continue;
+        d.X.push_back(P);
+        d.n.push_back(f.n);
+        d.reach.push_back(0.5 * thick - depth);
+        d.far_side.push_back(true);
+      }
     }
   }
   return d;

@@ -240,7 +240,7 @@ void parse_resolution(const YAML::Node& n, const TankSpec& tank, double& dx) {
 }
 
 void parse_time(const YAML::Node& n, sph::TimeControl& time) {
-  Section s(n, "time", {"end", "dt", "cfl", "force_cfl"});
+  Section s(n, "time", {"end", "dt", "cfl", "force_cfl", "viscous_cfl"});
   s.read("end", time.end);
   if (s.has("dt")) {
     const YAML::Node dt = s.get("dt");
@@ -257,10 +257,13 @@ void parse_time(const YAML::Node& n, sph::TimeControl& time) {
   }
   s.read("cfl", time.cfl);
   s.read("force_cfl", time.force_cfl);
+  s.read("viscous_cfl", time.viscous_cfl);
   if (time.end <= 0) bad_value(s.path("end"), time.end, "must be > 0");
   if (time.dt < 0) bad_value(s.path("dt"), time.dt, "must be >= 0 (0 or 'adaptive' selects the adaptive step)");
   if (time.cfl <= 0 || time.cfl > 1) bad_value(s.path("cfl"), time.cfl, "must be in (0, 1]");
   if (time.force_cfl <= 0 || time.force_cfl > 1) bad_value(s.path("force_cfl"), time.force_cfl, "must be in (0, 1]");
+  if (time.viscous_cfl <= 0 || time.viscous_cfl > 1)
+    bad_value(s.path("viscous_cfl"), time.viscous_cfl, "must be in (0, 1]");
 }
 
 void parse_physics(const YAML::Node& n, sph::Physics& ph) {
@@ -488,6 +491,21 @@ class BaffleArgs {
     if (!(v > 0)) bad_value(key(k), v, "must be > 0");
     return v;
   }
+  // A plate thickness: a length, or 'thinnest' for the thinnest plate the
+  // scene's resolution can represent (3h - dx, docs/geometry.md), so a study
+  // can ask for it at any dx.
+  double thickness(const char* k, double def) {
+    if (has(k)) {
+      const YAML::Node v = s_.get(k);
+      if (v.IsScalar() && v.Scalar() == "thinnest") {
+        // a hair above the limit, so the layout check's >= holds after rounding
+        const double t = min_plate_thickness(sc_.dx, sc_.physics.h_factor) * (1.0 + 1e-9);
+        b_.params.emplace_back(k, t);
+        return t;
+      }
+    }
+    return positive(k, def);
+  }
   // A length whose default is the fluid depth (the paper's H_b = D).
   double depth_default(const char* k, const char* what) {
     if (!has(k) && !sc_.fluid.depth)
@@ -622,7 +640,7 @@ void parse_baffle(const YAML::Node& n, const std::string& label, const std::stri
     BaffleArgs a(n, label, {"type", "name", "x", "height", "thickness"}, sc, b);
     const double x = a.num("x", 0.5 * L);
     const double height = a.depth_default("height", "the fluid depth");
-    const double t = a.positive("thickness", kThickness);
+    const double t = a.thickness("thickness", kThickness);
     check_top(a.key("height"), height, height, H);
     add_vertical(a, a.key("x"), x, height, t, "");
   } else if (type == "T") {
@@ -630,14 +648,14 @@ void parse_baffle(const YAML::Node& n, const std::string& label, const std::stri
     const double x = a.num("x", 0.5 * L);
     const double height = a.depth_default("height", "the fluid depth");
     const double w = a.positive("top_width", kTopWidth);
-    const double t = a.positive("thickness", kThickness);
-    const double tt = a.positive("top_thickness", t);
+    const double t = a.thickness("thickness", kThickness);
+    const double tt = a.thickness("top_thickness", t);
     check_top(a.key("height"), height, height, H);
     add_T(a, a.key("x"), x, height, w, t, tt, "");
   } else if (type == "horizontal") {
     BaffleArgs a(n, label, {"type", "name", "y", "length", "wall", "x", "span", "thickness"}, sc, b);
     const double y = a.depth_default("y", "the fluid depth");
-    const double t = a.positive("thickness", kThickness);
+    const double t = a.thickness("thickness", kThickness);
     if (a.has("span")) {
       for (const char* k : {"length", "x"})
         if (a.has(k)) fail(fmt::format("{}: give either 'span' or '{}', not both", label, k));
@@ -663,7 +681,7 @@ void parse_baffle(const YAML::Node& n, const std::string& label, const std::stri
     if (!a.has("length") && !sc.fluid.depth)
       fail(fmt::format("{}: missing (its default, down to the still-water level, needs fluid.depth)", a.key("length")));
     const double length = a.positive("length", H - sc.fluid.depth.value_or(0.0));
-    const double t = a.positive("thickness", kThickness);
+    const double t = a.thickness("thickness", kThickness);
     if (length > H + kTol)
       bad_value(a.key("length"), length,
                 fmt::format("the lower end at {} m is below the tank bottom", g6(H - length)));
@@ -675,15 +693,15 @@ void parse_baffle(const YAML::Node& n, const std::string& label, const std::stri
     const auto xs = a.positions(2, L / 3.0, keys);
     const double height = a.depth_default("height", "the fluid depth");
     const double w = a.positive("top_width", kTopWidth);
-    const double t = a.positive("thickness", kThickness);
-    const double tt = a.positive("top_thickness", t);
+    const double t = a.thickness("thickness", kThickness);
+    const double tt = a.thickness("top_thickness", t);
     check_top(a.key("height"), height, height, H);
     for (std::size_t k = 0; k < xs.size(); ++k) add_T(a, keys[k], xs[k], height, w, t, tt, suffix(k, xs.size()));
   } else if (type == "triple_vertical") {
     BaffleArgs a(n, label, {"type", "name", "x", "spacing", "centre", "height", "thickness"}, sc, b);
     const auto xs = a.positions(3, L / 4.0, keys);
     const double height = a.depth_default("height", "the fluid depth");
-    const double t = a.positive("thickness", kThickness);
+    const double t = a.thickness("thickness", kThickness);
     check_top(a.key("height"), height, height, H);
     for (std::size_t k = 0; k < xs.size(); ++k) add_vertical(a, keys[k], xs[k], height, t, suffix(k, xs.size()));
   } else if (type == "vertical_horizontal" || type == "double_vertical_horizontal") {
@@ -702,7 +720,7 @@ void parse_baffle(const YAML::Node& n, const std::string& label, const std::stri
       keys = {a.key("x")};
     }
     const double height = a.depth_default("height", "the fluid depth");
-    const double t = a.positive("thickness", kThickness);
+    const double t = a.thickness("thickness", kThickness);
     const double hy = a.positive("horizontal_y", height);
     const double hl = a.positive("horizontal_length", kHorizontalLength);
     const std::string wall = a.word("wall", "both", {"left", "right", "both"});
@@ -715,11 +733,11 @@ void parse_baffle(const YAML::Node& n, const std::string& label, const std::stri
       if (!a.has(k)) fail(fmt::format("{}: missing '{}' (a plate is given by its centre line from [x, y] to [x, y])", label, k));
     const auto from = a.point(a.section().get("from"), a.key("from"));
     const auto to = a.point(a.section().get("to"), a.key("to"));
-    const double t = a.positive("thickness", kThickness);
+    const double t = a.thickness("thickness", kThickness);
     b.plates.push_back(line_plate(from, to, t, label, "thickness"));
   } else if (type == "plates") {
     BaffleArgs a(n, label, {"type", "name", "plates", "thickness"}, sc, b);
-    const double t_default = a.positive("thickness", kThickness);
+    const double t_default = a.thickness("thickness", kThickness);
     if (!a.has("plates")) fail(fmt::format("{}: missing 'plates' (a list of {{from, to, thickness}})", label));
     const YAML::Node list = sequence(a.section().get("plates"), a.key("plates"));
     if (list.size() == 0) fail(fmt::format("{}.plates = []: give at least one plate", label));

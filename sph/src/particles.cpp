@@ -8,7 +8,7 @@ void FluidParticles::resize(std::size_t n) {
 }
 
 void WallParticles::resize(std::size_t n) {
-  for (auto* a : {&X, &Y, &x, &y, &vx, &vy, &awx, &awy, &NX, &NY, &nx, &ny, &p, &rho, &c, &irho, &prho}) a->assign(n, 0.0);
+  for (auto* a : {&X, &Y, &x, &y, &vx, &vy, &awx, &awy, &NX, &NY, &nx, &ny, &reach, &p, &rho, &c, &irho, &prho}) a->assign(n, 0.0);
   body.assign(n, 0);
   id.assign(n, 0);
 }

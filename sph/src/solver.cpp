@@ -63,18 +63,18 @@ inline void for_each_within(const std::vector<std::uint32_t>& start, const std::
   }
 }
 
-// How far (in particle spacings) a fluid particle may lie behind a dummy's
-// face and still feel it (see dummy_faces).
+// How far (in particle spacings) a fluid particle may lie behind a tank-wall
+// dummy and still feel it, where the problem gives no reach of its own.
 constexpr double kFaceSlack = 1.5;
 
-// A dummy acts on a fluid particle unless the particle lies more than 1.5
-// spacings behind the dummy's face: in a plate only a few layers thick, the far
-// layers belong to the other face and carry the other side's pressure, and must
-// not act through the plate (from the near face they are >= 3 dx behind). The
-// slack keeps the dummies near a plate's corner acting on fluid turning round
-// it: with 0.5 dx, case 10 put a particle into its baffle's top corner at 0.36 s.
-inline bool dummy_faces(const WallParticles& w, std::uint32_t j, double dx, double dy, double dx_spacing) {
-  return dx * w.nx[j] + dy * w.ny[j] > -kFaceSlack * dx_spacing;
+// A dummy acts on a fluid particle unless the particle lies further behind the
+// dummy (along its face normal) than the dummy's reach: for a plate, its
+// mid-plane. In a plate only a few layers thick the far layers belong to the
+// other face and carry the other side's pressure, and must not act through the
+// plate; each face has its own full set of layers instead (the far-side layers
+// of geometry::baffle_dummies). (dx, dy) = fluid - dummy.
+inline bool dummy_faces(const WallParticles& w, std::uint32_t j, double dx, double dy) {
+  return dx * w.nx[j] + dy * w.ny[j] > -w.reach[j];
 }
 
 // Scoped wall-clock timer adding into one PhaseTimes field.
@@ -133,6 +133,7 @@ Solver::Solver(Problem problem)
       wall_.NX[i] = prob_.wall_normal[i].x;
       wall_.NY[i] = prob_.wall_normal[i].y;
     }
+    wall_.reach[i] = i < prob_.wall_reach.size() ? prob_.wall_reach[i] : kFaceSlack * prob_.dx;
     wall_.id[i] = static_cast<std::uint32_t>(i);
     wall_.rho[i] = prob_.physics.rho0;
   }
@@ -233,7 +234,7 @@ void Solver::sort_particles() {
     wall_sort_.sort(cells_scratch_, wall_.id, nc + 1);
     const auto& perm = wall_sort_.perm();
     for (auto* a : {&wall_.X, &wall_.Y, &wall_.x, &wall_.y, &wall_.vx, &wall_.vy, &wall_.awx, &wall_.awy,
-                    &wall_.NX, &wall_.NY, &wall_.nx, &wall_.ny,
+                    &wall_.NX, &wall_.NY, &wall_.nx, &wall_.ny, &wall_.reach,
                     &wall_.p, &wall_.rho, &wall_.c})
       permute(*a, perm, dscratch_);
     permute(wall_.id, perm, uscratch_);
@@ -280,8 +281,11 @@ void Solver::compute_wall_pressure() {
     if (c >= 0) {
       const double gax = -wall_.awx[w], gay = gy - wall_.awy[w];
       const double nwx = wall_.nx[w], nwy = wall_.ny[w];
+      // Fluid behind the dummy is not extrapolated from; nor, for a plate's
+      // far-side layer (negative reach), fluid behind the plate's mid-plane.
+      const double behind = std::min(0.0, wall_.reach[w]);
       for_each_within(start, f.x, f.y, c, nx, xw, yw, s2, [&](std::uint32_t j, double dx, double dy, double r2) {
-        if (dx * nwx + dy * nwy > 0.0) return;  // fluid behind this particle's face
+        if (dx * nwx + dy * nwy > behind) return;  // fluid behind this particle's face
         const double wk = kernel_.W_inside(r2);
         num += wk * (f.p[j] + f.rhos[j] * (gax * dx + gay * dy));
         den += wk;
@@ -315,7 +319,6 @@ void Solver::compute_interactions() {
   const bool no_tension = !prob_.physics.wall_tension;
   const double diff = 2.0 * prob_.physics.delta * h * prob_.physics.c0;
   const double hydro = prob_.physics.rho0 * g / (prob_.physics.c0 * prob_.physics.c0);
-  const double spacing = prob_.dx;
   FluidParticles& f = fluid_;
   const WallParticles& wl = wall_;
   double amax = 0;
@@ -346,7 +349,7 @@ void Solver::compute_interactions() {
       const std::size_t nf = gather(fs, fstart, f.x, f.y, c, nx, xi, yi, s2,
                                     [](std::uint32_t, double, double) { return true; });
       const std::size_t nw = gather(ws, wstart, wl.x, wl.y, c, nx, xi, yi, s2, [&](std::uint32_t j, double dx, double dy) {
-        return dummy_faces(wl, j, dx, dy, spacing);
+        return dummy_faces(wl, j, dx, dy);
       });
       double sdrho = 0, sdrhow = 0, sdiff = 0, sax = 0, say = 0;
       for (std::size_t k = 0; k < nf; ++k) {
@@ -406,7 +409,6 @@ void Solver::shepard_filter() {
   const WallParticles& wl = wall_;
   const auto& wstart = wall_sort_.start();
   const bool with_walls = prob_.physics.shepard_walls;
-  const double spacing = prob_.dx;
   dscratch_.resize(n);
   std::vector<double>& out = dscratch_;
 #pragma omp parallel for schedule(static)
@@ -428,7 +430,7 @@ void Solver::shepard_filter() {
         for (std::uint32_t j = wstart[c0 - kReach], e = wstart[c0 + kReach + 1]; j < e; ++j) {
           const double dx = f.x[i] - wl.x[j], dy = f.y[i] - wl.y[j];
           const double r2 = dx * dx + dy * dy;
-          if (r2 >= s2 || !dummy_faces(wl, j, dx, dy, spacing)) continue;
+          if (r2 >= s2 || !dummy_faces(wl, j, dx, dy)) continue;
           const double w = kernel_.W_inside(r2);
           num += w;               // dummy particles carry the same mass
           den += w / wl.rho[j];
@@ -440,18 +442,33 @@ void Solver::shepard_filter() {
   fluid_.rho.swap(dscratch_);
 }
 
-double Solver::adaptive_dt() const {
+double Solver::adaptive_dt(int* limiter) const {
   const double h = kernel_.h();
+  const double inf = std::numeric_limits<double>::infinity();
   const double dt_c = prob_.time.cfl * h / (max_sound_ + max_speed_);
-  const double dt_f = max_accel_ > 0 ? prob_.time.force_cfl * std::sqrt(h / max_accel_)
-                                     : std::numeric_limits<double>::infinity();
-  return std::min(dt_c, dt_f);
+  const double dt_f = max_accel_ > 0 ? prob_.time.force_cfl * std::sqrt(h / max_accel_) : inf;
+  // Monaghan's term diffuses momentum like nu = alpha h c / 8 (2D); the
+  // explicit diffusion limit dt <= 0.125 h^2 / nu then reads h / (alpha c).
+  // With the paper's alpha = 0.03 it is ~40x looser than the CFL step, but a
+  // scene with strong viscosity is held by it.
+  const double nu = prob_.physics.alpha * h * max_sound_ / 8.0;
+  const double dt_v = nu > 0 ? prob_.time.viscous_cfl * h * h / nu : inf;
+  const double dts[3] = {dt_c, dt_f, dt_v};
+  int k = 0;
+  for (int j = 1; j < 3; ++j)
+    if (dts[j] < dts[k]) k = j;
+  if (limiter) *limiter = k;
+  return dts[k];
 }
 
 double Solver::next_dt() const { return prob_.time.dt > 0 ? prob_.time.dt : adaptive_dt(); }
 
 void Solver::step() {
-  const double dt = next_dt();
+  int limiter = -1;
+  const double dt = prob_.time.dt > 0 ? prob_.time.dt : adaptive_dt(&limiter);
+  if (limiter >= 0) ++step_stats_.limited_by[limiter];
+  step_stats_.dt_min = step_ == 0 ? dt : std::min(step_stats_.dt_min, dt);
+  step_stats_.dt_max = std::max(step_stats_.dt_max, dt);
   const double hdt = 0.5 * dt;
   FluidParticles& f = fluid_;
   const std::size_t n = f.size();
@@ -677,6 +694,17 @@ std::optional<HealthIssue> Solver::check_health() const {
     }
   }
   if (found) return found;
+  // Particles carry constant equal masses, so the fluid mass is conserved
+  // exactly as long as every particle is still binned in the grid; one that
+  // left it would silently stop interacting.
+  const auto inside = fluid_sort_.start()[static_cast<std::size_t>(grid_.ncells())];
+  if (inside != n) {
+    HealthIssue hi;
+    hi.what = fmt::format("fluid mass not conserved: {} of {} particles left the neighbour grid", n - inside, n);
+    hi.t = t_;
+    hi.step = step_;
+    return hi;
+  }
   const double courant = max_sound_ * dt_ / kernel_.h();
   if (dt_ > 0 && courant > 2.0 * prob_.time.cfl) {
     HealthIssue hi;

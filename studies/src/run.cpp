@@ -14,6 +14,7 @@
 #include "geometry/build.hpp"
 #include "sph/io.hpp"
 #include "sph/solver.hpp"
+#include "studies/reference.hpp"
 #include "studies/scene_record.hpp"
 
 namespace studies {
@@ -98,6 +99,9 @@ RunResult run_scene(const geometry::Scene& scene, const RunOptions& opt) {
   sph::Problem problem = geometry::build_problem(scene);
   const auto kinds = geometry::body_kinds(problem);
   sph::Solver solver(std::move(problem));
+  std::map<std::string, ReferenceSeries> reference_series;
+  for (const auto& [name, ref] : scene.reference)
+    if (!ref.series.empty()) reference_series.emplace(name, read_reference_series(ref.series));
   if (write) prepare_output_dir(opt.out);
   const sph::Problem& P = solver.problem();
 
@@ -236,6 +240,12 @@ RunResult run_scene(const geometry::Scene& scene, const RunOptions& opt) {
   s["dx"] = scene.dx;
   s["h"] = solver.h();
   s["dt"] = scene.time.dt > 0 ? nlohmann::json(scene.time.dt) : nlohmann::json("adaptive");
+  {
+    const auto& st = solver.step_stats();
+    s["dt_range"] = {st.dt_min, st.dt_max};
+    if (scene.time.dt <= 0)
+      s["dt_limited_by"] = {{"cfl", st.limited_by[0]}, {"force", st.limited_by[1]}, {"viscous", st.limited_by[2]}};
+  }
   s["wall_seconds"] = r.wall_seconds;
   s["particle_steps_per_second"] = r.particle_steps_per_second;
   s["threads"] = r.threads;
@@ -257,26 +267,20 @@ RunResult run_scene(const geometry::Scene& scene, const RunOptions& opt) {
                         {"health", pt.health}};
   nlohmann::json probes = nlohmann::json::object();
   const PeakSettings ps = peak_settings(scene);
-  auto compare = [](nlohmann::json& pj, const std::vector<double>& rp) {
-    if (!pj.contains("peaks")) return;
-    nlohmann::json cmp = nlohmann::json::array();
-    for (std::size_t k = 0; k < rp.size(); ++k) {
-      nlohmann::json row = {{"reference", rp[k]}};
-      if (k < pj["peaks"].size()) {
-        const double v = pj["peaks"][k]["value"];
-        row["slosh"] = v;
-        row["error_percent"] = 100.0 * (v - rp[k]) / rp[k];
-      }
-      cmp.push_back(row);
-    }
-    pj["reference_peaks"] = cmp;
-  };
   for (const auto& name : r.probes.names) {
     nlohmann::json pj = peak_summary(r.probes, name, period, ps);
     auto ref = scene.reference.find(name);
-    if (ref != scene.reference.end() && !ref->second.peaks.empty()) {
-      compare(pj, ref->second.peaks);
-      if (pj.contains("filtered")) compare(pj["filtered"], ref->second.peaks);
+    if (ref != scene.reference.end()) {
+      // Error against data, one definition for every command (studies/reference.hpp).
+      if (!ref->second.peaks.empty()) {
+        if (pj.contains("peaks")) pj["reference_peaks"] = compare_peaks(pj["peaks"], ref->second.peaks);
+        if (pj.contains("filtered"))
+          pj["filtered"]["reference_peaks"] = compare_peaks(pj["filtered"]["peaks"], ref->second.peaks);
+      }
+      if (!ref->second.series.empty()) {
+        const auto* v = r.probes.column(name);
+        pj["reference_series"] = compare_series(r.probes.t, *v, reference_series.at(name)).to_json();
+      }
     }
     probes[name] = pj;
   }

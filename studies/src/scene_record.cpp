@@ -39,6 +39,9 @@ nlohmann::json scene_record(const geometry::Scene& s) {
   r["fluid"] = fluid;
   r["dx"] = s.dx;
   r["time"] = {{"end", s.time.end}, {"dt", s.time.dt}, {"cfl", s.time.cfl}, {"force_cfl", s.time.force_cfl}};
+  // The viscous criterion acts only on an adaptive step; a fixed-step scene's
+  // hash does not depend on it.
+  if (s.time.dt <= 0) r["time"]["viscous_cfl"] = s.time.viscous_cfl;
   const auto& p = s.physics;
   r["physics"] = {{"rho0", p.rho0},
                   {"c0", p.c0},

@@ -53,8 +53,22 @@ std::vector<sph::Vec2> plate_lattice(const Plate& plate, double dx);
 // Dummy particles of a whole baffle: each plate's lattice, leaving out points
 // already inside an earlier plate of the baffle (joined plates overlap), each
 // with the normal of its nearest exposed face (ties, at corners, average).
+//
+// A plate a few layers thick gives each face only the layers up to its
+// mid-plane (the rest belong to the other face and carry the other side's
+// pressure), where a tank wall gives its fluid tank.wall_layers layers. So
+// each exposed face also gets the layers its lattice would continue with
+// beyond the plate, down to wall_layers deep: far-side layers, with the face's
+// normal and a negative reach, seen only by that face's fluid. Without them a
+// 3-layer plate (0.024 m at dx = 0.008) leaves one face with a single layer
+// and fluid is pushed into the plate within about one roll period.
+//
+// reach: how far behind the dummy (along n) a fluid particle may lie and still
+// interact with it: the plate's mid-plane along n, T/2 - depth.
 struct BaffleDummies {
   std::vector<sph::Vec2> X, n;
+  std::vector<double> reach;
+  std::vector<bool> far_side;  // a far-side layer, outside the plate
 };
 BaffleDummies baffle_dummies(const Baffle& baffle, const TankSpec& tank, double dx);
 

@@ -37,6 +37,9 @@ struct TimeControl {
   double dt = 5.0e-5;   // fixed step, s (0 = adaptive)
   double cfl = 0.2;     // dt <= cfl * h / c   (paper eq. 17)
   double force_cfl = 0.25;  // adaptive: dt <= force_cfl * sqrt(h / |a|max)
+  // adaptive: dt <= viscous_cfl * h^2 / nu, with nu = alpha h c / 8 the kinematic
+  // viscosity Monaghan's term is equivalent to in 2D
+  double viscous_cfl = 0.125;
 };
 
 }  // namespace sph

@@ -32,6 +32,7 @@ struct WallParticles {
   std::vector<double> awx, awy;    // prescribed rigid-body acceleration
   std::vector<double> NX, NY;      // tank-frame unit normal of the nearest face (into the fluid)
   std::vector<double> nx, ny;      // the same normal in the inertial frame now
+  std::vector<double> reach;       // how far behind this particle (along n) fluid may lie and still interact, m
   std::vector<double> p, rho, c;   // extrapolated pressure, inverse-Tait density, sound speed
   std::vector<double> irho, prho;  // 1/rho and p/rho
   std::vector<std::uint16_t> body; // which solid (tank wall, baffle ...) the particle belongs to

@@ -62,6 +62,12 @@ struct Problem {
   // from fluid on that side, so a thin plate's two faces see their own fluid.
   // Empty: no side filter.
   std::vector<Vec2> wall_normal;
+  // How far (m) a fluid particle may lie behind each dummy, along its normal,
+  // and still interact with it: up to the mid-plane of a thin plate, so each
+  // face's dummies act on that face's fluid only. Empty: 1.5 dx for all (walls
+  // with nothing behind them). Negative for a plate's far-side layers, which
+  // lie beyond the mid-plane (see geometry::baffle_dummies).
+  std::vector<double> wall_reach;
   std::vector<std::string> body_names;
   std::vector<SolidBox> solids;
 

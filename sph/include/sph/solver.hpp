@@ -77,6 +77,13 @@ class Solver {
   std::optional<HealthIssue> check_health() const;
   double total_fluid_mass() const;
   double max_courant() const { return max_courant_; }
+  // Steps taken so far: the smallest and largest, and (adaptive step) how many
+  // were set by each criterion: CFL, force, viscous.
+  struct StepStats {
+    double dt_min = 0.0, dt_max = 0.0;
+    long limited_by[3] = {0, 0, 0};
+  };
+  const StepStats& step_stats() const { return step_stats_; }
   // Deepest a fluid particle has been found beyond a tank wall surface (m), over the health checks so far.
   double max_penetration() const { return max_penetration_; }
   std::array<double, 2> density_range() const;   // min, max of fluid rho / rho0
@@ -94,7 +101,7 @@ class Solver {
   void compute_interactions();
   void shepard_filter();
   void update_eos_from(const std::vector<double>& rho);
-  double adaptive_dt() const;
+  double adaptive_dt(int* limiter = nullptr) const;
 
   Problem prob_;
   GaussianKernel kernel_;
@@ -116,6 +123,7 @@ class Solver {
   long step_ = 0;
   double max_accel_ = 0.0, max_sound_ = 0.0, max_speed_ = 0.0;
   double max_courant_ = 0.0;
+  StepStats step_stats_;
   mutable double max_penetration_ = 0.0;
   PhaseTimes times_;
   bool moving_ = true;

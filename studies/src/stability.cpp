@@ -1,0 +1,129 @@
+#include "studies/stability.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <fmt/format.h>
+#include "geometry/scene.hpp"
+#include "sph/io.hpp"
+#include "studies/convergence.hpp"
+#include "studies/run.hpp"
+#include "studies/study_file.hpp"
+
+namespace studies {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+bool csv_has_nonfinite(const fs::path& csv) {
+  std::ifstream in(csv);
+  std::string line;
+  bool header = true;
+  while (std::getline(in, line)) {
+    if (header) { header = false; continue; }
+    std::string lower = line;
+    std::transform(lower.begin(), lower.end(), lower.begin(), [](unsigned char c) { return std::tolower(c); });
+    if (lower.find("nan") != std::string::npos || lower.find("inf") != std::string::npos) return true;
+  }
+  return false;
+}
+
+namespace {
+
+bool expected_stopped(const std::string& name) { return name.rfind("too_large_dt", 0) == 0; }
+
+}  // namespace
+
+json run_stability(const StabilityOptions& opt) {
+  const Study study = load_study(opt.study);
+  prepare_output_dir(opt.out);
+  json rows = json::array();
+  bool passed = true;
+  for (const auto& name : study.case_names) {
+    json row = {{"case", name}};
+    std::vector<std::string> over = opt.overrides;
+    try {
+      const geometry::Scene as_given = load_study_case(study, name, over);
+      if (opt.dx > 0) {
+        // The Courant number of each case is its point, so a fixed step moves with dx.
+        const auto extra = overrides_at(as_given, opt.dx, as_given.time.dt <= 0);
+        over.insert(over.end(), extra.begin(), extra.end());
+      }
+      if (opt.end_cap > 0 && as_given.time.end > opt.end_cap) over.push_back(fmt::format("time.end={:.17g}", opt.end_cap));
+      const geometry::Scene scene = load_study_case(study, name, over);
+      row["dx"] = scene.dx;
+      row["dt"] = scene.time.dt;
+      row["c0"] = scene.physics.c0;
+      row["end"] = scene.time.end;
+      RunOptions ro;
+      ro.out = opt.out / name;
+      ro.progress = opt.progress;
+      std::fprintf(stderr, "stability: %s ...\n", name.c_str());
+      const RunResult r = run_scene(scene, ro);
+      const json& s = r.summary;
+      row["status"] = r.status == "completed" ? "completed" : "caught";
+      if (!r.diagnosis.empty()) row["diagnosis"] = r.diagnosis;
+      row["t_reached"] = r.t_end;
+      row["steps"] = r.steps;
+      row["particles"] = r.particles;
+      row["wall_seconds"] = r.wall_seconds;
+      row["health"] = s["health"];
+      bool nonfinite = false;
+      for (const char* f : {"probes.csv", "gauges.csv", "loads.csv"}) nonfinite |= csv_has_nonfinite(ro.out / f);
+      row["nonfinite_in_output"] = nonfinite;
+      const auto& h = s["health"];
+      const bool mass_ok = h["fluid_mass_initial"].get<double>() == h["fluid_mass_final"].get<double>();
+      const double dlo = h["density_min_over_rho0"], dhi = h["density_max_over_rho0"], band = h["density_band"];
+      const bool band_ok = dlo >= 1.0 - band && dhi <= 1.0 + band;
+      const bool leak_ok = h["max_wall_penetration_dx"].get<double>() <= h["leak_tolerance_dx"].get<double>();
+      row["invariants_held"] = mass_ok && band_ok && leak_ok;
+      if (nonfinite) passed = false;
+      if (r.status == "completed" && !(mass_ok && band_ok && leak_ok)) passed = false;
+      if (r.status == "completed" && expected_stopped(name)) {
+        row["problem"] = "expected to be refused or caught, but completed";
+        passed = false;
+      }
+    } catch (const geometry::SceneError& e) {
+      row["status"] = "refused";
+      row["diagnosis"] = e.what();
+      if (!expected_stopped(name)) passed = false;  // a suite scene that does not load is a broken suite
+    }
+    rows.push_back(row);
+  }
+  json table = {{"study", study.name}, {"rows", rows}, {"passed", passed}};
+  if (opt.dx > 0) table["dx"] = opt.dx;
+  if (opt.end_cap > 0) table["end_cap"] = opt.end_cap;
+  sph::io::write_text_atomic(opt.out / "stability.json", table.dump(2) + "\n");
+  sph::io::write_text_atomic(opt.out / "stability.md", stability_markdown(table));
+  return table;
+}
+
+std::string stability_markdown(const json& t) {
+  std::string md =
+      "| case | dx / m | c0 / m/s | dt / s | result | t reached / s | rho/rho0 min-max | max Courant | deepest wall "
+      "penetration / dx | mass kept | NaN in output | wall / s | diagnosis |\n"
+      "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& r : t["rows"]) {
+    const std::string diag = r.value("diagnosis", std::string());
+    if (r["status"] == "refused") {
+      md += fmt::format("| {} | | | | refused at load | | | | | | no | | {} |\n", r["case"].get<std::string>(), diag);
+      continue;
+    }
+    const auto& h = r["health"];
+    md += fmt::format(
+        "| {} | {:g} | {:g} | {:.3g} | {} | {:.3f} | {:.4f}-{:.4f} | {:.3f} | {:.2f} | {} | {} | {:.1f} | {} |\n",
+        r["case"].get<std::string>(), r["dx"].get<double>(), r["c0"].get<double>(), r["dt"].get<double>(),
+        r["status"].get<std::string>() == "completed"
+            ? (r["invariants_held"].get<bool>() ? "completed, invariants held" : "completed, INVARIANT BROKEN")
+            : "caught",
+        r["t_reached"].get<double>(), h["density_min_over_rho0"].get<double>(), h["density_max_over_rho0"].get<double>(),
+        h["max_courant"].get<double>(), h["max_wall_penetration_dx"].get<double>(),
+        h["fluid_mass_initial"].get<double>() == h["fluid_mass_final"].get<double>() ? "exactly" : "NO",
+        r["nonfinite_in_output"].get<bool>() ? "YES" : "no", r["wall_seconds"].get<double>(),
+        diag + (r.contains("problem") ? " " + r["problem"].get<std::string>() : ""));
+  }
+  md += fmt::format("\nSuite {}.\n", t["passed"].get<bool>() ? "passed" : "FAILED");
+  return md;
+}
+
+}  // namespace studies
