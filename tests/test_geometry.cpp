@@ -5,7 +5,9 @@
 #include "support.hpp"
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <atomic>
+#include <optional>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -53,13 +55,23 @@ std::string error_of(const std::string& baffles, double dx = 0.006, const std::s
 struct Dummies {
   std::vector<sph::Vec2> X, n;
 };
+// The dummies of body b on the plates' own lattice: without the far-side
+// layers (outside the plates, or a second copy at a lattice point that
+// belongs to the other face), which the far-side test below checks.
 Dummies body(const sph::Problem& p, std::uint16_t b) {
   Dummies d;
-  for (std::size_t k = 0; k < p.wall.size(); ++k)
-    if (p.wall_body[k] == b) {
-      d.X.push_back(p.wall[k]);
-      d.n.push_back(p.wall_normal[k]);
-    }
+  for (std::size_t k = 0; k < p.wall.size(); ++k) {
+    if (p.wall_body[k] != b) continue;
+    bool in_solid = false;
+    for (const auto& s : p.solids)
+      in_solid = in_solid || (s.body == b && p.wall[k].x > s.lo.x && p.wall[k].x < s.hi.x && p.wall[k].y > s.lo.y &&
+                              p.wall[k].y < s.hi.y);
+    bool dup = false;
+    for (const auto& X : d.X) dup = dup || sph::norm(X - p.wall[k]) < 1e-9;
+    if (!in_solid || dup) continue;
+    d.X.push_back(p.wall[k]);
+    d.n.push_back(p.wall_normal[k]);
+  }
   return d;
 }
 
@@ -427,4 +439,59 @@ TEST_CASE("geometry: slosh draw writes a layout and a snapshot picture", "[geome
   std::ifstream log(dir.path / "log");
   const std::string text((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
   CHECK_THAT(text, Contains("give --case NAME") && Contains("case10") && Contains("case22"));
+}
+
+TEST_CASE("geometry: each face of a thin plate has wall_layers layers of its own, unseen from the other side",
+          "[geometry][walls]") {
+  // 0.024 m at dx = 0.008 is 3 layers: on its own lattice one face would get
+  // one layer and the other two (the mid-plane row goes to one face).
+  for (double dx : {0.008, 0.006}) {
+    INFO("dx = " << dx);
+    const auto sc = scene("[{type: vertical, x: 0.6, height: 0.144, thickness: 0.024}]", dx);
+    const sph::Problem p = geometry::build_problem(sc);
+    REQUIRE(p.wall_reach.size() == p.wall.size());
+    const int nl = layers(0.144, dx);
+    const double xl = 0.6 - 0.012, xr = 0.6 + 0.012, y = 0.144 / nl * (nl / 2 + 0.5);  // a lattice row
+    // Fluid half a spacing in front of each face, at mid-height.
+    for (int side : {-1, 1}) {
+      const sph::Vec2 F{side < 0 ? xl - 0.5 * dx : xr + 0.5 * dx, y};
+      const sph::Vec2 G{side < 0 ? xr + 0.5 * dx : xl - 0.5 * dx, y};  // the other side
+      std::vector<double> depths;
+      for (std::size_t k = 0; k < p.wall.size(); ++k) {
+        if (p.wall_body[k] != 1 || std::abs(p.wall[k].y - y) > 0.25 * dx) continue;
+        const sph::Vec2 r = F - p.wall[k], rg = G - p.wall[k];
+        const bool sees = r.x * p.wall_normal[k].x + r.y * p.wall_normal[k].y > -p.wall_reach[k];
+        const bool other_sees = rg.x * p.wall_normal[k].x + rg.y * p.wall_normal[k].y > -p.wall_reach[k];
+        if (sees) {
+          // no dummy acts on both sides' fluid: that would couple them through the plate
+          CHECK_FALSE(other_sees);
+          depths.push_back(std::abs(p.wall[k].x - (side < 0 ? xl : xr)));
+        }
+      }
+      std::sort(depths.begin(), depths.end());
+      REQUIRE(depths.size() == static_cast<std::size_t>(sc.tank.wall_layers));
+      for (std::size_t k = 0; k < depths.size(); ++k) CHECK(depths[k] == Approx((k + 0.5) * 0.024 / layers(0.024, dx)));
+    }
+  }
+}
+
+TEST_CASE("geometry: a 3-layer plate holds the fluid through a resonant roll", "[geometry][walls][physics]") {
+  // Before each face had its own layers, this scene put a particle into the
+  // plate (0.06 m = 3 layers at dx = 0.02) well inside the first second.
+  const std::string base = R"(
+tank: {length: 1.2, height: 0.6}
+fluid: {depth: 0.18}
+time: {end: 2.0, dt: 1.6e-4}
+motion: {type: roll, amplitude_deg: 8, omega: 3.357}
+output: {snapshot_every: 0, probe_every: 1.0e-3}
+)";
+  geometry::Scene sc = scene("[{type: vertical, x: 0.6, height: 0.18, thickness: 0.06}]", 0.02, base);
+  sph::Solver solver(geometry::build_problem(sc));
+  std::optional<sph::HealthIssue> issue;
+  while (solver.time() < sc.time.end - 1e-12 && !issue) {
+    solver.step();
+    if (solver.steps() % 20 == 0) issue = solver.check_health();
+  }
+  INFO((issue ? issue->message() : std::string("healthy")));
+  CHECK_FALSE(issue);
 }

@@ -322,6 +322,7 @@ BaffleDummies baffle_dummies(const Baffle& b, const TankSpec& tank, double dx) {
     }
   }
   // Far-side layers: continue each plate's lattice through its exposed faces.
+  const std::size_t n_real = d.X.size();
   const int layers = std::max(1, tank.wall_layers);
   for (const Face& f : faces) {
     const Plate& pl = b.plates[f.plate];
@@ -342,9 +343,14 @@ BaffleDummies baffle_dummies(const Baffle& b, const TankSpec& tank, double dx) {
       for (int k = 0; k < layers; ++k) {
         const double depth = (k + 0.5) * step;
         const sph::Vec2 P = q + depth * inward;
-        bool in_plate = false;
-        for (const Plate& other : b.plates) in_plate = in_plate || inside_or_on(P, other);
-        if (in_plate) continue;
+        // A lattice point of this face's own (its real dummy has this normal)
+        // needs no copy; one that belongs to the other face (beyond the
+        // mid-plane, or the mid-plane row itself) or lies beyond the plate gets
+        // one that only this face's fluid sees.
+        bool own = false;
+        for (std::size_t r = 0; r < n_real && !own; ++r)
+          own = sph::norm(d.X[r] - P) < 1e-6 * dx && d.n[r].x * f.n.x + d.n[r].y * f.n.y > 0.99;
+        if (own) continue;
         d.X.push_back(P);
         d.n.push_back(f.n);
         d.reach.push_back(0.5 * thick - depth);
