@@ -22,6 +22,16 @@ Vec2 Motion::to_tank(const RigidState& s, Vec2 x) const {
   return centre_ + Vec2{c * r.x + sn * r.y, -sn * r.x + c * r.y};
 }
 
+RigidFrame Motion::frame(const RigidState& s) const {
+  RigidFrame f;
+  f.c = std::cos(s.theta);
+  f.s = std::sin(s.theta);
+  f.centre = centre_;
+  f.d = s.d;
+  f.state = s;
+  return f;
+}
+
 // Rigid body: v = omega k x r + dv, r measured from the moving roll centre.
 Vec2 Motion::velocity(const RigidState& s, Vec2 x) const {
   const Vec2 r = x - centre_ - s.d;

@@ -187,14 +187,15 @@ void Solver::place_walls(double t) {
   rigid_ = prob_.motion->state(t);
   // A tank at rest pays for its wall kinematics once.
   if (!moving_ && step_ > 0) return;
-  const Motion& m = *prob_.motion;
-  const RigidState s = rigid_;
+  // cos and sin once per step, not four times per dummy (callgrind: the
+  // per-point transforms were 11% of a step's instructions).
+  const RigidFrame fr = prob_.motion->frame(rigid_);
   const std::size_t n = wall_.size();
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
-    const Vec2 x = m.to_world(s, {wall_.X[i], wall_.Y[i]});
-    const Vec2 v = m.velocity(s, x), a = m.acceleration(s, x);
-    const Vec2 nw = Motion::rotate(s, {wall_.NX[i], wall_.NY[i]});
+    const Vec2 x = fr.to_world({wall_.X[i], wall_.Y[i]});
+    const Vec2 v = fr.velocity(x), a = fr.acceleration(x);
+    const Vec2 nw = fr.rotate({wall_.NX[i], wall_.NY[i]});
     wall_.nx[i] = nw.x; wall_.ny[i] = nw.y;
     wall_.x[i] = x.x; wall_.y[i] = x.y;
     wall_.vx[i] = v.x; wall_.vy[i] = v.y;
@@ -271,6 +272,8 @@ void Solver::compute_wall_pressure() {
   const double pmin = prob_.physics.wall_pressure_min;
   const double rho0 = prob_.physics.rho0;
   const FluidParticles& f = fluid_;
+  const double p_dry = clamp ? std::max(0.0, pmin) : 0.0;
+  const double c_dry = eos_.sound_speed(rho0), irho_dry = 1.0 / rho0;
   // Dynamic chunks: the dummies with fluid nearby are bunched where the liquid
   // lies (the bottom rows), so equal static halves leave one thread idle.
 #pragma omp parallel for schedule(dynamic, 64)
@@ -291,10 +294,20 @@ void Solver::compute_wall_pressure() {
         den += wk;
       });
     }
-    double p = den > 0 ? num / den : 0.0;
+    if (den == 0.0) {
+      // No fluid in reach (a dry wall, the roof): no fluid particle can feel
+      // this dummy either, so it takes the resting state without an EOS call.
+      wall_.p[w] = p_dry;
+      wall_.rho[w] = rho0;
+      wall_.c[w] = c_dry;
+      wall_.irho[w] = irho_dry;
+      wall_.prho[w] = p_dry * irho_dry;
+      continue;
+    }
+    double p = num / den;
     if (clamp) p = std::max(p, pmin);
     wall_.p[w] = p;
-    wall_.rho[w] = den > 0 ? eos_.density(p) : rho0;
+    wall_.rho[w] = eos_.density(p);
     wall_.c[w] = eos_.sound_speed(wall_.rho[w]);
     wall_.irho[w] = 1.0 / wall_.rho[w];
     wall_.prho[w] = p * wall_.irho[w];

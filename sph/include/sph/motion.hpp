@@ -15,6 +15,25 @@ struct RigidState {
   Vec2 d, dv, da;                                // translation, its velocity and acceleration
 };
 
+// One state's transform with its cos and sin evaluated once, for loops over
+// many points (every dummy particle, every step). Same arithmetic, in the
+// same order, as Motion's per-point functions, so results are identical.
+struct RigidFrame {
+  double c = 1.0, s = 0.0;
+  Vec2 centre, d;
+  RigidState state;
+  Vec2 rotate(Vec2 v) const { return {c * v.x - s * v.y, s * v.x + c * v.y}; }
+  Vec2 to_world(Vec2 X) const { return centre + rotate(X - centre) + d; }
+  Vec2 velocity(Vec2 x) const {
+    const Vec2 r = x - centre - d;
+    return state.omega * Vec2{-r.y, r.x} + state.dv;
+  }
+  Vec2 acceleration(Vec2 x) const {
+    const Vec2 r = x - centre - d;
+    return state.alpha * Vec2{-r.y, r.x} - (state.omega * state.omega) * r + state.da;
+  }
+};
+
 // Prescribed tank motion. Position, velocity and acceleration of a point come
 // from one state so they are always consistent with each other.
 class Motion {
@@ -34,6 +53,7 @@ class Motion {
   static Vec2 rotate(const RigidState& s, Vec2 v);
   Vec2 velocity(const RigidState& s, Vec2 x_world) const;
   Vec2 acceleration(const RigidState& s, Vec2 x_world) const;
+  RigidFrame frame(const RigidState& s) const;
 
  protected:
   Vec2 centre_;
