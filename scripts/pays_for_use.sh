@@ -23,7 +23,7 @@ for v in $(printf "%s\n" "${!variants[@]}" | sort); do
   ann=$(callgrind_annotate --inclusive=yes "$out/$v.callgrind" 2>/dev/null || true)
   ir() { printf "%s\n" "$ann" | grep -m1 -E "$1" | awk '{gsub(",","",$1); print $1+0}' || true; }
   total=$(ir "PROGRAM TOTALS")
+  pp=$(ir 'Solver::probe_pressures'); gg=$(ir 'Solver::gauge_levels')
   printf "%-20s %16s %16s %16s %16s %16s\n" "$v" "$total" "$(ir 'Solver::compute_wall_pressure\(\) \[')" \
-    "$(ir 'Solver::place_walls')" "$(ir 'Solver::sort_particles')" \
-    "$(( $(ir 'Solver::probe_pressures' | sed 's/^$/0/') + $(ir 'Solver::gauge_levels' | sed 's/^$/0/') ))"
+    "$(ir 'Solver::place_walls')" "$(ir 'Solver::sort_particles')" "$(( ${pp:-0} + ${gg:-0} ))"
 done
