@@ -12,6 +12,8 @@
 #include "commands.hpp"
 #include "draw.hpp"
 #include "plot_cmd.hpp"
+#include "report_cmd.hpp"
+#include "study_cmd.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"slosh: 2D SPH sloshing in rolling tanks, and baffle design"};
@@ -54,6 +56,14 @@ int main(int argc, char** argv) {
   auto* draw = app.add_subcommand("draw", "draw a scene's layout to scale, or a snapshot coloured by pressure (PNG)");
   slosh::add_draw_options(*draw, draw_args);
 
+  slosh::StudyArgs study_args;
+  auto* study = app.add_subcommand("study", "run every case of a study into one folder, resumably, with a summary CSV");
+  slosh::add_study_options(*study, study_args);
+
+  slosh::ReportArgs report_args;
+  auto* report = app.add_subcommand("report", "the paper's Tables 3 and 4 from finished study folders (markdown, CSV)");
+  slosh::add_report_options(*report, report_args);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -66,6 +76,8 @@ int main(int argc, char** argv) {
     if (*validate) return slosh::cmd_validate(val_args);
     if (*draw) return slosh::cmd_draw(draw_args);
     if (*plot) return slosh::cmd_plot(plot_args);
+    if (*study) return slosh::cmd_study(study_args);
+    if (*report) return slosh::cmd_report(report_args);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "slosh: error: %s\n", e.what());
     return 1;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <stdexcept>
 
@@ -35,6 +36,69 @@ std::vector<Peak> impact_peaks(const std::vector<double>& t, const std::vector<d
     for (std::size_t k = i + 1; k < n && !falls; ++k) falls = v[k] < threshold;
     if (!falls) continue;
     out.push_back({t[i], v[i]});
+  }
+  return out;
+}
+
+double record_mean(const std::vector<double>& t, const std::vector<double>& v, const PeakOptions& opt) {
+  if (t.size() != v.size()) throw std::invalid_argument("record_mean: t and v differ in length");
+  std::size_t first = 0;
+  while (first < t.size() && t[first] < opt.t_min) ++first;
+  if (first >= t.size()) return 0.0;
+  return std::accumulate(v.begin() + static_cast<long>(first), v.end(), 0.0) / static_cast<double>(v.size() - first);
+}
+
+std::vector<Impact> impact_structure(const std::vector<double>& t, const std::vector<double>& v,
+                                     const std::vector<Peak>& peaks, const PeakOptions& opt,
+                                     const StructureOptions& so) {
+  if (t.size() != v.size()) throw std::invalid_argument("impact_structure: t and v differ in length");
+  if (!(opt.period > 0)) throw std::invalid_argument("impact_structure: period must be > 0");
+  std::vector<Impact> out;
+  const std::size_t n = v.size();
+  if (n == 0) return out;
+  const double base = record_mean(t, v, opt);
+  const double half = 0.5 * opt.period;
+  const double gap = so.min_gap * opt.period;
+  for (const Peak& pk : peaks) {
+    Impact im;
+    im.peak = pk;
+    // The peak's sample: the first at its time (impact_peaks took it from t).
+    const std::size_t p = static_cast<std::size_t>(std::lower_bound(t.begin(), t.end(), pk.t) - t.begin());
+    if (p >= n) {
+      im.t_start = im.t_end = pk.t;
+      out.push_back(im);
+      continue;
+    }
+    std::size_t lo = p, hi = p;  // inclusive bounds of the impact
+    while (lo > 0 && v[lo - 1] > base && t[lo - 1] >= pk.t - half) --lo;
+    while (hi + 1 < n && v[hi + 1] > base && t[hi + 1] <= pk.t + half) ++hi;
+    im.t_start = t[lo];
+    im.t_end = t[hi];
+    const double need = so.min_dip * (v[p] - base);
+    double best = -std::numeric_limits<double>::infinity();
+    // Walk outwards from the peak on each side, carrying the lowest value
+    // passed, so each candidate is judged by the dip that separates it from
+    // the peak. A candidate must be a strict local maximum inside the impact,
+    // so the impact's edges (still falling or rising) never count.
+    auto scan = [&](long dir) {
+      double lowest = v[p];
+      for (long k = static_cast<long>(p) + dir; k > static_cast<long>(lo) && k < static_cast<long>(hi); k += dir) {
+        const auto u = static_cast<std::size_t>(k);
+        const bool local_max = v[u - 1] < v[u] && v[u] >= v[u + 1];
+        if (local_max && std::abs(t[u] - pk.t) >= gap && v[u] - lowest >= need) {
+          if (v[u] > best || (v[u] == best && t[u] < im.secondary.t)) {
+            best = v[u];
+            im.is_double = true;
+            im.secondary = {t[u], v[u]};
+            im.dip = lowest;
+          }
+        }
+        lowest = std::min(lowest, v[u]);
+      }
+    };
+    scan(-1);
+    scan(+1);
+    out.push_back(im);
   }
   return out;
 }

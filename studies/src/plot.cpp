@@ -67,6 +67,7 @@ void check_spec(const PlotSpec& spec) {
     check_one_line("series file name", s.csv);
     check_one_line("series title", s.title);
     check_one_line("series style", s.style);
+    check_one_line("series using", s.using_spec);
   }
 }
 
@@ -224,7 +225,8 @@ std::string gnuplot_script(const PlotSpec& spec, const std::string& terminal,
   for (std::size_t i = 0; i < spec.series.size(); ++i) {
     const Series& ser = spec.series[i];
     if (i) s += ", \\\n     ";
-    s += fmt::format("{} skip 1 using {}:{} with {} {}", gp_quote(ser.csv), ser.xcol, ser.ycol,
+    const std::string cols = ser.using_spec.empty() ? fmt::format("{}:{}", ser.xcol, ser.ycol) : ser.using_spec;
+    s += fmt::format("{} skip 1 using {} with {} {}", gp_quote(ser.csv), cols,
                      ser.style.empty() ? std::string("lines") : ser.style,
                      ser.title.empty() ? std::string("notitle") : "title " + gp_quote(ser.title));
   }

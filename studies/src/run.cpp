@@ -47,30 +47,54 @@ PeakSettings peak_settings(const geometry::Scene& scene) {
   return {scene.peak_filter_hz, scene.peak_min_rise};
 }
 
-nlohmann::json peak_summary(const History& h, const std::string& column, double period, const PeakSettings& ps) {
+nlohmann::json peak_summary(const std::vector<double>& t, const std::vector<double>& v, double period,
+                            const PeakSettings& ps) {
   nlohmann::json j;
-  const auto* v = h.column(column);
-  if (!v || period <= 0) return j;
+  if (period <= 0 || t.size() != v.size()) return j;
   PeakOptions opt;
   opt.period = period;
   opt.t_min = 0.25 * period;
   opt.min_rise = ps.min_rise;
   auto put = [&](nlohmann::json& dst, const std::vector<double>& series) {
-    const auto peaks = impact_peaks(h.t, series, opt);
+    const auto peaks = impact_peaks(t, series, opt);
     dst["peaks"] = nlohmann::json::array();
     for (const auto& p : peaks) dst["peaks"].push_back({{"t", p.t}, {"value", p.value}});
     dst["mean_peak"] = mean_of(peaks);
     dst["max_peak"] = max_of(peaks);
+    nlohmann::json impacts = nlohmann::json::array();
+    int doubles = 0;
+    double secondary_sum = 0.0;
+    for (const Impact& im : impact_structure(t, series, peaks, opt, ps.structure)) {
+      nlohmann::json e = {{"t", im.peak.t}, {"value", im.peak.value}, {"t_start", im.t_start},
+                          {"t_end", im.t_end}, {"double", im.is_double}};
+      e["secondary"] = im.is_double ? nlohmann::json{{"t", im.secondary.t}, {"value", im.secondary.value}}
+                                    : nlohmann::json(nullptr);
+      e["dip"] = im.is_double ? nlohmann::json(im.dip) : nlohmann::json(nullptr);
+      if (im.is_double) {
+        ++doubles;
+        secondary_sum += im.secondary.value;
+      }
+      impacts.push_back(e);
+    }
+    dst["impacts"] = impacts;
+    dst["double_peaks"] = doubles;
+    dst["mean_secondary"] = doubles > 0 ? secondary_sum / doubles : 0.0;
   };
-  put(j, *v);
-  if (ps.filter_hz > 0 && h.t.size() > 2) {
-    const double dt = (h.t.back() - h.t.front()) / static_cast<double>(h.t.size() - 1);
+  put(j, v);
+  if (ps.filter_hz > 0 && t.size() > 2) {
+    const double dt = (t.back() - t.front()) / static_cast<double>(t.size() - 1);
     nlohmann::json f;
     f["filter_hz"] = ps.filter_hz;
-    put(f, lowpass(*v, dt, ps.filter_hz));
+    put(f, lowpass(v, dt, ps.filter_hz));
     j["filtered"] = f;
   }
   return j;
+}
+
+nlohmann::json peak_summary(const History& h, const std::string& column, double period, const PeakSettings& ps) {
+  const auto* v = h.column(column);
+  if (!v) return nlohmann::json();
+  return peak_summary(h.t, *v, period, ps);
 }
 
 namespace {

@@ -29,6 +29,44 @@ struct PeakOptions {
 std::vector<Peak> impact_peaks(const std::vector<double>& t, const std::vector<double>& v,
                                const PeakOptions& opt);
 
+// Mean of the record over the candidate part (t >= opt.t_min): the level
+// impact_peaks measures its threshold from, and the base an impact rises from.
+double record_mean(const std::vector<double>& t, const std::vector<double>& v, const PeakOptions& opt);
+
+// The double-peak structure of sloshing impacts (docs/peaks.md): a wall
+// pressure record at resonance shows the impact spike, a dip, and a second,
+// broader maximum as the run-up along the wall falls back, all within one
+// impact. impact_peaks keeps only the larger of the two; this says whether
+// the other exists, and where.
+struct StructureOptions {
+  // The second maximum must stand this fraction of the primary's height
+  // (above the record mean) above the lowest value between the two: ringing
+  // and noise on one crest make shallow notches, not a second peak.
+  double min_dip = 0.2;
+  // ... and lie at least this fraction of the period from the primary, so
+  // the jagged top of a single spike does not count as two maxima.
+  double min_gap = 0.05;
+};
+
+struct Impact {
+  Peak peak;                        // the impact peak, as impact_peaks found it
+  double t_start = 0.0, t_end = 0.0;  // the impact: the record above its mean, within +-T/2 of the peak
+  bool is_double = false;
+  Peak secondary;                   // when is_double: the second maximum
+  double dip = 0.0;                 // when is_double: the lowest value between the two maxima
+};
+
+// The impact around each of peaks (from impact_peaks with the same t, v,
+// opt). The impact is the stretch around the peak where v stays above
+// record_mean, cut at +-T/2. It is double when it holds a strict local
+// maximum s (v[s-1] < v[s] >= v[s+1], inside the impact) other than the peak
+// with |t_s - t_peak| >= min_gap T and v[s] - min(v between peak and s) >=
+// min_dip (v_peak - mean); of several such maxima, the largest (ties: the
+// earliest) is the secondary.
+std::vector<Impact> impact_structure(const std::vector<double>& t, const std::vector<double>& v,
+                                     const std::vector<Peak>& peaks, const PeakOptions& opt,
+                                     const StructureOptions& so = {});
+
 double mean_of(const std::vector<Peak>& peaks);
 double max_of(const std::vector<Peak>& peaks);
 

@@ -18,6 +18,9 @@ struct Series {
   int ycol = 2;
   std::string title;               // legend entry; empty: no legend entry
   std::string style = "lines";     // gnuplot "with ..." text, e.g. "linespoints lw 2"
+  // When set, the gnuplot "using" text instead of xcol:ycol, for styles that
+  // take more columns or labels: "0:2:3:xtic(1)" for bars with error bars.
+  std::string using_spec{};
 };
 
 struct PlotSpec {

@@ -46,12 +46,23 @@ RunResult run_scene(const geometry::Scene& scene, const RunOptions& opt);
 struct PeakSettings {
   double filter_hz = 10.0;
   double min_rise = 0.25;
+  // Not scene keys: the scene hash would then have to change for every
+  // finished run; fixed definitions (docs/peaks.md) keep old runs comparable.
+  StructureOptions structure{};
 };
 PeakSettings peak_settings(const geometry::Scene& scene);
 
 // Peak statistics of one history column, as stored in summary.json: raw
 // impact peaks, and the same on the zero-phase low-pass filtered history.
+// Each holds "peaks" [{t, value}], "mean_peak", "max_peak", and the
+// structure of each impact: "impacts" [{t, value, t_start, t_end, double,
+// secondary: {t, value} | null, dip | null}] parallel to "peaks",
+// "double_peaks" (how many impacts are double) and "mean_secondary" (mean of
+// the secondary maxima, 0 when none).
 nlohmann::json peak_summary(const History& h, const std::string& column, double period, const PeakSettings& ps);
+// The same for a series given directly (t and v of equal length).
+nlohmann::json peak_summary(const std::vector<double>& t, const std::vector<double>& v, double period,
+                            const PeakSettings& ps);
 
 // Check that an output folder can be created and written, before any work.
 void prepare_output_dir(const std::filesystem::path& dir);

@@ -1,0 +1,70 @@
+// slosh study: a thin layer over studies::run_study, which owns the rules for
+// what is reused and what is rerun.
+#include "study_cmd.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <stdexcept>
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+#include "studies/study_file.hpp"
+#include "studies/study_runner.hpp"
+
+namespace slosh {
+
+void add_study_options(CLI::App& sub, StudyArgs& a) {
+  sub.add_option("study", a.study, "study YAML file (study, base, cases)")->required()->check(CLI::ExistingFile);
+  sub.add_option("--out", a.out, "output folder: DIR/<case>/ per case, DIR/summary.csv")->required();
+  sub.add_option("--case", a.cases, "run only this case (repeatable; default: every case)");
+  sub.add_option("--set", a.overrides, "override a scene key of every case: key.path=value (repeatable)");
+  sub.add_option("--parallel-cases", a.parallel_cases,
+                 "cases run at the same time, each with max(1, threads / N) OpenMP threads")
+      ->check(CLI::PositiveNumber);
+  sub.add_flag("--dry-run", a.dry_run, "say which cases would be skipped or run; write nothing");
+  sub.add_flag("--no-progress", a.no_progress, "no progress line within a case");
+}
+
+int cmd_study(const StudyArgs& a) {
+  if (!studies::is_study_file(a.study))
+    throw std::runtime_error(fmt::format("{} is a scene file, not a study file (a study has the top-level keys study, "
+                                         "base and cases); run a scene with slosh run",
+                                         a.study));
+  const studies::Study st = studies::load_study(a.study);
+  studies::StudyRunOptions opt;
+  opt.out = a.out;
+  opt.cases = a.cases;
+  opt.overrides = a.overrides;
+  opt.parallel_cases = a.parallel_cases;
+  // Cases side by side share the cores; one case alone keeps --threads as given.
+  if (a.parallel_cases > 1) opt.threads_per_case = std::max(1, omp_get_max_threads() / a.parallel_cases);
+  opt.dry_run = a.dry_run;
+  opt.progress = !a.no_progress;
+  const auto t0 = std::chrono::steady_clock::now();
+  const studies::StudyRunResult r = studies::run_study(st, opt);
+  if (a.dry_run) return r.busy > 0 ? 4 : 0;
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::printf("study %s: %zu case(s): %d ran, %d skipped, %d busy, %d unstable in %.1f s; summary %s\n",
+              st.name.c_str(), r.cases.size(), r.ran, r.skipped, r.busy, r.unstable, wall, r.summary_csv.c_str());
+  std::vector<std::string> unstable, busy;
+  for (const auto& c : r.cases) {
+    if (c.status == "unstable") unstable.push_back(c.name);
+    if (c.action == "busy") busy.push_back(c.name);
+  }
+  // An incomplete study outranks an unstable case: its summary is not final.
+  if (!busy.empty()) {
+    std::fprintf(stderr, "slosh: %zu case(s) busy, being written by another process (%s): rerun when they finish\n",
+                 busy.size(), fmt::format("{}", fmt::join(busy, ", ")).c_str());
+    return 4;
+  }
+  if (!unstable.empty()) {
+    std::fprintf(stderr, "slosh: %zu case(s) unstable (%s): see their summary.json diagnosis\n", unstable.size(),
+                 fmt::format("{}", fmt::join(unstable, ", ")).c_str());
+    return 3;
+  }
+  return 0;
+}
+
+}  // namespace slosh
