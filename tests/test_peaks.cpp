@@ -3,6 +3,7 @@
 #include <cmath>
 #include <random>
 #include "studies/peaks.hpp"
+#include "studies/run.hpp"
 
 using studies::impact_peaks;
 using studies::PeakOptions;
@@ -89,4 +90,143 @@ TEST_CASE("peaks: the start-up window and a record cut mid-impact give no peak",
   const auto p = impact_peaks(t, v, o);
   REQUIRE(p.size() == 1);  // not the start-up spike at 0.05 s, not the rising end
   CHECK(p[0].t == Approx(1.5).margin(1e-3));
+}
+
+// ------------------------------------------------------------ impact structure
+
+namespace {
+// A record of four impacts, one per period: an impact spike of height a1 at
+// t0 + k T, and (from the second impact on, as at resonance in the paper) a
+// broader maximum of height a2 at t0 + lag + k T, over a floor of 300.
+std::vector<double> impact_train(const std::vector<double>& t, double a1, double a2, double lag) {
+  std::vector<double> v(t.size());
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    v[i] = 300;
+    for (int k = 0; k < 4; ++k) {
+      v[i] += pulse(t[i], 0.9 + k * kT, a1, 0.03);
+      if (k > 0) v[i] += pulse(t[i], 0.9 + lag + k * kT, a2, 0.08);
+    }
+  }
+  return v;
+}
+PeakOptions period_opts() {
+  PeakOptions o;
+  o.period = kT;
+  o.t_min = 0.25 * kT;
+  return o;
+}
+}  // namespace
+
+TEST_CASE("peaks: single impacts have no second maximum", "[peaks]") {
+  const auto t = times(8.0, 1e-3);
+  const auto v = impact_train(t, 2500, 0.0, 0.35);
+  const auto o = period_opts();
+  const auto peaks = impact_peaks(t, v, o);
+  REQUIRE(peaks.size() == 4);
+  const auto s = studies::impact_structure(t, v, peaks, o);
+  REQUIRE(s.size() == 4);
+  for (const auto& im : s) {
+    CHECK_FALSE(im.is_double);
+    // the window: the period centred on the peak
+    CHECK(im.t_start == Approx(std::max(0.0, im.peak.t - 0.5 * kT)).margin(2e-3));
+    CHECK(im.t_end == Approx(std::min(8.0, im.peak.t + 0.5 * kT)).margin(2e-3));
+  }
+}
+
+TEST_CASE("peaks: a double impact reports its second maximum, time and value", "[peaks]") {
+  const auto t = times(8.0, 1e-3);
+  const auto v = impact_train(t, 2000, 1500, 0.35);
+  const auto o = period_opts();
+  const auto peaks = impact_peaks(t, v, o);
+  REQUIRE(peaks.size() == 4);
+  const auto s = studies::impact_structure(t, v, peaks, o);
+  REQUIRE(s.size() == 4);
+  CHECK_FALSE(s[0].is_double);  // the first impact is a single spike
+  for (int k = 1; k < 4; ++k) {
+    INFO("impact " << k);
+    CHECK(s[k].peak.t == Approx(0.9 + k * kT).margin(2e-3));
+    REQUIRE(s[k].is_double);
+    CHECK(s[k].secondary.t == Approx(1.25 + k * kT).margin(5e-3));
+    CHECK(s[k].secondary.value == Approx(300 + 1500).epsilon(0.02));
+    CHECK(s[k].dip < s[k].secondary.value - 0.2 * (s[k].peak.value - 300));
+    CHECK(s[k].peak.t < s[k].secondary.t);
+  }
+
+  // The second maximum may be the larger: then it is the impact peak and the
+  // spike is reported as the secondary, before it.
+  const auto w = impact_train(t, 1500, 2000, 0.35);
+  const auto pw = impact_peaks(t, w, o);
+  REQUIRE(pw.size() == 4);
+  const auto sw = studies::impact_structure(t, w, pw, o);
+  for (int k = 1; k < 4; ++k) {
+    REQUIRE(sw[k].is_double);
+    CHECK(sw[k].peak.t == Approx(1.25 + k * kT).margin(5e-3));
+    CHECK(sw[k].secondary.t == Approx(0.9 + k * kT).margin(2e-3));
+  }
+}
+
+TEST_CASE("peaks: a shallow notch or a jagged crest is not a second peak", "[peaks]") {
+  const auto t = times(8.0, 1e-3);
+  const auto o = period_opts();
+  // Two broad maxima so close that the dip between them is under 20% of the height.
+  std::vector<double> v(t.size());
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    v[i] = 300;
+    for (int k = 0; k < 4; ++k) v[i] += pulse(t[i], 0.9 + k * kT, 2000, 0.08) + pulse(t[i], 1.05 + k * kT, 1900, 0.08);
+  }
+  const auto peaks = impact_peaks(t, v, o);
+  REQUIRE(peaks.size() == 4);
+  for (const auto& im : studies::impact_structure(t, v, peaks, o)) CHECK_FALSE(im.is_double);
+  // Ripple on a single crest: deep enough, but within min_gap (0.05 T) of the peak.
+  std::vector<double> r(t.size());
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    r[i] = 300;
+    for (int k = 0; k < 4; ++k) r[i] += pulse(t[i], 0.9 + k * kT, 2000, 0.05) + pulse(t[i], 0.96 + k * kT, 900, 0.008);
+  }
+  const auto pr = impact_peaks(t, r, o);
+  REQUIRE(pr.size() == 4);
+  for (const auto& im : studies::impact_structure(t, r, pr, o)) CHECK_FALSE(im.is_double);
+}
+
+TEST_CASE("peaks: with noise, the filtered record keeps the double structure and no false doubles", "[peaks]") {
+  const double dt = 5e-4;
+  const auto t = times(8.0, dt);
+  std::mt19937 rng(7);
+  std::normal_distribution<double> noise(0.0, 150.0);
+  auto noisy = [&](std::vector<double> v) {
+    for (auto& x : v) x += noise(rng);
+    return v;
+  };
+  const auto o = period_opts();
+  const auto dbl = studies::lowpass(noisy(impact_train(t, 2000, 1500, 0.35)), dt, 10.0);
+  const auto pd = impact_peaks(t, dbl, o);
+  REQUIRE(pd.size() == 4);
+  const auto sd = studies::impact_structure(t, dbl, pd, o);
+  CHECK_FALSE(sd[0].is_double);
+  for (int k = 1; k < 4; ++k) {
+    REQUIRE(sd[k].is_double);
+    CHECK(sd[k].secondary.t == Approx(1.25 + k * kT).margin(0.03));
+  }
+  const auto one = studies::lowpass(noisy(impact_train(t, 2500, 0.0, 0.35)), dt, 10.0);
+  const auto p1 = impact_peaks(t, one, o);
+  REQUIRE(p1.size() == 4);
+  for (const auto& im : studies::impact_structure(t, one, p1, o)) CHECK_FALSE(im.is_double);
+}
+
+TEST_CASE("peaks: peak_summary adds the structure and keeps its keys", "[peaks]") {
+  const auto t = times(8.0, 1e-3);
+  const auto v = impact_train(t, 2000, 1500, 0.35);
+  studies::PeakSettings ps;
+  ps.filter_hz = 10.0;
+  const auto j = studies::peak_summary(t, v, kT, ps);
+  for (const char* k : {"peaks", "mean_peak", "max_peak", "impacts", "double_peaks", "mean_secondary", "filtered"})
+    CHECK(j.contains(k));
+  CHECK(j["peaks"].size() == 4);
+  REQUIRE(j["impacts"].size() == 4);
+  CHECK(j["double_peaks"] == 3);
+  CHECK(j["impacts"][0]["double"] == false);
+  CHECK(j["impacts"][0]["secondary"].is_null());
+  CHECK(j["impacts"][1]["secondary"]["t"].get<double>() == Approx(1.25 + kT).margin(5e-3));
+  CHECK(j["mean_secondary"].get<double>() == Approx(1800).epsilon(0.02));
+  CHECK(j["filtered"].contains("double_peaks"));
 }

@@ -55,23 +55,34 @@ std::vector<Impact> impact_structure(const std::vector<double>& t, const std::ve
   if (!(opt.period > 0)) throw std::invalid_argument("impact_structure: period must be > 0");
   std::vector<Impact> out;
   const std::size_t n = v.size();
-  if (n == 0) return out;
+  if (n < 3 || peaks.empty()) {
+    for (const Peak& pk : peaks) out.push_back({pk, pk.t, pk.t, false, {}, 0.0});
+    return out;
+  }
+  // The same levels as impact_peaks: a second maximum must be impact-sized.
+  std::size_t first = 0;
+  while (first < n && t[first] < opt.t_min) ++first;
   const double base = record_mean(t, v, opt);
+  const double vmax = first < n ? *std::max_element(v.begin() + static_cast<long>(first), v.end()) : base;
+  const double threshold = base + opt.min_rise * (vmax - base);
   const double half = 0.5 * opt.period;
   const double gap = so.min_gap * opt.period;
-  for (const Peak& pk : peaks) {
+  auto index_of = [&](double tt) {
+    return static_cast<std::size_t>(std::lower_bound(t.begin(), t.end(), tt) - t.begin());
+  };
+  for (std::size_t q = 0; q < peaks.size(); ++q) {
+    const Peak& pk = peaks[q];
     Impact im;
     im.peak = pk;
-    // The peak's sample: the first at its time (impact_peaks took it from t).
-    const std::size_t p = static_cast<std::size_t>(std::lower_bound(t.begin(), t.end(), pk.t) - t.begin());
-    if (p >= n) {
-      im.t_start = im.t_end = pk.t;
-      out.push_back(im);
-      continue;
-    }
-    std::size_t lo = p, hi = p;  // inclusive bounds of the impact
-    while (lo > 0 && v[lo - 1] > base && t[lo - 1] >= pk.t - half) --lo;
-    while (hi + 1 < n && v[hi + 1] > base && t[hi + 1] <= pk.t + half) ++hi;
+    const std::size_t p = std::min(index_of(pk.t), n - 1);
+    // One period centred on the peak, shared with a neighbouring impact peak
+    // closer than T at the midpoint: each maximum belongs to the nearer impact.
+    double t_hi = pk.t + half, t_lo = pk.t - half;
+    if (q + 1 < peaks.size()) t_hi = std::min(t_hi, 0.5 * (pk.t + peaks[q + 1].t));
+    if (q > 0) t_lo = std::max(t_lo, 0.5 * (pk.t + peaks[q - 1].t));
+    const std::size_t hi =
+        std::max(p, static_cast<std::size_t>(std::upper_bound(t.begin(), t.end(), t_hi) - t.begin()) - 1);
+    const std::size_t lo = std::min(index_of(t_lo), p);
     im.t_start = t[lo];
     im.t_end = t[hi];
     const double need = so.min_dip * (v[p] - base);
@@ -85,7 +96,7 @@ std::vector<Impact> impact_structure(const std::vector<double>& t, const std::ve
       for (long k = static_cast<long>(p) + dir; k > static_cast<long>(lo) && k < static_cast<long>(hi); k += dir) {
         const auto u = static_cast<std::size_t>(k);
         const bool local_max = v[u - 1] < v[u] && v[u] >= v[u + 1];
-        if (local_max && std::abs(t[u] - pk.t) >= gap && v[u] - lowest >= need) {
+        if (local_max && v[u] > threshold && std::abs(t[u] - pk.t) >= gap && v[u] - lowest >= need) {
           if (v[u] > best || (v[u] == best && t[u] < im.secondary.t)) {
             best = v[u];
             im.is_double = true;

@@ -496,7 +496,11 @@ StudyRunResult run_study(const Study& st, const StudyRunOptions& opt) {
     }
   };
   if (serial) {
+    // The worker runs on the caller's thread: give the caller its own
+    // OpenMP setting back afterwards.
+    const int before = omp_get_max_threads();
     worker();
+    if (opt.threads_per_case > 0) omp_set_num_threads(before);
   } else {
     std::vector<std::thread> pool;
     const int nt = std::min<int>(opt.parallel_cases, static_cast<int>(to_run.size()));

@@ -50,19 +50,23 @@ struct StructureOptions {
 
 struct Impact {
   Peak peak;                        // the impact peak, as impact_peaks found it
-  double t_start = 0.0, t_end = 0.0;  // the impact: the record above its mean, within +-T/2 of the peak
+  double t_start = 0.0, t_end = 0.0;  // the impact's window (see impact_structure)
   bool is_double = false;
   Peak secondary;                   // when is_double: the second maximum
   double dip = 0.0;                 // when is_double: the lowest value between the two maxima
 };
 
-// The impact around each of peaks (from impact_peaks with the same t, v,
-// opt). The impact is the stretch around the peak where v stays above
-// record_mean, cut at +-T/2. It is double when it holds a strict local
-// maximum s (v[s-1] < v[s] >= v[s+1], inside the impact) other than the peak
-// with |t_s - t_peak| >= min_gap T and v[s] - min(v between peak and s) >=
-// min_dip (v_peak - mean); of several such maxima, the largest (ties: the
-// earliest) is the secondary.
+// The structure of the impact around each of peaks (from impact_peaks with
+// the same t, v, opt). An impact's window is the period centred on its peak,
+// t_peak +- T/2, cut at the midpoint to a neighbouring impact peak nearer than
+// T, so that each maximum belongs to the nearer impact. The impact is double
+// when its window holds a strict local maximum s (v[s-1] < v[s] >= v[s+1],
+// inside the window) other than the peak that is impact-sized (above the
+// threshold of impact_peaks), lies at least min_gap T from the peak, and
+// stands clear of it: v[s] - min(v between peak and s) >= min_dip (v_peak -
+// record_mean). Of several such maxima the largest (ties: the earliest) is the
+// secondary. The dip may go as low as the record between impacts: the run-up
+// can leave the wall before it falls back.
 std::vector<Impact> impact_structure(const std::vector<double>& t, const std::vector<double>& v,
                                      const std::vector<Peak>& peaks, const PeakOptions& opt,
                                      const StructureOptions& so = {});
