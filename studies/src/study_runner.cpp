@@ -465,6 +465,19 @@ StudyRunResult run_study(const Study& st, const StudyRunOptions& opt) {
       const std::string& name = st.case_names[i];
       const fs::path dir = opt.out / name;
       try {
+        // Checked again here: a slosh run may have been started by hand into
+        // this folder while earlier cases ran.
+        const std::vector<int> busy = processes_writing(dir);
+        if (!busy.empty()) {
+          std::lock_guard<std::mutex> g(mu);
+          CaseOutcome& o = outcome[i];
+          o.action = "busy";
+          o.reason = fmt::format("being written by process {}", fmt::join(busy, ", "));
+          rows[i]["status"] = "busy";
+          write_study_summary(opt.out, st, opt.overrides, rows);
+          log(fmt::format("{}: busy, {}; left alone", tag(k), o.reason));
+          continue;
+        }
         {
           std::lock_guard<std::mutex> g(mu);
           log(fmt::format("{}: running ({})", tag(k), outcome[i].reason));
