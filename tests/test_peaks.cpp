@@ -152,6 +152,23 @@ TEST_CASE("peaks: a double impact reports its second maximum, time and value", "
     CHECK(s[k].peak.t < s[k].secondary.t);
   }
 
+  // A spike three times the run-up peak, with a dip to 75% of the run-up
+  // peak between them, does not hide it (the dip is measured on the lower peak).
+  std::vector<double> tall(t.size());
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    tall[i] = 300;
+    for (int k = 0; k < 4; ++k)
+      tall[i] += pulse(t[i], 0.9 + k * kT, 4500, 0.03) + (t[i] > 0.9 + k * kT && t[i] < 1.6 + k * kT ? 1100 : 0) +
+                 pulse(t[i], 1.3 + k * kT, 400, 0.05);
+  }
+  const auto pt = impact_peaks(t, tall, o);
+  REQUIRE(pt.size() == 4);
+  for (const auto& im : studies::impact_structure(t, tall, pt, o)) {
+    REQUIRE(im.is_double);
+    CHECK(im.secondary.t == Approx(im.peak.t + 0.4).margin(5e-3));
+    CHECK(im.secondary.value == Approx(1800).epsilon(0.01));
+  }
+
   // The second maximum may be the larger: then it is the impact peak and the
   // spike is reported as the secondary, before it.
   const auto w = impact_train(t, 1500, 2000, 0.35);

@@ -59,12 +59,7 @@ std::vector<Impact> impact_structure(const std::vector<double>& t, const std::ve
     for (const Peak& pk : peaks) out.push_back({pk, pk.t, pk.t, false, {}, 0.0});
     return out;
   }
-  // The same levels as impact_peaks: a second maximum must be impact-sized.
-  std::size_t first = 0;
-  while (first < n && t[first] < opt.t_min) ++first;
   const double base = record_mean(t, v, opt);
-  const double vmax = first < n ? *std::max_element(v.begin() + static_cast<long>(first), v.end()) : base;
-  const double threshold = base + opt.min_rise * (vmax - base);
   const double half = 0.5 * opt.period;
   const double gap = so.min_gap * opt.period;
   auto index_of = [&](double tt) {
@@ -85,7 +80,7 @@ std::vector<Impact> impact_structure(const std::vector<double>& t, const std::ve
     const std::size_t lo = std::min(index_of(t_lo), p);
     im.t_start = t[lo];
     im.t_end = t[hi];
-    const double need = so.min_dip * (v[p] - base);
+    const double tall = base + so.min_height * (v[p] - base);
     double best = -std::numeric_limits<double>::infinity();
     // Walk outwards from the peak on each side, carrying the lowest value
     // passed, so each candidate is judged by the dip that separates it from
@@ -96,7 +91,8 @@ std::vector<Impact> impact_structure(const std::vector<double>& t, const std::ve
       for (long k = static_cast<long>(p) + dir; k > static_cast<long>(lo) && k < static_cast<long>(hi); k += dir) {
         const auto u = static_cast<std::size_t>(k);
         const bool local_max = v[u - 1] < v[u] && v[u] >= v[u + 1];
-        if (local_max && v[u] > threshold && std::abs(t[u] - pk.t) >= gap && v[u] - lowest >= need) {
+        const bool clear = v[u] - lowest >= so.min_dip * (v[u] - base);
+        if (local_max && v[u] >= tall && std::abs(t[u] - pk.t) >= gap && clear) {
           if (v[u] > best || (v[u] == best && t[u] < im.secondary.t)) {
             best = v[u];
             im.is_double = true;

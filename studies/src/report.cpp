@@ -650,7 +650,8 @@ std::string table4_section(Writer& w, const StudySummary& s, const StudySummary*
       w.note(fmt::format("figure table4_ranking.png: {}", e.what()));
     }
     auto lab = [&](const std::string& c) {
-      return fmt::format("case {}: {} {}", case_number(c), design_type(c, s.row(c)), design_hb(c));
+      const std::string hb = design_hb(c);
+      return fmt::format("case {}: {}{}", case_number(c), design_type(c, s.row(c)), hb == "-" ? "" : " " + hb);
     };
     struct Fig {
       std::vector<std::string> cases;

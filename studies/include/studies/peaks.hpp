@@ -39,9 +39,13 @@ double record_mean(const std::vector<double>& t, const std::vector<double>& v, c
 // impact. impact_peaks keeps only the larger of the two; this says whether
 // the other exists, and where.
 struct StructureOptions {
-  // The second maximum must stand this fraction of the primary's height
-  // (above the record mean) above the lowest value between the two: ringing
-  // and noise on one crest make shallow notches, not a second peak.
+  // The second maximum must rise this fraction of the primary's height above
+  // the record mean: a part of the impact, not a ripple in the trough.
+  double min_height = 0.15;
+  // ... stand this fraction of its own height (above the record mean) above
+  // the lowest value between it and the primary: ringing and noise on one
+  // crest make shallow notches, not a second peak. Its own height, not the
+  // primary's: a spike several times the run-up peak must not hide it.
   double min_dip = 0.2;
   // ... and lie at least this fraction of the period from the primary, so
   // the jagged top of a single spike does not count as two maxima.
@@ -59,14 +63,14 @@ struct Impact {
 // The structure of the impact around each of peaks (from impact_peaks with
 // the same t, v, opt). An impact's window is the period centred on its peak,
 // t_peak +- T/2, cut at the midpoint to a neighbouring impact peak nearer than
-// T, so that each maximum belongs to the nearer impact. The impact is double
-// when its window holds a strict local maximum s (v[s-1] < v[s] >= v[s+1],
-// inside the window) other than the peak that is impact-sized (above the
-// threshold of impact_peaks), lies at least min_gap T from the peak, and
-// stands clear of it: v[s] - min(v between peak and s) >= min_dip (v_peak -
-// record_mean). Of several such maxima the largest (ties: the earliest) is the
-// secondary. The dip may go as low as the record between impacts: the run-up
-// can leave the wall before it falls back.
+// T, so that each maximum belongs to the nearer impact. With m the
+// record_mean, the impact is double when its window holds a strict local
+// maximum s (v[s-1] < v[s] >= v[s+1], inside the window) other than the peak
+// with v[s] - m >= min_height (v_peak - m), |t_s - t_peak| >= min_gap T, and
+// v[s] - min(v between peak and s) >= min_dip (v[s] - m). Of several such
+// maxima the largest (ties: the earliest) is the secondary. The dip may go as
+// low as the record between impacts: the run-up can leave the wall before it
+// falls back.
 std::vector<Impact> impact_structure(const std::vector<double>& t, const std::vector<double>& v,
                                      const std::vector<Peak>& peaks, const PeakOptions& opt,
                                      const StructureOptions& so = {});
