@@ -180,7 +180,7 @@ TEST_CASE("study: a study killed mid-case and restarted ends with the summary of
   CHECK(j["cases"][0]["P3_peaks"].get<int>() >= 1);
 }
 
-TEST_CASE("study: a finished case is skipped; a missing, truncated or changed one is rerun", "[study]") {
+TEST_CASE("study: a finished case is skipped, and a missing, truncated or changed one rerun", "[study]") {
   Dir d;
   const fs::path file = d.write("tiny.yaml", kTiny);
   const studies::Study st = studies::load_study(file);
@@ -239,10 +239,12 @@ TEST_CASE("study: folders written by slosh run --case count as done", "[study][c
   const std::string t4 = (fs::path(SLOSH_SOURCE_DIR) / "studies/paper/table4.yaml").string();
   const std::string sets = " --set resolution.dx=0.008 --set time.end=0.004 --set output.snapshot_every=0";
   const fs::path out = d / "t4";
-  const Cli r = slosh("--threads 1 run " + t4 + " --case case06" + sets + " --no-progress --out " + (out / "case06").string(), d.path);
+  const Cli r = slosh(
+      "--threads 1 run " + t4 + " --case case06" + sets + " --no-progress --out " + (out / "case06").string(), d.path);
   INFO(r.out << r.err);
   REQUIRE(r.code == 0);
-  const Cli dry = slosh("--threads 1 study " + t4 + " --case case06 --case case10" + sets + " --dry-run --out " + out.string(), d.path);
+  const Cli dry = slosh(
+      "--threads 1 study " + t4 + " --case case06 --case case10" + sets + " --dry-run --out " + out.string(), d.path);
   INFO(dry.out << dry.err);
   CHECK(dry.code == 0);
   CHECK_THAT(dry.out, Contains("case06: would skip, finished (completed)"));

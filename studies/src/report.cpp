@@ -639,7 +639,8 @@ std::string table4_section(Writer& w, const StudySummary& s, const StudySummary*
     spec.extra = {"set style fill solid 0.5 border -1", "set boxwidth 0.6", "set yrange [0:*]",
                   "set xrange [-0.6:" + fmt::format("{}", static_cast<double>(d.size()) - 0.4) + "]",
                   "set key off"};
-    Series bar{(opt.out / "data" / "table4_ranking.csv").string(), 1, 3, "", have_errors ? "boxerrorbars lc rgb '#1f5fbf'" : "boxes lc rgb '#1f5fbf'"};
+    Series bar{(opt.out / "data" / "table4_ranking.csv").string(), 1, 3, "",
+               have_errors ? "boxerrorbars lc rgb '#1f5fbf'" : "boxes lc rgb '#1f5fbf'"};
     bar.using_spec = have_errors ? "1:3:4:xtic(2)" : "1:3:xtic(2)";
     spec.series.push_back(bar);
     try {

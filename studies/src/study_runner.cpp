@@ -337,7 +337,8 @@ StudyRunResult run_study(const Study& st, const StudyRunOptions& opt) {
     std::fflush(stdout);
   };
   if (opt.out.empty()) throw std::runtime_error("study: no output folder");
-  if (opt.parallel_cases < 1) throw std::runtime_error(fmt::format("--parallel-cases = {}: must be >= 1", opt.parallel_cases));
+  if (opt.parallel_cases < 1)
+    throw std::runtime_error(fmt::format("--parallel-cases = {}: must be >= 1", opt.parallel_cases));
 
   // The selection, in study order; unknown names throw (listing the cases).
   std::set<std::string> wanted;
@@ -486,7 +487,9 @@ StudyRunResult run_study(const Study& st, const StudyRunOptions& opt) {
         // outputs) must not mix with the new run's files.
         std::error_code ec;
         fs::remove_all(dir, ec);
-        if (ec) throw std::runtime_error(fmt::format("case folder {}: cannot remove old outputs ({})", dir.string(), ec.message()));
+        if (ec)
+          throw std::runtime_error(
+              fmt::format("case folder {}: cannot remove old outputs ({})", dir.string(), ec.message()));
         RunOptions ro;
         ro.out = dir;
         ro.progress = opt.progress && serial;
