@@ -14,6 +14,8 @@
 #include "stability_cmd.hpp"
 #include "draw.hpp"
 #include "plot_cmd.hpp"
+#include "report_cmd.hpp"
+#include "study_cmd.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"slosh: 2D SPH sloshing in rolling tanks, and baffle design"};
@@ -64,6 +66,14 @@ int main(int argc, char** argv) {
   auto* stability = app.add_subcommand("stability", "run the stiff and extreme scenes: each completes or is caught");
   slosh::add_stability_options(*stability, stab_args);
 
+  slosh::StudyArgs study_args;
+  auto* study = app.add_subcommand("study", "run every case of a study into one folder, resumably, with a summary CSV");
+  slosh::add_study_options(*study, study_args);
+
+  slosh::ReportArgs report_args;
+  auto* report = app.add_subcommand("report", "the paper's Tables 3 and 4 from finished study folders (markdown, CSV)");
+  slosh::add_report_options(*report, report_args);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -78,6 +88,8 @@ int main(int argc, char** argv) {
     if (*plot) return slosh::cmd_plot(plot_args);
     if (*convergence) return slosh::cmd_convergence(conv_args);
     if (*stability) return slosh::cmd_stability(stab_args);
+    if (*study) return slosh::cmd_study(study_args);
+    if (*report) return slosh::cmd_report(report_args);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "slosh: error: %s\n", e.what());
     return 1;

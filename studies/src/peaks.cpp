@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <stdexcept>
 
@@ -35,6 +36,76 @@ std::vector<Peak> impact_peaks(const std::vector<double>& t, const std::vector<d
     for (std::size_t k = i + 1; k < n && !falls; ++k) falls = v[k] < threshold;
     if (!falls) continue;
     out.push_back({t[i], v[i]});
+  }
+  return out;
+}
+
+double record_mean(const std::vector<double>& t, const std::vector<double>& v, const PeakOptions& opt) {
+  if (t.size() != v.size()) throw std::invalid_argument("record_mean: t and v differ in length");
+  std::size_t first = 0;
+  while (first < t.size() && t[first] < opt.t_min) ++first;
+  if (first >= t.size()) return 0.0;
+  return std::accumulate(v.begin() + static_cast<long>(first), v.end(), 0.0) / static_cast<double>(v.size() - first);
+}
+
+std::vector<Impact> impact_structure(const std::vector<double>& t, const std::vector<double>& v,
+                                     const std::vector<Peak>& peaks, const PeakOptions& opt,
+                                     const StructureOptions& so) {
+  if (t.size() != v.size()) throw std::invalid_argument("impact_structure: t and v differ in length");
+  if (!(opt.period > 0)) throw std::invalid_argument("impact_structure: period must be > 0");
+  std::vector<Impact> out;
+  const std::size_t n = v.size();
+  if (n < 3 || peaks.empty()) {
+    for (const Peak& pk : peaks) out.push_back({pk, pk.t, pk.t, false, {}, 0.0});
+    return out;
+  }
+  const double base = record_mean(t, v, opt);
+  const double half = 0.5 * opt.period;
+  const double gap = so.min_gap * opt.period;
+  auto index_of = [&](double tt) {
+    return static_cast<std::size_t>(std::lower_bound(t.begin(), t.end(), tt) - t.begin());
+  };
+  for (std::size_t q = 0; q < peaks.size(); ++q) {
+    const Peak& pk = peaks[q];
+    Impact im;
+    im.peak = pk;
+    const std::size_t p = std::min(index_of(pk.t), n - 1);
+    // One period centred on the peak, shared with a neighbouring impact peak
+    // closer than T at the midpoint: each maximum belongs to the nearer impact.
+    double t_hi = pk.t + half, t_lo = pk.t - half;
+    if (q + 1 < peaks.size()) t_hi = std::min(t_hi, 0.5 * (pk.t + peaks[q + 1].t));
+    if (q > 0) t_lo = std::max(t_lo, 0.5 * (pk.t + peaks[q - 1].t));
+    const std::size_t hi =
+        std::max(p, static_cast<std::size_t>(std::upper_bound(t.begin(), t.end(), t_hi) - t.begin()) - 1);
+    const std::size_t lo = std::min(index_of(t_lo), p);
+    im.t_start = t[lo];
+    im.t_end = t[hi];
+    const double tall = base + so.min_height * (v[p] - base);
+    double best = -std::numeric_limits<double>::infinity();
+    // Walk outwards from the peak on each side, carrying the lowest value
+    // passed, so each candidate is judged by the dip that separates it from
+    // the peak. A candidate must be a strict local maximum inside the impact,
+    // so the impact's edges (still falling or rising) never count.
+    auto scan = [&](long dir) {
+      double lowest = v[p];
+      for (long k = static_cast<long>(p) + dir; k > static_cast<long>(lo) && k < static_cast<long>(hi); k += dir) {
+        const auto u = static_cast<std::size_t>(k);
+        const bool local_max = v[u - 1] < v[u] && v[u] >= v[u + 1];
+        const bool clear = v[u] - lowest >= so.min_dip * (v[u] - base);
+        if (local_max && v[u] >= tall && std::abs(t[u] - pk.t) >= gap && clear) {
+          if (v[u] > best || (v[u] == best && t[u] < im.secondary.t)) {
+            best = v[u];
+            im.is_double = true;
+            im.secondary = {t[u], v[u]};
+            im.dip = lowest;
+          }
+        }
+        lowest = std::min(lowest, v[u]);
+      }
+    };
+    scan(-1);
+    scan(+1);
+    out.push_back(im);
   }
   return out;
 }
