@@ -178,7 +178,7 @@ std::string convergence_markdown(const json& t) {
     }
     if (t["order"].contains(pn)) {
       const auto& o = t["order"][pn];
-      auto show = [](const json& v) { return v.is_number() ? fmt::format("{:.2f}", v.get<double>()) : std::string("not monotone"); };
+      auto show = [](const json& v) { return v.is_number() ? fmt::format("{:.2f}", v.get<double>()) : std::string("none (the differences change sign or do not shrink: not in the asymptotic range)"); };
       md += fmt::format("\nObserved order (dx = {:g}, {:g}, {:g}): mean peak {}, peak 1 {}.\n", o["from_dx"][0].get<double>(),
                         o["from_dx"][1].get<double>(), o["from_dx"][2].get<double>(), show(o["mean_peak"]),
                         show(o["peak1"]));
@@ -241,10 +241,19 @@ void plot_error_vs_time(const json& t, const fs::path& dir) {
     for (const auto& [n, p] : r["probes"].items())
       if (p.contains("error_vs_reference_pct")) { name = n; goto found; }
 found:
-  std::string ref = "wall_seconds,error_pct\n", fin = ref;
-  std::size_t nref = 0, nfin = 0;
+  std::string ref = "wall_seconds,error_pct\n", fin = ref, ada = ref;
+  std::size_t nref = 0, nfin = 0, nada = 0;
   for (const auto& r : t["rows"]) {
     if (r["status"] != "completed" || !r["probes"].contains(name)) continue;
+    if (r["dt"].is_string()) {  // the adaptive run: its own point, not on the spacing curve
+      const auto& p = r["probes"][name];
+      if (p.contains("error_vs_reference_pct") && p["error_vs_reference_pct"].is_number()) {
+        ada += fmt::format("{:.3f},{:.4g}\n", r["wall_seconds"].get<double>(),
+                           std::max(1e-3, p["error_vs_reference_pct"].get<double>()));
+        ++nada;
+      }
+      continue;
+    }
     const auto& p = r["probes"][name];
     const double w = r["wall_seconds"];
     if (p.contains("error_vs_reference_pct") && p["error_vs_reference_pct"].is_number()) {
@@ -270,6 +279,11 @@ found:
     sph::io::write_text_atomic(dir / "error_vs_finest.csv", fin);
     spec.series.push_back({(dir / "error_vs_finest.csv").string(), 1, 2, "|mean peak - finest run's| / finest",
                            "linespoints pt 5 lw 2"});
+  }
+  if (nada) {
+    sph::io::write_text_atomic(dir / "error_vs_reference_adaptive.csv", ada);
+    spec.series.push_back({(dir / "error_vs_reference_adaptive.csv").string(), 1, 2,
+                           "adaptive step: mean |error| against the reference", "points pt 9 ps 2"});
   }
   if (!spec.series.empty()) plot_png(spec, dir / "error_vs_time.png");
 }
