@@ -199,3 +199,23 @@ TEST_CASE("report: the command refuses bad input with one line and writes nothin
   CHECK(std::count(err.begin(), err.end(), '\n') == 1);
   CHECK_FALSE(fs::exists(out));
 }
+
+TEST_CASE("report: a design whose run went unstable is reported, not ranked", "[study][report]") {
+  Dir d;
+  // case22 leaked at 0.57 s: its peaks are those of a quiet start, near 0; ranked, it would come first.
+  json bad = row("case22", 0.008, 1, 1, 1);
+  bad["status"] = "unstable";
+  bad["diagnosis"] = "fluid particle inside solid 'b0' (particle 2343, t = 0.574 s)";
+  const auto fine = write_summary(d / "fine", "table4",
+                                  {row("case06", 0.008, 1000, 4000, 2000), row("case10", 0.008, 500, 2000, 1000), bad});
+  studies::ReportOptions o;
+  o.table4 = fine;
+  o.out = d / "report";
+  o.plots = false;
+  std::vector<std::string> notes;
+  const auto scores = studies::table4_scores(studies::load_study_summary(fine), nullptr, o, notes);
+  REQUIRE(scores.size() == 2);
+  for (const auto& s : scores) CHECK(s.name != "case22");
+  REQUIRE(notes.size() == 1);
+  CHECK_THAT(notes[0], Contains("case22 went unstable") && Contains("not ranked") && Contains("inside solid"));
+}

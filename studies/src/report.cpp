@@ -712,6 +712,13 @@ std::vector<DesignScore> table4_scores(const StudySummary& fine, const StudySumm
   for (const auto& r : fine.rows) {
     const std::string name = r.value("case", std::string());
     std::array<double, 3> v{};
+    // An unstable run's peaks are those of the part it ran (a design that
+    // leaked within the first impacts scores near 0): it is reported, never ranked.
+    if (r.value("status", std::string()) == "unstable") {
+      notes.push_back(fmt::format("Table 4: {} went unstable in {} ({}): not ranked", name, fine.dir.string(),
+                                  r.value("diagnosis", std::string("no diagnosis"))));
+      continue;
+    }
     if (!values(fine, name, v)) {
       notes.push_back(fmt::format("Table 4: {} has no finished run in {} (status {}): left out", name,
                                   fine.dir.string(), r.value("status", std::string("?"))));
