@@ -10,6 +10,7 @@
 #include "studies/plot.hpp"
 #include "studies/run.hpp"
 #include "studies/scene_record.hpp"
+#include "studies/study_runner.hpp"
 
 namespace studies {
 
@@ -222,17 +223,6 @@ std::string convergence_csv(const json& t) {
 
 namespace {
 
-bool reusable(const fs::path& dir, const std::string& hash, json& summary) {
-  std::ifstream f(dir / "summary.json");
-  if (!f) return false;
-  try {
-    summary = json::parse(f);
-  } catch (const json::exception&) {
-    return false;
-  }
-  return summary.value("scene_hash", std::string()) == hash;
-}
-
 void plot_error_vs_time(const json& t, const fs::path& dir) {
   if (!gnuplot_available() || t["probes"].empty()) return;
   // The first probe with reference data (else the first probe) is plotted.
@@ -316,12 +306,19 @@ json run_convergence(const SceneLoader& load, const ConvergenceOptions& opt) {
     const auto& s = scenes[k];
     const fs::path dir = opt.out / fmt::format("dx{:g}{}", s.dx, runs[k].second ? "_adaptive" : "");
     json summary;
-    if (reusable(dir, scene_hash(s), summary)) {
+    // The study runner's rule for a finished run (study_runner.hpp); an
+    // unfinished or other-scene folder is emptied and rerun.
+    const CaseState state = case_state(dir, scene_hash(s));
+    if (state.done) {
+      std::ifstream f(dir / "summary.json");
+      summary = json::parse(f);
       std::fprintf(stderr, "convergence: dx = %g%s: reusing the finished run in %s\n", s.dx,
                    runs[k].second ? " (adaptive)" : "", dir.c_str());
     } else {
-      std::fprintf(stderr, "convergence: dx = %g%s: running (%zu of %zu)\n", s.dx, runs[k].second ? " (adaptive)" : "",
-                   k + 1, scenes.size());
+      std::fprintf(stderr, "convergence: dx = %g%s: running (%zu of %zu): %s\n", s.dx,
+                   runs[k].second ? " (adaptive)" : "", k + 1, scenes.size(), state.reason.c_str());
+      std::error_code ec;
+      fs::remove_all(dir, ec);
       RunOptions ro;
       ro.out = dir;
       ro.progress = opt.progress;
