@@ -11,6 +11,7 @@
 #include <fmt/format.h>
 #include "commands.hpp"
 #include "draw.hpp"
+#include "optimize_cmd.hpp"
 #include "plot_cmd.hpp"
 
 int main(int argc, char** argv) {
@@ -54,6 +55,10 @@ int main(int argc, char** argv) {
   auto* draw = app.add_subcommand("draw", "draw a scene's layout to scale, or a snapshot coloured by pressure (PNG)");
   slosh::add_draw_options(*draw, draw_args);
 
+  slosh::OptimizeArgs opt_args;
+  auto* optimize = app.add_subcommand("optimize", "search baffle designs with NLopt under a material budget (docs/optimize.md)");
+  slosh::add_optimize_options(*optimize, opt_args);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -66,6 +71,7 @@ int main(int argc, char** argv) {
     if (*validate) return slosh::cmd_validate(val_args);
     if (*draw) return slosh::cmd_draw(draw_args);
     if (*plot) return slosh::cmd_plot(plot_args);
+    if (*optimize) return slosh::cmd_optimize(opt_args);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "slosh: error: %s\n", e.what());
     return 1;

@@ -1,0 +1,55 @@
+// slosh optimize STUDY.yaml --out DIR: run an optimization study to the end,
+// or resume it from DIR/journal.jsonl.
+#include "optimize_cmd.hpp"
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+#include "optimize/study.hpp"
+
+namespace slosh {
+
+void add_optimize_options(CLI::App& cmd, OptimizeArgs& a) {
+  cmd.add_option("study", a.study, "optimization study YAML (studies/optimize/*.yaml)")->required()->check(CLI::ExistingFile);
+  cmd.add_option("--out", a.out, "output folder: journal.jsonl, best.yaml, summary.json, summary.csv; an existing journal is resumed")
+      ->required();
+  cmd.add_option("--set", a.overrides, "override a study key: key.path=value (repeatable), e.g. optimizer.max_evals=8");
+  cmd.add_flag("--no-progress", a.no_progress, "no progress line on the terminal");
+}
+
+int cmd_optimize(const OptimizeArgs& a) {
+  // Everything that can refuse the input is checked here, before the output
+  // folder is touched.
+  const optimize::OptimizationStudy study = optimize::load_optimization_study(a.study, a.overrides);
+  const bool tty = !a.no_progress && ::isatty(::fileno(stderr));
+  bool status_shown = false;
+  optimize::StudyRunOptions opt;
+  opt.out = a.out;
+  opt.log = [&](const std::string& line) {
+    if (status_shown) {
+      std::fprintf(stderr, "\r\033[K");
+      status_shown = false;
+    }
+    std::printf("%s\n", line.c_str());
+    std::fflush(stdout);
+  };
+  if (tty)
+    opt.status = [&](const std::string& line) {
+      std::fprintf(stderr, "\r\033[K%s", line.c_str());
+      std::fflush(stderr);
+      status_shown = true;
+    };
+  const nlohmann::json summary = optimize::run_study(study, opt);
+  if (status_shown) std::fprintf(stderr, "\r\033[K");
+  std::printf("outputs: %s/journal.jsonl, summary.json, summary.csv%s\n", a.out.c_str(),
+              summary["best"].is_null() ? "" : ", best.yaml");
+  if (summary["best"].is_null()) {
+    std::fprintf(stderr, "slosh: optimize: no feasible design completed (see %s/journal.jsonl)\n", a.out.c_str());
+    return 4;
+  }
+  return 0;
+}
+
+}  // namespace slosh

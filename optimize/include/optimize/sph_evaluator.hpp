@@ -1,0 +1,53 @@
+#pragma once
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <string>
+#include "optimize/evaluator.hpp"
+#include "optimize/study.hpp"
+#include "studies/run.hpp"
+
+// The production evaluator: each design is a scene (ScenePlan), run in
+// process with studies::run_scene, and measured by the mean impact peaks of
+// docs/peaks.md.
+namespace optimize {
+
+using SceneRunner = std::function<studies::RunResult(const geometry::Scene&, const studies::RunOptions&)>;
+
+class SphEvaluator : public Evaluator {
+ public:
+  // runs_dir: where run folders go (empty: none); keep: "none", "fine" or "all".
+  // runner: studies::run_scene unless a test substitutes one.
+  SphEvaluator(const ScenePlan& plan, bool filtered, std::filesystem::path runs_dir, std::string keep,
+               SceneRunner runner = {});
+
+  std::string resolve(const Layout& layout, Fidelity f) override;
+  Outcome evaluate(const Layout& layout, Fidelity f) override;
+  double relative_cost(Fidelity f) const override;
+
+  int solver_calls() const { return solver_calls_; }
+
+ private:
+  const std::vector<geometry::Scene>& scenes(const Layout& layout, Fidelity f);
+  const ScenePlan& plan_;
+  bool filtered_;
+  std::filesystem::path runs_dir_;
+  std::string keep_;
+  SceneRunner runner_;
+  std::string cached_for_;
+  std::vector<geometry::Scene> cached_;
+  int solver_calls_ = 0;
+  double fine_cost_ = 1.0;
+};
+
+// The quantities of one completed run, as the objective reads them:
+// "EXCITATION/NAME" for every probe (Pa), every tank wall load (left, right,
+// bottom, top; N/m), and baffle_fx / baffle_fy (N/m: the sum over baffles of
+// the mean impact peak of |fx| and |fy|, which change sign every half period).
+// Mean impact peaks of the low-pass filtered histories when `filtered`, of
+// the raw ones otherwise. A history with no impact peak (a quiet record)
+// counts its largest value after T/4 instead, and says so in notes.
+Parts measure_run(const studies::RunResult& r, const geometry::Scene& scene, const std::string& excitation,
+                  bool filtered, std::vector<std::string>& notes);
+
+}  // namespace optimize

@@ -1,0 +1,87 @@
+#pragma once
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+#include <nlohmann/json.hpp>
+#include <yaml-cpp/yaml.h>
+#include "geometry/scene.hpp"
+#include "optimize/design_space.hpp"
+#include "optimize/evaluator.hpp"
+#include "optimize/loop.hpp"
+#include "optimize/objective.hpp"
+
+// Optimization study files (studies/optimize/*.yaml, docs/optimize.md): the
+// base scene, the resolutions, excitations, objective, design spaces,
+// constraints, algorithm and the paper's designs to compare with; and the
+// driver that runs one to the end and writes its outputs.
+namespace optimize {
+
+// How the scene of a design is made: the base scene with the design's
+// baffles, the fidelity's dx and time keys and the excitation's motion keys
+// merged onto it. One place, so that the optimizer, its re-runs and best.yaml
+// hold the same scene.
+struct ScenePlan {
+  std::string name;                 // scenes are named "<study>-<excitation>" (the name is in the scene hash)
+  YAML::Node base;                  // base scene document, its baffles removed
+  std::filesystem::path base_dir;   // relative paths of the base scene resolve here
+  double search_dx = 0.0, fine_dx = 0.0;   // fine_dx 0: no re-runs
+  YAML::Node search_time, fine_time;       // maps merged onto the base's time
+  std::vector<std::string> excitation_names;
+  std::vector<YAML::Node> excitation_motion;   // maps merged onto the base's motion (may be empty)
+
+  YAML::Node document(const YAML::Node& baffles, Fidelity f, std::size_t excitation) const;
+  // Throws geometry::SceneError.
+  geometry::Scene scene(const YAML::Node& baffles, Fidelity f, std::size_t excitation) const;
+};
+
+// A design of the paper (or any fixed layout) to score beside the optimum.
+struct CompareCase {
+  std::string name, family;        // family: the baffle type, or "mixed"
+  YAML::Node baffles;
+  bool fine = true;                // re-run at the fine dx too
+  Layout layout;                   // plates from a parse at the finer dx
+};
+
+struct OptimizationStudy {
+  std::string name, description;
+  std::filesystem::path file;
+  YAML::Node document;             // the study as run (overrides applied), for DIR/study.yaml
+  ScenePlan plan;
+  Context context;                 // of the bare tank at the search dx (constraints use it)
+  Context fine_context;
+  int rerun_best = 3;
+  std::string peaks = "filtered";  // filtered | raw
+  ObjectiveSpec objective;
+  std::vector<DesignSpace> spaces;
+  ConstraintSpec constraints;
+  LoopOptions optimizer;
+  PenaltySpec penalty;
+  std::vector<CompareCase> compare;
+  std::string keep_runs = "fine";
+  YAML::Node run_output;           // the base scene's output keys (best.yaml keeps its snapshots)  // none | fine | all: which runs write their folders under DIR/runs
+};
+
+// Read, override (--set key.path=value, as for scenes) and check a study,
+// including the scenes of the bare tank at both resolutions and the compared
+// designs, before anything is written. Errors are StudyError, one line naming
+// the file, the key and the value.
+OptimizationStudy load_optimization_study(const std::filesystem::path& file,
+                                          const std::vector<std::string>& overrides = {});
+
+// Whether a YAML file is an optimization study (top-level key 'optimization').
+bool is_optimization_file(const std::filesystem::path& file);
+
+struct StudyRunOptions {
+  std::filesystem::path out;
+  bool sync = true;                                     // fsync each journal line
+  Evaluator* evaluator = nullptr;                       // default: the SPH evaluator of the study
+  std::function<void(const std::string&)> log;          // a line per evaluation and stage
+  std::function<void(const std::string&)> status;       // the one-line progress (a terminal redraws it)
+};
+
+// Run a study to the end, or resume it from DIR/journal.jsonl, and write
+// DIR/best.yaml, DIR/summary.json, DIR/summary.csv. Returns the summary.
+nlohmann::json run_study(const OptimizationStudy& study, const StudyRunOptions& opt);
+
+}  // namespace optimize

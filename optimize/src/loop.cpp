@@ -1,0 +1,519 @@
+#include "optimize/loop.hpp"
+
+#include <nlopt.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <ctime>
+#include <exception>
+#include <map>
+#include <stdexcept>
+#include <fmt/format.h>
+#include "studies/scene_record.hpp"
+
+namespace optimize {
+
+const char* to_string(Fidelity f) { return f == Fidelity::search ? "search" : "fine"; }
+
+namespace {
+
+using nlohmann::json;
+
+json pairs_json(const std::vector<std::pair<std::string, double>>& v) {
+  json j = json::object();
+  for (const auto& [k, x] : v) j[k] = x;
+  return j;
+}
+
+std::string now_utc() {
+  const std::time_t t = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+Parts parts_of(const json& rec) {
+  Parts p;
+  if (rec.contains("parts"))
+    for (const auto& [k, v] : rec["parts"].items()) p[k] = v.get<double>();
+  return p;
+}
+
+}  // namespace
+
+Evaluations::Evaluations(Evaluator& evaluator, Journal& journal, ObjectiveSpec objective, PenaltySpec penalty,
+                         double tolerance)
+    : ev_(evaluator), journal_(journal), objective_(std::move(objective)), penalty_(penalty), tol_(tolerance) {}
+
+double Evaluations::objective_of(const json& rec) const {
+  const auto it = reference_parts_.find(rec.at("fidelity").get<std::string>());
+  if (it == reference_parts_.end()) throw std::logic_error("objective_of: no reference at this fidelity");
+  return score(objective_, parts_of(rec), it->second).value;
+}
+
+json Evaluations::score_json(const json& rec) const {
+  const auto it = reference_parts_.find(rec.at("fidelity").get<std::string>());
+  if (it == reference_parts_.end() || rec.value("status", "") != "ok") return json();
+  const Score s = score(objective_, parts_of(rec), it->second);
+  return {{"objective", s.value}, {"ratios", s.ratios}, {"per_excitation", s.per_excitation}};
+}
+
+const json& Evaluations::reference(Fidelity f) {
+  const Result r = evaluate(bare_layout(), {}, f, "reference");
+  const json& rec = *r.record;
+  if (rec.value("status", "") != "ok")
+    throw std::runtime_error(fmt::format("the tank without baffles at {} fidelity did not complete ({}: {}); every "
+                                         "objective part is normalised by it",
+                                         to_string(f), rec.value("status", "?"), rec.value("reason", "")));
+  reference_parts_[to_string(f)] = parts_of(rec);
+  // Every normaliser must be there and positive: checked once, here.
+  score(objective_, parts_of(rec), parts_of(rec));
+  return rec;
+}
+
+Evaluations::Result Evaluations::evaluate(const Layout& layout, const std::vector<ConstraintValue>& cs, Fidelity f,
+                                          const std::string& kind, const json& extra) {
+  json rec = json::object();
+  rec["kind"] = kind;
+  rec["fidelity"] = to_string(f);
+  rec["family"] = layout.family;
+  rec["params"] = pairs_json(layout.params);
+  rec["dims"] = pairs_json(layout.dims);
+  {
+    // The scene's baffles as YAML text: a record is enough to rebuild its scene (best.yaml).
+    YAML::Emitter e;
+    e << YAML::Flow << layout.baffles;
+    rec["baffles"] = e.c_str();
+  }
+  {
+    const MaterialUse m = material_of(layout);
+    rec["material"] = {{"area", m.area}, {"length", m.length}};
+  }
+  json cj = json::object();
+  double violation = 0.0;
+  for (const auto& c : cs) {
+    cj[c.name] = c.value;
+    violation += std::max(0.0, c.value);
+  }
+  rec["constraints"] = cj;
+  for (const auto& [k, v] : extra.items()) rec[k] = v;
+  const std::string fid = to_string(f);
+
+  Result res;
+  auto finish_invalid = [&](const std::string& reason, double value) {
+    // Invalid points are rechecked every time (it is cheap, and a changed dx
+    // or clearance must not be served an old verdict); the key carries the
+    // verdict so the journal holds each once.
+    const std::string key = fmt::format("{}|{}|invalid:{}", fid, layout.text(), studies::fnv1a_hex(reason + cj.dump()));
+    rec["key"] = key;
+    rec["status"] = "invalid";
+    rec["reason"] = reason;
+    rec["objective"] = nullptr;
+    rec["value"] = value;
+    rec["seconds"] = 0.0;
+    const json* have = journal_.find(key);
+    res.fresh = have == nullptr;
+    res.record = have ? have : &journal_.append(rec);
+    res.value = value;
+    ++invalid;
+    if (on_result) on_result(res);
+    return res;
+  };
+  if (const ConstraintValue* w = worst_violation(cs, tol_))
+    return finish_invalid(fmt::format("constraint {} = {:.4g} > 0: {}", w->name, w->value, w->detail),
+                          penalty_.infeasible + penalty_.slope * violation);
+  std::string evkey;
+  try {
+    evkey = ev_.resolve(layout, f);
+  } catch (const InvalidDesign& e) {
+    return finish_invalid(e.what(), penalty_.infeasible);
+  }
+  const std::string key = fmt::format("{}|{}|{}", fid, layout.text(), evkey);
+  const json* have = journal_.find(key);
+  if (!have) {
+    Outcome o;
+    try {
+      o = ev_.evaluate(layout, f);
+    } catch (const std::exception& e) {
+      // A run that throws is one bad point, not the end of the study.
+      o.status = "failed";
+      o.reason = e.what();
+    }
+    rec["key"] = key;
+    rec["scene_hashes"] = o.scene_hashes;
+    rec["status"] = o.status;
+    if (!o.reason.empty()) rec["reason"] = o.reason;
+    rec["parts"] = o.parts;
+    if (!o.notes.empty()) rec["notes"] = o.notes;
+    rec["seconds"] = o.seconds;
+    rec["finished"] = now_utc();
+    rec["objective"] = nullptr;
+    if (o.status == "ok") {
+      if (kind == "reference") {
+        rec["objective"] = 1.0;
+      } else if (reference_parts_.count(fid)) {
+        const Score s = score(objective_, o.parts, reference_parts_.at(fid));
+        rec["objective"] = s.value;
+        rec["ratios"] = s.ratios;
+        if (s.per_excitation.size() > 1) rec["per_excitation"] = s.per_excitation;
+      }
+    }
+    rec["value"] = o.status == "ok" ? rec["objective"] : json(penalty_.failed);
+    have = &journal_.append(rec);
+    res.fresh = true;
+    ++fresh_runs;
+    fresh_seconds += o.seconds;
+  } else {
+    res.cache_hit = true;
+    ++cache_hits;
+  }
+  res.record = have;
+  res.ran = true;
+  res.ok = (*have)["status"] == "ok";
+  if (res.ok) {
+    res.value = kind == "reference" ? 1.0 : objective_of(*have);
+  } else {
+    res.value = penalty_.failed;
+    ++failed;
+  }
+  if (on_result) on_result(res);
+  return res;
+}
+
+// ---- algorithms ----------------------------------------------------------------
+
+namespace {
+
+struct AlgorithmInfo {
+  const char* name;
+  nlopt_algorithm alg;
+  bool global, stochastic, constraints, repair;
+};
+
+const std::vector<AlgorithmInfo>& algorithms() {
+  // COBYLA and ISRES take the constraints as constraints; the others see a
+  // penalised objective (PenaltySpec).
+  static const std::vector<AlgorithmInfo> a = {
+      {"cobyla", NLOPT_LN_COBYLA, false, false, true, false},   {"bobyqa", NLOPT_LN_BOBYQA, false, false, false, true},
+      {"sbplx", NLOPT_LN_SBPLX, false, false, false, true},     {"direct_l", NLOPT_GN_DIRECT_L, true, false, false, false},
+      {"crs2", NLOPT_GN_CRS2_LM, true, true, false, false},     {"isres", NLOPT_GN_ISRES, true, true, true, false}};
+  return a;
+}
+
+const AlgorithmInfo& info(const std::string& name) {
+  for (const auto& a : algorithms())
+    if (name == a.name) return a;
+  throw std::invalid_argument(fmt::format("unknown algorithm '{}'", name));
+}
+
+}  // namespace
+
+const std::vector<std::string>& algorithm_names() {
+  static const std::vector<std::string> n = [] {
+    std::vector<std::string> v;
+    for (const auto& a : algorithms()) v.push_back(a.name);
+    return v;
+  }();
+  return n;
+}
+bool algorithm_is_global(const std::string& n) { return info(n).global; }
+bool algorithm_is_stochastic(const std::string& n) { return info(n).stochastic; }
+bool algorithm_takes_constraints(const std::string& n) { return info(n).constraints; }
+
+// ---- start points --------------------------------------------------------------
+
+namespace {
+
+// splitmix64: a fixed, portable sequence (std:: distributions are not the
+// same across standard libraries, and resume relies on the same points).
+std::uint64_t mix(std::uint64_t& s) {
+  std::uint64_t z = (s += 0x9E3779B97F4A7C15ull);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
+}
+
+double unit(std::uint64_t& s) { return static_cast<double>(mix(s) >> 11) * 0x1.0p-53; }
+
+}  // namespace
+
+std::vector<double> start_point(const DesignSpace& space, int k, unsigned seed, const Context& ctx,
+                                const ConstraintSpec& cspec) {
+  std::vector<double> x;
+  for (const auto& p : space.free) x.push_back(p.start);
+  if (k == 0) return x;
+  std::uint64_t s = (static_cast<std::uint64_t>(seed) << 32) ^ static_cast<std::uint64_t>(k);
+  std::vector<double> u(space.size());
+  for (int draw = 0; draw < 200; ++draw) {
+    for (double& v : u) v = unit(s);
+    x = space.to_params(u);
+    if (!worst_violation(constraints(layout(space, x, ctx), cspec, ctx), cspec.tolerance)) break;
+  }
+  return x;
+}
+
+// ---- the loop ------------------------------------------------------------------
+
+namespace {
+
+struct StartState {
+  const DesignSpace* space = nullptr;
+  const Context* ctx = nullptr;
+  const ConstraintSpec* cspec = nullptr;
+  Evaluations* evals = nullptr;
+  int space_index = 0, start = 0, starts = 1;
+  std::set<std::string>* space_seen = nullptr;   // designs run in this space
+  std::set<std::string>* all_seen = nullptr;     // designs run in the whole search
+  int budget_total = 0;
+  std::size_t stop_at = 0;                        // space_seen size that ends this start
+  std::map<std::string, const json*>* ok_designs = nullptr;
+  const json** best = nullptr;        // over the whole search
+  const json** space_best = nullptr;  // in this space (where a polish starts)
+  const std::function<void(const SearchProgress&)>* progress = nullptr;
+  nlopt_opt opt = nullptr;
+  std::exception_ptr error;
+  int calls = 0;
+  std::vector<double> last_u;
+  double last_value = 0.0;
+  std::vector<double> last_c;
+  bool repair = false;                            // BOBYQA, Sbplx: infeasible points are repaired
+  const std::vector<double>* anchor = nullptr;    // feasible point (unit space) repairs pull towards
+  double repair_slope = 10.0;
+};
+
+void eval_point(StartState& st, const double* u) {
+  const std::size_t n = st.space->size();
+  if (st.last_u.size() == n && std::equal(st.last_u.begin(), st.last_u.end(), u)) return;
+  ++st.calls;
+  const std::vector<double> uv(u, u + n);
+  auto check = [&](const std::vector<double>& uu, Layout& l) {
+    l = layout(*st.space, st.space->to_params(uu), *st.ctx);
+    return constraints(l, *st.cspec, *st.ctx);
+  };
+  Layout l;
+  auto cs = check(uv, l);
+  json extra = {{"space", st.space_index}, {"start", st.start}};
+  double repair_cost = 0.0;
+  if (st.repair && st.anchor && worst_violation(cs, st.cspec->tolerance)) {
+    // Pull the point back along the line to the (feasible) anchor until the
+    // rounded layout is feasible, run it there, and charge the distance: the
+    // extended objective is continuous and never below the constrained
+    // optimum, so BOBYQA and Sbplx converge to the boundary without a tuned
+    // penalty.
+    const std::vector<double>& a = *st.anchor;
+    double lo = 0.0, hi = 1.0;
+    Layout trial;
+    for (int it = 0; it < 40; ++it) {
+      const double mid = 0.5 * (lo + hi);
+      std::vector<double> um(n);
+      for (std::size_t i = 0; i < n; ++i) um[i] = a[i] + mid * (uv[i] - a[i]);
+      if (worst_violation(check(um, trial), st.cspec->tolerance)) hi = mid; else lo = mid;
+    }
+    std::vector<double> up(n);
+    double d2 = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      up[i] = a[i] + lo * (uv[i] - a[i]);
+      d2 += (uv[i] - up[i]) * (uv[i] - up[i]);
+    }
+    repair_cost = st.repair_slope * std::sqrt(d2);
+    json from = json::object();
+    const auto xs = st.space->to_params(uv);
+    for (std::size_t i = 0; i < n; ++i) from[st.space->free[i].name] = xs[i];
+    extra["repaired_from"] = from;
+    cs = check(up, l);
+  }
+  const Evaluations::Result r = st.evals->evaluate(l, cs, Fidelity::search, "design", extra);
+  const json& rec = *r.record;
+  if (r.ran) {
+    st.space_seen->insert(rec["key"].get<std::string>());
+    st.all_seen->insert(rec["key"].get<std::string>());
+  }
+  if (r.ok) {
+    (*st.ok_designs)[rec["key"].get<std::string>()] = &rec;
+    // Ties keep the earlier design, so the best is the same on every replay.
+    const double v = st.evals->objective_of(rec);
+    for (const json** slot : {st.best, st.space_best})
+      if (!*slot || v < st.evals->objective_of(**slot)) *slot = &rec;
+  }
+  st.last_u.assign(u, u + n);
+  st.last_value = r.value + repair_cost;
+  st.last_c.clear();
+  for (const auto& c : cs) st.last_c.push_back(c.value);
+  if (st.progress && *st.progress) {
+    SearchProgress p;
+    p.family = st.space->family;
+    p.start = st.start;
+    p.starts = st.starts;
+    p.runs = static_cast<int>(st.all_seen->size());
+    p.budget = st.budget_total;
+    p.result = &r;
+    p.best = *st.best;
+    (*st.progress)(p);
+  }
+  if (st.space_seen->size() >= st.stop_at) nlopt_force_stop(st.opt);
+}
+
+double objective_cb(unsigned n, const double* u, double* grad, void* data) {
+  auto& st = *static_cast<StartState*>(data);
+  (void)n;
+  (void)grad;  // derivative-free algorithms only
+  try {
+    eval_point(st, u);
+  } catch (...) {
+    // An exception must not cross NLopt's C code: keep it, stop, rethrow after.
+    st.error = std::current_exception();
+    nlopt_force_stop(st.opt);
+    return HUGE_VAL;
+  }
+  return st.last_value;
+}
+
+void constraints_cb(unsigned m, double* result, unsigned n, const double* u, double* grad, void* data) {
+  auto& st = *static_cast<StartState*>(data);
+  (void)n;
+  (void)grad;
+  try {
+    eval_point(st, u);
+    for (unsigned i = 0; i < m; ++i) result[i] = st.last_c.at(i);
+  } catch (...) {
+    st.error = std::current_exception();
+    nlopt_force_stop(st.opt);
+    for (unsigned i = 0; i < m; ++i) result[i] = 0.0;
+  }
+}
+
+std::string stop_text(nlopt_result r, bool budget) {
+  switch (r) {
+    case NLOPT_SUCCESS: return "converged";
+    case NLOPT_STOPVAL_REACHED: return "stopval reached";
+    case NLOPT_FTOL_REACHED: return "converged (objective change below ftol)";
+    case NLOPT_XTOL_REACHED: return "converged (step below xtol)";
+    case NLOPT_MAXEVAL_REACHED: return "max_calls reached";
+    case NLOPT_MAXTIME_REACHED: return "time limit reached";
+    case NLOPT_FORCED_STOP: return budget ? "evaluation budget used" : "stopped";
+    case NLOPT_ROUNDOFF_LIMITED: return "stopped by roundoff";
+    case NLOPT_OUT_OF_MEMORY: return "out of memory";
+    case NLOPT_INVALID_ARGS: return "invalid arguments";
+    default: return fmt::format("NLopt failure ({})", static_cast<int>(r));
+  }
+}
+
+struct OptHandle {
+  nlopt_opt o;
+  ~OptHandle() { nlopt_destroy(o); }
+};
+
+}  // namespace
+
+SearchOutcome search(const std::vector<DesignSpace>& spaces, const Context& ctx, const ConstraintSpec& cspec,
+                     Evaluations& evals, const LoopOptions& opt,
+                     const std::function<void(const SearchProgress&)>& progress) {
+  const AlgorithmInfo& main_alg = info(opt.algorithm);
+  const AlgorithmInfo& polish_alg = info("cobyla");
+  SearchOutcome out;
+  std::set<std::string> all_seen;
+  std::map<std::string, const json*> ok_designs;
+  const json* best = nullptr;
+  const int nspaces = static_cast<int>(spaces.size());
+  for (int si = 0; si < nspaces; ++si) {
+    const DesignSpace& space = spaces[static_cast<std::size_t>(si)];
+    const unsigned n = static_cast<unsigned>(space.size());
+    if (opt.algorithm == "bobyqa" && n < 2)
+      throw std::invalid_argument(fmt::format("optimizer.algorithm = 'bobyqa': needs at least 2 free parameters "
+                                              "(family {} has {}); use cobyla or sbplx",
+                                              space.family, n));
+    // The budget is shared evenly between spaces, then between starts; what a
+    // start leaves unused (it converged) goes to the starts after it.
+    const int share = opt.max_evals / nspaces + (si < opt.max_evals % nspaces ? 1 : 0);
+    const int polish_share = main_alg.global ? static_cast<int>(std::floor(opt.polish * share)) : 0;
+    std::set<std::string> space_seen;
+    std::map<std::string, const json*> space_ok;
+    const json* space_best = nullptr;
+
+    // One NLopt run from u0 until it converges or has run `budget` new designs.
+    auto run_start = [&](const AlgorithmInfo& alg, int k, std::vector<double> u, int budget, const char* label) {
+      OptHandle h{nlopt_create(alg.alg, n)};
+      if (!h.o) throw std::runtime_error("NLopt: cannot create the optimizer");
+      StartState st;
+      st.space = &space;
+      st.ctx = &ctx;
+      st.cspec = &cspec;
+      st.evals = &evals;
+      st.space_index = si;
+      st.start = k;
+      st.starts = opt.starts;
+      st.space_seen = &space_seen;
+      st.all_seen = &all_seen;
+      st.budget_total = opt.max_evals;
+      st.stop_at = space_seen.size() + static_cast<std::size_t>(budget);
+      st.ok_designs = &ok_designs;
+      st.best = &best;
+      st.space_best = &space_best;
+      st.progress = &progress;
+      st.opt = h.o;
+      const std::vector<double> lo(n, 0.0), hi(n, 1.0);
+      nlopt_set_lower_bounds(h.o, lo.data());
+      nlopt_set_upper_bounds(h.o, hi.data());
+      const std::vector<double> xtol(n, opt.xtol);
+      nlopt_set_xtol_abs(h.o, xtol.data());
+      if (opt.ftol > 0) nlopt_set_ftol_abs(h.o, opt.ftol);
+      nlopt_set_maxeval(h.o, opt.max_calls > 0 ? opt.max_calls : 40 * budget + 100);
+      if (!alg.global) {
+        // A polish starts where the global search left off: a smaller first step.
+        const std::vector<double> step(n, std::string(label) == "polish" ? 0.25 * opt.initial_step : opt.initial_step);
+        nlopt_set_initial_step(h.o, step.data());
+      }
+      if (opt.population > 0 && alg.global) nlopt_set_population(h.o, static_cast<unsigned>(opt.population));
+      // NLopt seeds its generator from the clock unless told: a fixed seed per
+      // start makes the stochastic algorithms replay exactly on resume.
+      nlopt_srand(static_cast<unsigned long>(opt.seed) * 1000003ul + static_cast<unsigned long>(si) * 1009ul +
+                  static_cast<unsigned long>(k));
+      nlopt_set_min_objective(h.o, objective_cb, &st);
+      for (double& v : u) v = std::clamp(v, 0.0, 1.0);
+      const std::vector<double> anchor = u;
+      st.repair = alg.repair;
+      st.repair_slope = opt.repair_slope;
+      const auto cs0 = constraints(layout(space, space.to_params(u), ctx), cspec, ctx);
+      if (!worst_violation(cs0, cspec.tolerance)) st.anchor = &anchor;
+      if (alg.constraints) {
+        const std::vector<double> tol(cs0.size(), 0.0);
+        nlopt_add_inequality_mconstraint(h.o, static_cast<unsigned>(cs0.size()), constraints_cb, &st, tol.data());
+      }
+      double f = 0.0;
+      const nlopt_result r = nlopt_optimize(h.o, u.data(), &f);
+      if (st.error) std::rethrow_exception(st.error);
+      out.calls += st.calls;
+      out.stops.push_back(fmt::format("{} {} {} ({}): {} after {} calls; {} designs run in this space", space.family,
+                                      label, k, alg.name, stop_text(r, space_seen.size() >= st.stop_at), st.calls,
+                                      space_seen.size()));
+    };
+
+    const int search_share = share - polish_share;
+    for (int k = 0; k < opt.starts; ++k) {
+      const int left = search_share - static_cast<int>(space_seen.size());
+      if (left <= 0) break;
+      const int start_share = (left + (opt.starts - k) - 1) / (opt.starts - k);
+      run_start(main_alg, k, space.to_unit(start_point(space, k, opt.seed, ctx, cspec)), start_share, "start");
+    }
+    if (polish_share > 0 && space_best) {
+      std::vector<double> x;
+      for (const auto& p : space.free) x.push_back((*space_best)["params"][p.name].get<double>());
+      const int left = share - static_cast<int>(space_seen.size());
+      if (left > 0) run_start(polish_alg, opt.starts, space.to_unit(x), left, "polish");
+    }
+  }
+  out.best = best;
+  out.runs = static_cast<int>(all_seen.size());
+  for (const auto& [key, rec] : ok_designs) out.ranked.push_back(rec);
+  std::stable_sort(out.ranked.begin(), out.ranked.end(), [&](const json* a, const json* b) {
+    const double va = evals.objective_of(*a), vb = evals.objective_of(*b);
+    if (va != vb) return va < vb;
+    return (*a)["n"].get<int>() < (*b)["n"].get<int>();
+  });
+  return out;
+}
+
+}  // namespace optimize
