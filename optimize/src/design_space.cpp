@@ -389,7 +389,9 @@ std::vector<ConstraintValue> constraints(const Layout& l, const ConstraintSpec& 
   // buildable sizes can only add to that.
   const double wall_c = std::max(sp.wall_clearance, c.dx), roof_c = std::max(sp.roof_clearance, c.dx);
   const double bottom_c = std::max(sp.bottom_clearance, c.dx), plate_c = std::max(sp.plate_clearance, c.dx);
-  const double probe_c = std::max(sp.probe_clearance, c.dx);
+  // A probe near a plate face reads like a probe on a wall; only one inside or
+  // on a plate is meaningless (the geometry layer refuses it), hence 1 mm.
+  const double probe_c = std::max(sp.probe_clearance, 1e-3);
   const double tmin = std::max(sp.min_thickness, geometry::min_plate_thickness(c.dx, c.h_factor));
   const double lmin = std::max(sp.min_length, c.dx);
 

@@ -319,7 +319,7 @@ json run_study(const OptimizationStudy& st, const StudyRunOptions& opt) {
     if (at_fine) head += fmt::format("; {:.4f} at the fine dx {}", ev.objective_of(*reruns[0].second), st.plan.fine_dx);
     head += fmt::format("\n# material {:.5g} m^2/m, {:.4g} m of plate\n", (*so.best)["material"]["area"].get<double>(),
                         (*so.best)["material"]["length"].get<double>());
-    head += fmt::format("# slosh run {} --out DIR\n", (opt.out / "best.yaml").string());
+    head += "# slosh run best.yaml --out DIR\n";
     sph::io::write_text_atomic(opt.out / "best.yaml", head + e.c_str() + "\n");
     summary["best_scene"] = (opt.out / "best.yaml").string();
   } else {

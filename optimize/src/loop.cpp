@@ -151,6 +151,12 @@ Evaluations::Result Evaluations::evaluate(const Layout& layout, const std::vecto
     rec["seconds"] = o.seconds;
     rec["finished"] = now_utc();
     rec["objective"] = nullptr;
+    for (const auto& [q, v] : o.parts)
+      if (o.status == "ok" && !std::isfinite(v)) {
+        o.status = "failed";
+        o.reason = fmt::format("quantity {} is not finite", q);
+      }
+    if (o.status != "ok") o.parts.clear();
     if (o.status == "ok") {
       if (kind == "reference") {
         rec["objective"] = 1.0;
@@ -197,7 +203,7 @@ const std::vector<AlgorithmInfo>& algorithms() {
   // COBYLA and ISRES take the constraints as constraints; the others see a
   // penalised objective (PenaltySpec).
   static const std::vector<AlgorithmInfo> a = {
-      {"cobyla", NLOPT_LN_COBYLA, false, false, true, false},   {"bobyqa", NLOPT_LN_BOBYQA, false, false, false, true},
+      {"cobyla", NLOPT_LN_COBYLA, false, false, true, true},   {"bobyqa", NLOPT_LN_BOBYQA, false, false, false, true},
       {"sbplx", NLOPT_LN_SBPLX, false, false, false, true},     {"direct_l", NLOPT_GN_DIRECT_L, true, false, false, false},
       {"crs2", NLOPT_GN_CRS2_LM, true, true, false, false},     {"isres", NLOPT_GN_ISRES, true, true, true, false}};
   return a;

@@ -27,9 +27,11 @@ Score score(const ObjectiveSpec& spec, const Parts& design, const Parts& bare) {
       const double r = d->second / b->second;
       s.ratios[key] = r;
       sum += t.weight * r;
-      wsum += t.weight;
+      // A term scaled by another quantity (a baffle load, zero without
+      // baffles) is a cost on top; only terms the bare tank has are in the
+      // weight sum, so the bare tank scores exactly 1 whatever the weights.
+      if (t.normaliser.empty() || t.normaliser == t.quantity) wsum += t.weight;
     }
-    // Dividing by the weight sum keeps the bare tank at exactly 1 whatever the weights.
     const double se = wsum > 0 ? sum / wsum : 0.0;
     s.per_excitation[e.name] = se;
     total += e.weight * se;

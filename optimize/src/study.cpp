@@ -336,13 +336,13 @@ OptimizationStudy load_optimization_study(const fs::path& file, const std::vecto
         rd.fail(fmt::format("{}: no probe or load of that name ({})", key, fmt::join(known, ", ")));
       const double w = rd.number(kv.second, key);
       rd.positive(w, key, true);
-      wsum += w;
+      if (q != "baffle_fx" && q != "baffle_fy") wsum += w;
       // A baffle load has no bare-tank value; it is scaled by the wall load
       // of the same direction.
       const std::string norm = q == "baffle_fx" ? "right" : q == "baffle_fy" ? "bottom" : "";
       st.objective.terms.push_back({q, w, norm});
     }
-    if (!(wsum > 0)) rd.fail("objective.terms: the weights sum to 0");
+    if (!(wsum > 0)) rd.fail("objective.terms: the weights of the terms the bare tank has (all but baffle_fx, baffle_fy) sum to 0");
   }
 
   // ---- design spaces
@@ -392,12 +392,15 @@ OptimizationStudy load_optimization_study(const fs::path& file, const std::vecto
         rd.fail(fmt::format("{} = '{}': the case has no baffles to compare with", key, cc.name));
       cc.family = cc.baffles.size() == 1 && cc.baffles[0]["type"] ? cc.baffles[0]["type"].Scalar() : "mixed";
       cc.fine = plan.fine_dx > 0 && (!fine_given || fine_set.count(cc.name));
-      // Plates (for the material) at the finer dx: a design too thin for the
-      // search dx is still a layout, and is reported as not representable there.
-      const Fidelity finer = plan.fine_dx > 0 ? Fidelity::fine : Fidelity::search;
+      // Plates (for the material) from a parse at a dx fine enough for any
+      // plate: a design too thin for the search dx is still a layout, and its
+      // evaluation records that it cannot be represented there.
       geometry::Scene parsed;
       try {
-        parsed = plan.scene(cc.baffles, finer, 0);
+        YAML::Node doc = plan.document(cc.baffles, Fidelity::search, 0);
+        doc["resolution"]["dx"] = 0.001;
+        doc["time"]["dt"] = "adaptive";
+        parsed = geometry::parse_scene(doc, plan.base_dir);
       } catch (const geometry::SceneError& e) {
         rd.fail(fmt::format("{} = '{}': its baffles do not fit this study's scene: {}", key, cc.name, e.what()));
       }
