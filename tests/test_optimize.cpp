@@ -707,3 +707,44 @@ TEST_CASE("optimize: the shipped studies load and every family's start point is 
   CHECK(sv.constraints.material_area == Approx(0.00432));
   CHECK(sv.compare.size() == 3);
 }
+
+TEST_CASE("optimize: stand-in plates at a coarse dx keep the design's surfaces, and its material", "[optimize]") {
+  ScenePlan plan;
+  plan.name = "t";
+  plan.base = YAML::Load(R"(
+tank: {length: 1.2, height: 0.6}
+fluid: {depth: 0.18}
+time: {dt: 5.0e-5}
+motion: {type: roll, amplitude_deg: 8, omega: 3.357}
+)");
+  plan.search_dx = 0.012;
+  plan.fine_dx = 0.006;
+  plan.min_layers = 4;
+  plan.search_time = YAML::Node(YAML::NodeType::Map);
+  plan.fine_time = YAML::Node(YAML::NodeType::Map);
+  plan.excitation_names = {"base"};
+  plan.excitation_motion = {YAML::Node(YAML::NodeType::Map)};
+  Context ctx = tank();
+  ctx.dx = 0.012;
+  ctx.min_layers = 4;
+  const DesignSpace sp = make_space("T", {{"height", 0.3, 1.6, 1.0}, {"x", 0.3, 0.9, 0.6}}, {{"thickness", 0.024}}, "both", {}, "d");
+  const Layout l = layout(sp, {1.0, 0.5}, ctx);
+  const geometry::Scene coarse = plan.scene(l.baffles, Fidelity::search, 0);
+  const geometry::Scene fine = plan.scene(l.baffles, Fidelity::fine, 0);
+  const auto& cv = coarse.baffles[0].plates;
+  const auto& fv = fine.baffles[0].plates;
+  // 0.024 m is 2 spacings at 0.012: run as 0.048, about the centre line, top surface kept.
+  CHECK(cv[0].width() == Approx(0.048));
+  CHECK(0.5 * (cv[0].x0 + cv[0].x1) == Approx(0.5));
+  CHECK(cv[1].y1 == Approx(0.18));
+  CHECK(cv[1].height() == Approx(0.048));
+  // At 0.006 the plate is 4 spacings already: as designed.
+  CHECK(fv[0].width() == Approx(0.024));
+  CHECK(fv[1].y1 == Approx(0.18));
+  // The material and the thinnest-plate constraint are the design's.
+  CHECK(material_of(l).area == Approx(0.024 * (0.18 - 0.024) + 0.2 * 0.024));
+  ConstraintSpec cs;
+  cs.min_thickness = 0.01;
+  for (const auto& c : constraints(l, cs, ctx))
+    if (c.name == "min_thickness") CHECK(c.value < 0);
+}

@@ -392,7 +392,8 @@ std::vector<ConstraintValue> constraints(const Layout& l, const ConstraintSpec& 
   // A probe near a plate face reads like a probe on a wall; only one inside or
   // on a plate is meaningless (the geometry layer refuses it), hence 1 mm.
   const double probe_c = std::max(sp.probe_clearance, 1e-3);
-  const double tmin = std::max(sp.min_thickness, geometry::min_plate_thickness(c.dx, c.h_factor));
+  const double tmin =
+      c.min_layers > 0 ? sp.min_thickness : std::max(sp.min_thickness, geometry::min_plate_thickness(c.dx, c.h_factor));
   const double lmin = std::max(sp.min_length, c.dx);
 
   Worst inside{"inside_tank"}, shape{"shape"}, wall{"wall_clearance"}, roof{"roof_clearance"}, bottom{"bottom_clearance"};

@@ -92,8 +92,12 @@ struct Tracker {
     }
     const std::string how = !r.ran ? "" : r.fresh ? fmt::format(" ({})", hms(rec.value("seconds", 0.0))) : " (journal)";
     if (kind == "design") return;  // the search progress prints these with its counter
-    log(fmt::format("{} {} {} {}: {}{}", kind, rec["fidelity"].get<std::string>(), rec.value("label", rec["family"].get<std::string>()),
-                    params_text(rec), what, how));
+    const std::string who = kind == "reference" ? "bare tank" : kind == "fine" ? "re-run" : "compare";
+    std::string label = rec.value("label", std::string());
+    const std::string ptext = params_text(rec);
+    if (!ptext.empty()) label += (label.empty() ? "" : " ") + ptext;
+    log(fmt::format("{} at the {} dx{}{}: {}{}", who, rec["fidelity"].get<std::string>(), label.empty() ? "" : ": ", label,
+                    what, how));
     status();
   }
 };
@@ -286,6 +290,13 @@ json run_study(const OptimizationStudy& st, const StudyRunOptions& opt) {
   summary["ranked"] = json::array();
   for (std::size_t i = 0; i < so.ranked.size() && i < 10; ++i) summary["ranked"].push_back(brief(ev, *so.ranked[i]));
   summary["fine"] = fine;
+  // Which family wins, and by how much: the best of each.
+  json per_family = json::object();
+  for (const json* r : so.ranked) {
+    const std::string fam = (*r)["family"];
+    if (!per_family.contains(fam)) per_family[fam] = brief(ev, *r);
+  }
+  summary["best_per_family"] = per_family;
   if (so.best) {
     json b = brief(ev, *so.best);
     const double bv = ev.objective_of(*so.best);
@@ -366,6 +377,9 @@ json run_study(const OptimizationStudy& st, const StudyRunOptions& opt) {
     tr.log(fmt::format("best: {} {}: objective {:.4f} (journal entry {}), {} solver runs, {} solver time in all",
                        (*so.best)["family"].get<std::string>(), params_text(*so.best), ev.objective_of(*so.best),
                        (*so.best)["n"].get<int>(), runs_total, hms(solver_total)));
+    if (st.spaces.size() > 1)
+      for (const auto& [fam, r] : per_family.items())
+        tr.log(fmt::format("  best {}: {} objective {:.4f}", fam, params_text(r), r["objective"].get<double>()));
     for (const auto& v : summary["best"]["against_paper_same_family"])
       tr.log(fmt::format("  against {}: {:.4f} ({:+.4f})", v["case"].get<std::string>(), v["case_objective"].get<double>(),
                          v["best_minus_case"].get<double>()));

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <set>
 #include <fmt/format.h>
+#include "geometry/layout.hpp"
 #include "studies/run.hpp"
 #include "studies/study_file.hpp"
 
@@ -16,7 +17,8 @@ namespace optimize {
 namespace fs = std::filesystem;
 
 YAML::Node ScenePlan::document(const YAML::Node& baffles, Fidelity f, std::size_t e) const {
-  YAML::Node over(YAML::NodeType::Map);
+  const YAML::Node& level = f == Fidelity::search ? search_scene : fine_scene;
+  YAML::Node over = level && level.IsMap() ? YAML::Clone(level) : YAML::Node(YAML::NodeType::Map);
   over["name"] = name + "-" + excitation_names.at(e);
   over["resolution"]["dx"] = fmt::format("{}", f == Fidelity::search ? search_dx : fine_dx);
   const YAML::Node& t = f == Fidelity::search ? search_time : fine_time;
@@ -24,7 +26,33 @@ YAML::Node ScenePlan::document(const YAML::Node& baffles, Fidelity f, std::size_
   const YAML::Node& m = excitation_motion.at(e);
   if (m && m.IsMap() && m.size() > 0) over["motion"] = YAML::Clone(m);
   YAML::Node doc = studies::merge_documents(base, over);
-  if (baffles && baffles.IsSequence() && baffles.size() > 0) doc["baffles"] = YAML::Clone(baffles);
+  if (baffles && baffles.IsSequence() && baffles.size() > 0) {
+    YAML::Node list = YAML::Clone(baffles);
+    if (min_layers > 0) {
+      const double t_run = min_layers * (f == Fidelity::search ? search_dx : fine_dx);
+      // Unreadable numbers are left for the scene parser to report.
+      auto thicken = [&](YAML::Node n, const char* key, double given_default) {
+        double t = given_default;
+        if (n[key]) {
+          try {
+            t = n[key].as<double>();
+          } catch (const YAML::Exception&) {
+            return;
+          }
+        }
+        if (t < t_run) n[key] = fmt::format("{}", t_run);
+      };
+      for (YAML::Node b : list) {
+        if (!b.IsMap()) continue;
+        thicken(b, "thickness", 0.024);  // the geometry layer's default plate
+        if (b["top_thickness"]) thicken(b, "top_thickness", 0.024);
+        if (b["plates"] && b["plates"].IsSequence())
+          for (YAML::Node p : b["plates"])
+            if (p.IsMap() && p["thickness"]) thicken(p, "thickness", 0.024);
+      }
+    }
+    doc["baffles"] = list;
+  }
   return doc;
 }
 
@@ -187,7 +215,8 @@ OptimizationStudy load_optimization_study(const fs::path& file, const std::vecto
     rd.fail(m);
   }
   if (!root.IsMap()) rd.fail("expected a map with the keys of an optimization study (docs/optimize.md)");
-  rd.keys(root, "", {"optimization", "description", "base", "resolution", "time", "fine_time", "excitations",
+  rd.keys(root, "", {"optimization", "description", "base", "resolution", "time", "fine_time", "search_scene",
+                     "fine_scene", "excitations",
                      "objective", "design", "constraints", "optimizer", "penalty", "compare", "output"});
   OptimizationStudy st;
   st.file = file;
@@ -241,7 +270,8 @@ OptimizationStudy load_optimization_study(const fs::path& file, const std::vecto
   // ---- resolution and time
   if (root["resolution"]) {
     const YAML::Node r = root["resolution"];
-    rd.keys(r, "resolution", {"dx", "fine_dx", "rerun_best"});
+    rd.keys(r, "resolution", {"dx", "fine_dx", "rerun_best", "min_layers"});
+    if (r["min_layers"]) plan.min_layers = rd.integer(r["min_layers"], "resolution.min_layers");
     if (r["dx"]) plan.search_dx = rd.number(r["dx"], "resolution.dx");
     if (r["fine_dx"] && !r["fine_dx"].IsNull()) plan.fine_dx = rd.number(r["fine_dx"], "resolution.fine_dx");
     if (r["rerun_best"]) st.rerun_best = rd.integer(r["rerun_best"], "resolution.rerun_best");
@@ -256,10 +286,23 @@ OptimizationStudy load_optimization_study(const fs::path& file, const std::vecto
     if (plan.fine_dx >= plan.search_dx)
       rd.fail(fmt::format("resolution.fine_dx = {}: not finer than the search dx {}", plan.fine_dx, plan.search_dx));
   }
+  if (plan.min_layers < 0 || plan.min_layers > 20)
+    rd.fail(fmt::format("resolution.min_layers = {}: must be in 0 .. 20", plan.min_layers));
   if (st.rerun_best < 0) rd.fail(fmt::format("resolution.rerun_best = {}: must be >= 0", st.rerun_best));
   if (plan.fine_dx == 0.0) st.rerun_best = 0;
   for (const char* k : {"time", "fine_time"})
     if (root[k] && !root[k].IsMap()) rd.fail(fmt::format("{} = {}: expected a map of scene time keys", k, Reader::show(root[k])));
+  for (const char* k : {"search_scene", "fine_scene"}) {
+    const YAML::Node n = root[k];
+    if (!n) continue;
+    if (!n.IsMap()) rd.fail(fmt::format("{} = {}: expected a map of scene keys", k, Reader::show(n)));
+    for (const auto& kv : n)
+      for (const char* own : {"resolution", "time", "baffles", "name", "motion"})
+        if (kv.first.Scalar() == own)
+          rd.fail(fmt::format("{}.{}: set by the study itself (resolution.*, time, fine_time, design, excitations)", k, own));
+  }
+  plan.search_scene = root["search_scene"] ? YAML::Clone(root["search_scene"]) : YAML::Node(YAML::NodeType::Map);
+  plan.fine_scene = root["fine_scene"] ? YAML::Clone(root["fine_scene"]) : YAML::Node(YAML::NodeType::Map);
   plan.search_time = root["time"] ? YAML::Clone(root["time"]) : YAML::Node(YAML::NodeType::Map);
   plan.fine_time = root["fine_time"] ? YAML::Clone(root["fine_time"]) : YAML::Clone(plan.search_time);
 
@@ -311,8 +354,17 @@ OptimizationStudy load_optimization_study(const fs::path& file, const std::vecto
       if (f == Fidelity::search && e == 0) {
         bare = s;
         st.context = context_of(s);
+        st.context.min_layers = plan.min_layers;
+        if (plan.min_layers > 0 && plan.min_layers * s.dx < geometry::min_plate_thickness(s.dx, s.physics.h_factor))
+          rd.fail(fmt::format("resolution.min_layers = {}: a stand-in {} spacings thick is thinner than the least "
+                              "this dx represents ({:.3g} dx); use at least 3",
+                              plan.min_layers, plan.min_layers,
+                              geometry::min_plate_thickness(1.0, s.physics.h_factor)));
       }
-      if (f == Fidelity::fine && e == 0) st.fine_context = context_of(s);
+      if (f == Fidelity::fine && e == 0) {
+        st.fine_context = context_of(s);
+        st.fine_context.min_layers = plan.min_layers;
+      }
     }
   }
 
@@ -397,7 +449,9 @@ OptimizationStudy load_optimization_study(const fs::path& file, const std::vecto
       // evaluation records that it cannot be represented there.
       geometry::Scene parsed;
       try {
-        YAML::Node doc = plan.document(cc.baffles, Fidelity::search, 0);
+        ScenePlan nominal = plan;  // the plates as designed, not their stand-ins
+        nominal.min_layers = 0;
+        YAML::Node doc = nominal.document(cc.baffles, Fidelity::search, 0);
         doc["resolution"]["dx"] = 0.001;
         doc["time"]["dt"] = "adaptive";
         parsed = geometry::parse_scene(doc, plan.base_dir);

@@ -11,15 +11,22 @@
 # 64 runs at the search dx (8 per family: enough for COBYLA to build its
 # simplex and take a few steps in 2-5 parameters; raise max_evals to search
 # each family properly), 7 paper designs beside them, and the best 3 again at
-# dx = 0.006: about 2 h 20 min on one core (docs/optimize.md).
+# dx = 0.006 (with the bare tank and case 22): about 2 h 20 min on one core
+# (docs/optimize.md).
 optimization: layouts
 description: "all baffle families under the material of case 22 (30% filling, 8 deg, 3.357 rad/s)"
 base:
   from: ../paper/table4.yaml
   case: case06
-resolution: {dx: 0.0088, fine_dx: 0.006, rerun_best: 3}
-time: {end: 6.0, dt: 7.0e-5}
+# The coarse model of studies/optimize/single_vertical.yaml (dx 0.012, plates
+# run as 4 dx = 0.048 m stand-ins, delta-SPH 0.1; the re-runs at dx 0.006 with
+# the paper's model and plates). A stand-in shelf grows downwards from its top
+# surface: one whose stand-in would cover P3 is refused before it is run.
+resolution: {dx: 0.012, fine_dx: 0.006, rerun_best: 3, min_layers: 4}
+time: {end: 6.0, dt: 9.0e-5}
 fine_time: {end: 6.0, dt: 5.0e-5}
+search_scene:
+  physics: {delta: 0.1}
 objective:
   terms: {P1: 0.2, P3: 0.2, right: 0.2, left: 0.2, bottom: 0.2}
   combine: weighted

@@ -5,25 +5,37 @@
 #
 #   slosh --threads 1 optimize studies/optimize/single_vertical.yaml --out out/opt/single_vertical
 #
-# The search runs at dx = 0.0088 m, the coarsest at which the paper's 0.024 m
-# plate can be represented (t_min = 2.69 dx = 0.0237 m), for 6 s (three
-# excitation periods, three impacts on the right wall), so that 24 designs take
-# about 40 min on one core. The best two are then run again at the paper's
-# dx = 0.006 m beside the bare tank and case 10 to see whether their order
-# holds. Cases 10-12 are scored at the search dx under the same excitation.
+# Multi-fidelity. The paper's model (no density diffusion) holds the 0.024 m
+# plate at the paper's dx = 0.006 m (case 10 runs 10 s, docs/geometry.md), but
+# at coarser dx fluid pouring over the baffle top is driven into the plate and
+# the run stops (measured on case 10: dx 0.0088 at t = 1.46 s, dx 0.008 at
+# 1.27 s, dx 0.012 with a 0.048 m plate at 1.12 s). With delta-SPH density
+# diffusion (delta = 0.1) case 10 runs the full 6 s at dx = 0.012 with the
+# plate drawn 4 spacings (0.048 m) thick. So:
+#   search: dx = 0.012, plates thinner than 4 dx run as 4 dx stand-ins (same
+#     height, centre and material as designed), delta = 0.1, 6 s (three
+#     excitation periods, three impacts on the right wall): about 65 s of one
+#     core per design, 24 designs plus the bare tank and cases 10-12 in ~32 min;
+#   re-run: the best two, the bare tank and case 10 at the paper's dx = 0.006
+#     with the paper's model and the real plate, 6 s: ~9 min each, ~36 min.
+# Whether the coarse model ranks the best two as the fine one does is in
+# summary.json (fine.order_holds).
 optimization: single_vertical
 description: "one vertical baffle, height and position, material of case 10 (30% filling, 8 deg, 3.357 rad/s)"
 base:
   from: ../paper/table4.yaml   # the paper's case 6: the tank, the water, the roll, probes P1 and P3
   case: case06
 resolution:
-  dx: 0.0088
+  dx: 0.012
   fine_dx: 0.006
   rerun_best: 2
-# dt 7e-5 is 81% of the acoustic limit cfl h / c0 at dx = 0.0088 (the paper's
-# 5e-5 at 0.006 is 68% of its limit); the fine runs keep the paper's 5e-5.
-time: {end: 6.0, dt: 7.0e-5}
+  min_layers: 4
+# dt 9e-5 is 76% of the acoustic limit cfl h / c0 at dx = 0.012 (the paper's
+# 5e-5 at 0.006 is 68% of its limit); the re-runs keep the paper's 5e-5.
+time: {end: 6.0, dt: 9.0e-5}
 fine_time: {end: 6.0, dt: 5.0e-5}
+search_scene:
+  physics: {delta: 0.1}
 objective:
   # Mean impact peaks of the 10 Hz low-pass filtered histories (docs/peaks.md),
   # each divided by the bare tank's. P1 and P3 are the paper's right-wall

@@ -30,6 +30,10 @@ struct Context {
   double L = 1.2, H = 0.6, D = 0.18;
   double dx = 0.006, h_factor = 1.23;
   std::vector<geometry::ProbeDef> probes;
+  // Plates thinner than this many particle spacings are run as stand-ins that
+  // thick (ScenePlan), so every plate as run can be represented and the
+  // thinnest-plate constraint is only the buildable one. 0: no stand-ins.
+  int min_layers = 0;
 };
 Context context_of(const geometry::Scene& scene);
 

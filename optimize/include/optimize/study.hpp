@@ -27,8 +27,14 @@ struct ScenePlan {
   std::filesystem::path base_dir;   // relative paths of the base scene resolve here
   double search_dx = 0.0, fine_dx = 0.0;   // fine_dx 0: no re-runs
   YAML::Node search_time, fine_time;       // maps merged onto the base's time
+  YAML::Node search_scene, fine_scene;     // scene keys merged onto the base at each fidelity (a coarse model's physics)
   std::vector<std::string> excitation_names;
   std::vector<YAML::Node> excitation_motion;   // maps merged onto the base's motion (may be empty)
+  // Stand-in plates: at each dx a plate thinner than min_layers x dx is run
+  // that thick, about its centre line (a shelf and a T's top plate keep their
+  // top surface, as the geometry layer lays them out). 0: plates as designed.
+  // Material and constraints are always those of the design.
+  int min_layers = 0;
 
   YAML::Node document(const YAML::Node& baffles, Fidelity f, std::size_t excitation) const;
   // Throws geometry::SceneError.
