@@ -50,7 +50,7 @@ struct Analytic : Evaluator {
   double max_height = 1e9;  // taller designs are refused as the scene check would
   std::string resolve(const Layout& l, Fidelity) override {
     if (l.family != "bare" && dim(l, "height") > max_height) throw InvalidDesign("scene: taller than the tank allows");
-    return "analytic";
+    return l.text();
   }
   Outcome evaluate(const Layout& l, Fidelity fid) override {
     ++runs;
@@ -304,6 +304,37 @@ motion: {type: roll, amplitude_deg: 8, omega: 3.357}
   CHECK_THAT((*r.record)["reason"].get<std::string>(), Catch::Contains("thinner than"));
 }
 
+namespace {
+
+// A stand-in for the solver: every history a train of one pulse per period
+// whose height is set by the scene (roll amplitude, baffle height), plus a
+// 40 Hz ripple the filter removes.
+studies::RunResult pulse_run(const geometry::Scene& s) {
+    studies::RunResult r;
+  const double T = studies::excitation_period(s);
+  const double hb = s.baffles.empty() ? 0.0 : s.baffles[0].plates[0].y1;
+  const double amp = 1000.0 * s.motion.amplitude_deg * (1.0 - hb);
+  studies::History* hs[] = {&r.probes, &r.loads};
+  r.probes.names = {"P1"};
+  r.loads.names = {"left", "right", "bottom", "top"};
+  if (!s.baffles.empty()) r.loads.names.insert(r.loads.names.end(), {"b0_fx", "b0_fy"});
+  for (auto* h : hs) h->values.resize(h->names.size());
+  for (double t = 0; t <= s.time.end + 1e-9; t += 5e-4)
+    for (auto* h : hs) {
+      h->t.push_back(t);
+      const double phase = std::fmod(t, T) / T;
+      const double pulse = amp * std::exp(-std::pow((phase - 0.5) / 0.05, 2));
+      for (auto& col : h->values) col.push_back(pulse + 200.0 * std::sin(2 * M_PI * 40 * t));
+    }
+  const studies::PeakSettings ps = studies::peak_settings(s);
+  for (const auto& n : r.probes.names) r.summary["probes"][n] = studies::peak_summary(r.probes, n, T, ps);
+  for (const auto& n : r.loads.names) r.summary["loads"][n] = studies::peak_summary(r.loads, n, T, ps);
+  r.wall_seconds = 1.0;
+  return r;
+}
+
+}  // namespace
+
 TEST_CASE("optimize: the SPH evaluator runs each design's scene and reads its filtered mean peaks", "[optimize]") {
   ScenePlan plan;
   plan.name = "t";
@@ -319,32 +350,9 @@ probes: [{name: P1, x: 1.17, y: 0.0}]
   plan.excitation_names = {"res8", "res4"};
   plan.excitation_motion = {YAML::Load("{amplitude_deg: 8}"), YAML::Load("{amplitude_deg: 4}")};
   std::vector<std::string> seen;
-  // A stand-in for the solver: every history a train of one pulse per period
-  // whose height is set by the scene (roll amplitude, baffle height), plus a
-  // 40 Hz ripple the filter removes.
   auto fake = [&](const geometry::Scene& s, const studies::RunOptions&) {
     seen.push_back(studies::scene_hash(s));
-    studies::RunResult r;
-    const double T = studies::excitation_period(s);
-    const double hb = s.baffles.empty() ? 0.0 : s.baffles[0].plates[0].y1;
-    const double amp = 1000.0 * s.motion.amplitude_deg * (1.0 - hb);
-    studies::History* hs[] = {&r.probes, &r.loads};
-    r.probes.names = {"P1"};
-    r.loads.names = {"left", "right", "bottom", "top"};
-    if (!s.baffles.empty()) r.loads.names.insert(r.loads.names.end(), {"b0_fx", "b0_fy"});
-    for (auto* h : hs) h->values.resize(h->names.size());
-    for (double t = 0; t <= s.time.end + 1e-9; t += 5e-4)
-      for (auto* h : hs) {
-        h->t.push_back(t);
-        const double phase = std::fmod(t, T) / T;
-        const double pulse = amp * std::exp(-std::pow((phase - 0.5) / 0.05, 2));
-        for (auto& col : h->values) col.push_back(pulse + 200.0 * std::sin(2 * M_PI * 40 * t));
-      }
-    const studies::PeakSettings ps = studies::peak_settings(s);
-    for (const auto& n : r.probes.names) r.summary["probes"][n] = studies::peak_summary(r.probes, n, T, ps);
-    for (const auto& n : r.loads.names) r.summary["loads"][n] = studies::peak_summary(r.loads, n, T, ps);
-    r.wall_seconds = 1.0;
-    return r;
+    return pulse_run(s);
   };
   SphEvaluator sph(plan, true, {}, "none", fake);
   const DesignSpace sp = vertical_space();
@@ -747,4 +755,43 @@ motion: {type: roll, amplitude_deg: 8, omega: 3.357}
   cs.min_thickness = 0.01;
   for (const auto& c : constraints(l, cs, ctx))
     if (c.name == "min_thickness") CHECK(c.value < 0);
+}
+
+TEST_CASE("optimize: one scene described twice (a design and the paper's case) is run once", "[optimize]") {
+  ScenePlan plan;
+  plan.name = "t";
+  plan.base = YAML::Load(R"(
+tank: {length: 1.2, height: 0.6}
+fluid: {depth: 0.18}
+time: {end: 4.0, dt: 5.0e-5}
+motion: {type: roll, amplitude_deg: 8, omega: 3.357}
+probes: [{name: P1, x: 1.17, y: 0.0}]
+)");
+  plan.search_dx = 0.008;
+  plan.search_time = YAML::Node(YAML::NodeType::Map);
+  plan.excitation_names = {"base"};
+  plan.excitation_motion = {YAML::Node(YAML::NodeType::Map)};
+  int calls = 0;
+  SphEvaluator sph(plan, true, {}, "none", [&](const geometry::Scene& sc, const studies::RunOptions&) {
+    ++calls;
+    return pulse_run(sc);
+  });
+  test_support::TempDir dir;
+  Journal j(dir / "journal.jsonl", false);
+  Evaluations ev(sph, j, one_term(), {}, 1e-6);
+  ev.reference(Fidelity::search);
+  Context ctx = tank();
+  ctx.dx = 0.008;
+  const Layout design = layout(vertical_space(), {1.0, 0.6}, ctx);
+  const auto a = ev.evaluate(design, constraints(design, {}, ctx), Fidelity::search, "design");
+  const YAML::Node baffles = YAML::Load("[{type: vertical, x: 0.6, height: 0.18, thickness: 0.024}]");
+  const Layout paper = given_layout("vertical", baffles, plan.scene(baffles, Fidelity::search, 0));
+  REQUIRE(paper.text() != design.text());
+  const auto b = ev.evaluate(paper, {}, Fidelity::search, "compare", {{"label", "case10"}});
+  CHECK(calls == 2);  // the bare tank and the design
+  CHECK(b.cache_hit);
+  CHECK((*b.record)["same_run_as"] == (*a.record)["n"]);
+  CHECK((*b.record)["kind"] == "compare");
+  CHECK((*b.record)["parts"] == (*a.record)["parts"]);
+  CHECK(ev.objective_of(*b.record) == ev.objective_of(*a.record));
 }

@@ -46,7 +46,16 @@ Parts parts_of(const json& rec) {
 
 Evaluations::Evaluations(Evaluator& evaluator, Journal& journal, ObjectiveSpec objective, PenaltySpec penalty,
                          double tolerance)
-    : ev_(evaluator), journal_(journal), objective_(std::move(objective)), penalty_(penalty), tol_(tolerance) {}
+    : ev_(evaluator), journal_(journal), objective_(std::move(objective)), penalty_(penalty), tol_(tolerance) {
+  for (const auto& e : journal_.entries()) index_run(e);
+}
+
+void Evaluations::index_run(const json& rec) {
+  // Completed and unstable runs are what the scene gives; a run that threw
+  // (a full disk, say) may not be, and is run again when asked for.
+  const std::string s = rec.value("status", "");
+  if (rec.contains("run_key") && (s == "ok" || s == "unstable")) runs_.emplace(rec["run_key"].get<std::string>(), &rec);
+}
 
 double Evaluations::objective_of(const json& rec) const {
   const auto it = reference_parts_.find(rec.at("fidelity").get<std::string>());
@@ -132,31 +141,46 @@ Evaluations::Result Evaluations::evaluate(const Layout& layout, const std::vecto
     return finish_invalid(e.what(), penalty_.infeasible);
   }
   const std::string key = fmt::format("{}|{}|{}", fid, layout.text(), evkey);
+  // The run itself is named by the evaluator's key alone: the paper's case 10
+  // and the design (1.0 D, 0.6 m) are one scene, run once.
+  const std::string run_key = fmt::format("{}|{}", fid, evkey);
   const json* have = journal_.find(key);
   if (!have) {
     Outcome o;
-    try {
-      o = ev_.evaluate(layout, f);
-    } catch (const std::exception& e) {
-      // A run that throws is one bad point, not the end of the study.
-      o.status = "failed";
-      o.reason = e.what();
+    const json* same = nullptr;
+    if (const auto it = runs_.find(run_key); it != runs_.end()) same = it->second;
+    if (same) {
+      o.status = (*same)["status"];
+      o.reason = same->value("reason", "");
+      o.parts = parts_of(*same);
+      o.scene_hashes = (*same)["scene_hashes"].get<std::vector<std::string>>();
+      if (same->contains("notes")) o.notes = (*same)["notes"].get<std::vector<std::string>>();
+      rec["same_run_as"] = (*same)["n"];
+    } else {
+      try {
+        o = ev_.evaluate(layout, f);
+      } catch (const std::exception& e) {
+        // A run that throws is one bad point, not the end of the study.
+        o.status = "failed";
+        o.reason = e.what();
+      }
+      for (const auto& [q, v] : o.parts)
+        if (o.status == "ok" && !std::isfinite(v)) {
+          o.status = "failed";
+          o.reason = fmt::format("quantity {} is not finite", q);
+        }
+      if (o.status != "ok") o.parts.clear();
     }
     rec["key"] = key;
+    rec["run_key"] = run_key;
     rec["scene_hashes"] = o.scene_hashes;
     rec["status"] = o.status;
     if (!o.reason.empty()) rec["reason"] = o.reason;
     rec["parts"] = o.parts;
     if (!o.notes.empty()) rec["notes"] = o.notes;
-    rec["seconds"] = o.seconds;
+    rec["seconds"] = same ? 0.0 : o.seconds;
     rec["finished"] = now_utc();
     rec["objective"] = nullptr;
-    for (const auto& [q, v] : o.parts)
-      if (o.status == "ok" && !std::isfinite(v)) {
-        o.status = "failed";
-        o.reason = fmt::format("quantity {} is not finite", q);
-      }
-    if (o.status != "ok") o.parts.clear();
     if (o.status == "ok") {
       if (kind == "reference") {
         rec["objective"] = 1.0;
@@ -169,9 +193,15 @@ Evaluations::Result Evaluations::evaluate(const Layout& layout, const std::vecto
     }
     rec["value"] = o.status == "ok" ? rec["objective"] : json(penalty_.failed);
     have = &journal_.append(rec);
-    res.fresh = true;
-    ++fresh_runs;
-    fresh_seconds += o.seconds;
+    index_run(*have);
+    if (same) {
+      res.cache_hit = true;
+      ++cache_hits;
+    } else {
+      res.fresh = true;
+      ++fresh_runs;
+      fresh_seconds += o.seconds;
+    }
   } else {
     res.cache_hit = true;
     ++cache_hits;

@@ -34,8 +34,9 @@ class Evaluator {
  public:
   virtual ~Evaluator() = default;
   // The identity of what evaluate() computes for this layout at this
-  // fidelity (equal keys give equal outcomes; the SPH evaluator returns the
-  // resolved scenes' hash). Cheap, no solver time. Throws InvalidDesign.
+  // fidelity: equal keys give equal outcomes, so one run serves every layout
+  // with its key (the SPH evaluator returns the resolved scenes' hash). Cheap,
+  // no solver time. Throws InvalidDesign.
   virtual std::string resolve(const Layout& layout, Fidelity f) = 0;
   // The expensive part. An unstable or failed run is an Outcome with that
   // status, not an exception.

@@ -70,6 +70,8 @@ class Evaluations {
   PenaltySpec penalty_;
   double tol_;
   std::map<std::string, Parts> reference_parts_;  // by fidelity
+  std::map<std::string, const nlohmann::json*> runs_;  // first record of each run ("fidelity|evaluator key")
+  void index_run(const nlohmann::json& rec);
 };
 
 // Algorithms offered (study key optimizer.algorithm).
