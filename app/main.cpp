@@ -13,6 +13,7 @@
 #include "convergence_cmd.hpp"
 #include "stability_cmd.hpp"
 #include "draw.hpp"
+#include "optimize_cmd.hpp"
 #include "plot_cmd.hpp"
 #include "report_cmd.hpp"
 #include "study_cmd.hpp"
@@ -73,6 +74,9 @@ int main(int argc, char** argv) {
   slosh::ReportArgs report_args;
   auto* report = app.add_subcommand("report", "the paper's Tables 3 and 4 from finished study folders (markdown, CSV)");
   slosh::add_report_options(*report, report_args);
+  slosh::OptimizeArgs opt_args;
+  auto* optimize = app.add_subcommand("optimize", "search baffle designs with NLopt under a material budget (docs/optimize.md)");
+  slosh::add_optimize_options(*optimize, opt_args);
 
   try {
     app.parse(argc, argv);
@@ -90,6 +94,7 @@ int main(int argc, char** argv) {
     if (*stability) return slosh::cmd_stability(stab_args);
     if (*study) return slosh::cmd_study(study_args);
     if (*report) return slosh::cmd_report(report_args);
+    if (*optimize) return slosh::cmd_optimize(opt_args);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "slosh: error: %s\n", e.what());
     return 1;
