@@ -187,7 +187,7 @@ TEST_CASE("optimize: an active material budget is respected at the optimum and b
       const SearchOutcome out = search({sp}, ctx, cs, ev, lo);
       REQUIRE(out.best);
       const json& b = *out.best;
-      INFO(alg << ": " << b.dump() << " " << out.stops[0] << " runs " << out.runs);
+      INFO(alg << ": " << b.dump() << " " << fmt::format("{}", fmt::join(out.stops, " | ")) << " runs " << out.runs);
       const double area = b["material"]["area"].get<double>();
       CHECK(area <= cs.material_area * (1 + cs.tolerance));
       CHECK(area >= cs.material_area * (1 - 2e-3));  // active: the optimum spends the budget
@@ -310,7 +310,7 @@ namespace {
 // whose height is set by the scene (roll amplitude, baffle height), plus a
 // 40 Hz ripple the filter removes.
 studies::RunResult pulse_run(const geometry::Scene& s) {
-    studies::RunResult r;
+  studies::RunResult r;
   const double T = studies::excitation_period(s);
   const double hb = s.baffles.empty() ? 0.0 : s.baffles[0].plates[0].y1;
   const double amp = 1000.0 * s.motion.amplitude_deg * (1.0 - hb);

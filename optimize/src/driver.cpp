@@ -7,6 +7,7 @@
 #include <cmath>
 #include <memory>
 #include <set>
+#include <fstream>
 #include <sstream>
 #include <fmt/format.h>
 #include "optimize/sph_evaluator.hpp"
@@ -57,7 +58,8 @@ struct Tracker {
   int search_fresh = 0;
   double search_fresh_s = 0.0;
   int runs = 0, budget = 0;
-  int stage_left = 0;           // runs planned after the search (comparisons, re-runs), in search-run units
+  double after_planned = 0.0;   // runs planned after the search (comparisons, re-runs), in search-run units
+  double after_done = 0.0;
   double fine_cost = 1.0;
   const json* best = nullptr;
 
@@ -70,7 +72,7 @@ struct Tracker {
   void status() const {
     if (!opt->status) return;
     const double per = search_fresh > 0 ? search_fresh_s / search_fresh : NAN;
-    const double left = per * (std::max(0, budget - runs) + stage_left);
+    const double left = per * (std::max(0, budget - runs) + std::max(0.0, after_planned - after_done));
     const std::string b = best ? fmt::format("{:.4f}", ev->objective_of(*best)) : "-";
     opt->status(fmt::format("evaluation {} of {}, best {}, {} elapsed, ~{} left at most", runs, budget, b,
                             hms(elapsed()), hms(left)));
@@ -83,6 +85,8 @@ struct Tracker {
       search_fresh_s += rec.value("seconds", 0.0);
     }
     const std::string kind = rec["kind"];
+    if (kind != "design" && !(kind == "reference" && rec["fidelity"] == "search"))
+      after_done += rec["fidelity"] == "fine" ? fine_cost : 1.0;
     std::string what;
     if (rec["status"] == "ok") {
       const json sc = ev->score_json(rec);
@@ -126,11 +130,16 @@ std::string csv_cell(const std::string& s) {
 
 json run_study(const OptimizationStudy& st, const StudyRunOptions& opt) {
   studies::prepare_output_dir(opt.out);
+  std::string resumed_other;
   {
     YAML::Emitter e;
     e << st.document;
-    sph::io::write_text_atomic(opt.out / "study.yaml",
-                               fmt::format("# {} as run (overrides applied)\n{}\n", st.file.string(), e.c_str()));
+    const std::string text = fmt::format("# {} as run (overrides applied)\n{}\n", st.file.string(), e.c_str());
+    std::ifstream old(opt.out / "study.yaml");
+    std::stringstream was;
+    was << old.rdbuf();
+    if (old && was.str() != text) resumed_other = was.str();
+    sph::io::write_text_atomic(opt.out / "study.yaml", text);
   }
   std::unique_ptr<SphEvaluator> sph;
   Evaluator* evaluator = opt.evaluator;
@@ -148,8 +157,11 @@ json run_study(const OptimizationStudy& st, const StudyRunOptions& opt) {
   tr.fine_cost = evaluator->relative_cost(Fidelity::fine);
   const int nfine_compare = static_cast<int>(std::count_if(st.compare.begin(), st.compare.end(), [](const CompareCase& c) { return c.fine; }));
   const double fine_runs = st.rerun_best > 0 ? 1 + st.rerun_best + nfine_compare : 0;
-  tr.stage_left = static_cast<int>(st.compare.size()) + static_cast<int>(std::ceil(fine_runs * tr.fine_cost));
+  tr.after_planned = static_cast<double>(st.compare.size()) + fine_runs * tr.fine_cost;
   ev.on_result = [&](const Evaluations::Result& r) { tr.record(r); };
+  if (journal.loaded() > 0 && !resumed_other.empty())
+    tr.log("note: this folder's journal is of another version of the study (study.yaml differed); its runs are "
+           "reused where a scene is the same, the rest is run");
   if (journal.loaded() > 0)
     tr.log(fmt::format("resuming from {}: {} evaluations journalled{}", journal.file().string(), journal.loaded(),
                        journal.dropped_partial_line() ? " (a partial last line, from a kill mid-write, was dropped)" : ""));
@@ -186,6 +198,7 @@ json run_study(const OptimizationStudy& st, const StudyRunOptions& opt) {
   };
   const SearchOutcome so = search(st.spaces, st.context, st.constraints, ev, st.optimizer, progress);
   for (const auto& s : so.stops) tr.log("search: " + s);
+  tr.budget = tr.runs;  // a search that converged early leaves no runs to wait for
 
   // 3. The paper's designs at the search dx (not held to the study's
   // constraints: they are what the optimum is measured against).
@@ -196,7 +209,6 @@ json run_study(const OptimizationStudy& st, const StudyRunOptions& opt) {
     for (const auto& c : constraints(cc.layout, st.constraints, st.context)) cons[c.name] = c.value;
     const auto r = ev.evaluate(cc.layout, {}, Fidelity::search, "compare", {{"label", cc.name}, {"constraints", cons}});
     cmp_search[k] = r.record;
-    --tr.stage_left;
   }
 
   // 4. Multi-fidelity: the best few again at the fine dx, with their own reference.

@@ -315,9 +315,10 @@ struct StartState {
   std::vector<double> last_u;
   double last_value = 0.0;
   std::vector<double> last_c;
-  bool repair = false;                            // BOBYQA, Sbplx: infeasible points are repaired
+  bool repair = false;                            // local algorithms: infeasible points are repaired
   const std::vector<double>* anchor = nullptr;    // feasible point (unit space) repairs pull towards
   double repair_slope = 10.0;
+  bool takes_constraints = false;
 };
 
 void eval_point(StartState& st, const double* u) {
@@ -331,14 +332,17 @@ void eval_point(StartState& st, const double* u) {
   };
   Layout l;
   auto cs = check(uv, l);
+  // NLopt is told the constraints at the point it asked for, also when a
+  // repaired point is what runs: COBYLA's model of them stays true.
+  const auto cs_asked = cs;
   json extra = {{"space", st.space_index}, {"start", st.start}};
   double repair_cost = 0.0;
   if (st.repair && st.anchor && worst_violation(cs, st.cspec->tolerance)) {
     // Pull the point back along the line to the (feasible) anchor until the
     // rounded layout is feasible, run it there, and charge the distance: the
     // extended objective is continuous and never below the constrained
-    // optimum, so BOBYQA and Sbplx converge to the boundary without a tuned
-    // penalty.
+    // optimum, so the local algorithms converge to the boundary without a
+    // tuned penalty (docs/optimize.md).
     const std::vector<double>& a = *st.anchor;
     double lo = 0.0, hi = 1.0;
     Layout trial;
@@ -354,7 +358,7 @@ void eval_point(StartState& st, const double* u) {
       up[i] = a[i] + lo * (uv[i] - a[i]);
       d2 += (uv[i] - up[i]) * (uv[i] - up[i]);
     }
-    repair_cost = st.repair_slope * std::sqrt(d2);
+    repair_cost = st.takes_constraints ? 0.0 : st.repair_slope * std::sqrt(d2);
     json from = json::object();
     const auto xs = st.space->to_params(uv);
     for (std::size_t i = 0; i < n; ++i) from[st.space->free[i].name] = xs[i];
@@ -377,7 +381,7 @@ void eval_point(StartState& st, const double* u) {
   st.last_u.assign(u, u + n);
   st.last_value = r.value + repair_cost;
   st.last_c.clear();
-  for (const auto& c : cs) st.last_c.push_back(c.value);
+  for (const auto& c : cs_asked) st.last_c.push_back(c.value);
   if (st.progress && *st.progress) {
     SearchProgress p;
     p.family = st.space->family;
@@ -512,6 +516,7 @@ SearchOutcome search(const std::vector<DesignSpace>& spaces, const Context& ctx,
       const std::vector<double> anchor = u;
       st.repair = alg.repair;
       st.repair_slope = opt.repair_slope;
+      st.takes_constraints = alg.constraints;
       const auto cs0 = constraints(layout(space, space.to_params(u), ctx), cspec, ctx);
       if (!worst_violation(cs0, cspec.tolerance)) st.anchor = &anchor;
       if (alg.constraints) {

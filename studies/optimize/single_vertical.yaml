@@ -9,9 +9,10 @@
 # plate at the paper's dx = 0.006 m (case 10 runs 10 s, docs/geometry.md), but
 # at coarser dx fluid pouring over the baffle top is driven into the plate and
 # the run stops (measured on case 10: dx 0.0088 at t = 1.46 s, dx 0.008 at
-# 1.27 s, dx 0.012 with a 0.048 m plate at 1.12 s). With delta-SPH density
-# diffusion (delta = 0.1) case 10 runs the full 6 s at dx = 0.012 with the
-# plate drawn 4 spacings (0.048 m) thick. So:
+# 1.27 s, dx 0.012 with a 0.048 m plate at 1.12 s, dx 0.008 with delta-SPH
+# 0.1 at 1.17 s; docs/optimize.md). With both, a plate drawn 4 spacings
+# (0.048 m) thick and delta-SPH density diffusion 0.1, case 10 runs the full
+# 6 s at dx = 0.012. So:
 #   search: dx = 0.012, plates thinner than 4 dx run as 4 dx stand-ins (same
 #     height, centre and material as designed), delta = 0.1, 6 s (three
 #     excitation periods, three impacts on the right wall): about 65 s of one

@@ -17,8 +17,8 @@ namespace optimize {
 
 // What the optimizer is handed for a point it cannot score. An infeasible
 // point costs no solver time; its value rises with the violation so that the
-// algorithms that see only the objective (BOBYQA, Sbplx, DIRECT-L, CRS2) are
-// led back to the feasible side. A failed or unstable run has a flat value.
+// global algorithms, which sample it, are led back to the feasible side (the
+// local ones repair it instead). A failed or unstable run has a flat value.
 struct PenaltySpec {
   double infeasible = 2.0;   // base value of an infeasible point (the bare tank scores 1)
   double slope = 10.0;       // added per unit of summed constraint violation
