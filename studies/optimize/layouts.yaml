@@ -10,9 +10,9 @@
 #
 # 64 runs at the search dx (8 per family: enough for COBYLA to build its
 # simplex and take a few steps in 2-5 parameters; raise max_evals to search
-# each family properly), 7 paper designs beside them, and the best 3 again at
-# dx = 0.006 (with the bare tank and case 22): about 2 h 20 min on one core
-# (docs/optimize.md).
+# each family properly), the bare tank and 7 paper designs beside them (~65 s
+# each, ~80 min), and the best 3 again at dx = 0.006 with the bare tank and
+# case 22 (~9 min each, ~45 min): about 2 h on one free core (docs/optimize.md).
 optimization: layouts
 description: "all baffle families under the material of case 22 (30% filling, 8 deg, 3.357 rad/s)"
 base:
