@@ -94,7 +94,10 @@ struct Tracker {
     } else {
       what = fmt::format("{}: {}", rec["status"].get<std::string>(), rec.value("reason", ""));
     }
-    const std::string how = !r.ran ? "" : r.fresh ? fmt::format(" ({})", hms(rec.value("seconds", 0.0))) : " (journal)";
+    const std::string how = !r.ran                       ? ""
+                            : rec.contains("same_run_as") ? fmt::format(" (the run of journal entry {})", rec["same_run_as"].get<int>())
+                            : r.fresh                     ? fmt::format(" ({})", hms(rec.value("seconds", 0.0)))
+                                                          : " (journal)";
     if (kind == "design") return;  // the search progress prints these with its counter
     const std::string who = kind == "reference" ? "bare tank" : kind == "fine" ? "re-run" : "compare";
     std::string label = rec.value("label", std::string());
@@ -276,7 +279,7 @@ json run_study(const OptimizationStudy& st, const StudyRunOptions& opt) {
     const std::string s = e.value("status", "");
     if (s == "invalid") {
       ++invalid_total;
-    } else {
+    } else if (!e.contains("same_run_as")) {  // a second description of a scene ran nothing
       ++runs_total;
       solver_total += e.value("seconds", 0.0);
       if (s != "ok") ++failed_total;
