@@ -441,7 +441,7 @@ TEST_CASE("geometry: slosh draw writes a layout and a snapshot picture", "[geome
   CHECK_THAT(text, Contains("give --case NAME") && Contains("case10") && Contains("case22"));
 }
 
-TEST_CASE("geometry: each face of a thin plate has wall_layers layers of its own, unseen from the other side",
+TEST_CASE("geometry: each face of a thin plate has half the wall layers of its own, unseen from the other side",
           "[geometry][walls]") {
   // 0.024 m at dx = 0.008 is 3 layers: on its own lattice one face would get
   // one layer and the other two (the mid-plane row goes to one face).
@@ -469,7 +469,9 @@ TEST_CASE("geometry: each face of a thin plate has wall_layers layers of its own
         }
       }
       std::sort(depths.begin(), depths.end());
-      REQUIRE(depths.size() == static_cast<std::size_t>(sc.tank.wall_layers));
+      // Half the wall's layers per face (a 4-layer plate's own split): the
+      // 3-layer plate's single-layer face gets one far-side copy.
+      REQUIRE(depths.size() == static_cast<std::size_t>(sc.tank.wall_layers / 2));
       for (std::size_t k = 0; k < depths.size(); ++k) CHECK(depths[k] == Approx((k + 0.5) * 0.024 / layers(0.024, dx)));
     }
   }

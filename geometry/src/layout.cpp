@@ -315,15 +315,23 @@ BaffleDummies baffle_dummies(const Baffle& b, const TankSpec& tank, double dx) {
       const sph::Vec2 un = len > 0 ? (1.0 / len) * n : sph::Vec2{0, 0};
       d.X.push_back(X);
       d.n.push_back(un);
-      // Face to face through X along n is best + exit; the mid-plane lies
-      // (exit - best) / 2 behind X.
-      d.reach.push_back(len > 0 ? 0.5 * (exit_distance(b, X, -1.0 * un, dx) - best) : 1e9);
+      // Fluid up to 1.5 dx behind its own dummy still feels it (fluid turning
+      // round a plate's corner); the other side's fluid lies further behind
+      // (T - depth + dx/2 >= 1.85 dx at the thinnest plate) and never does.
+      // Tighter, mid-plane reaches for these dummies stopped case 11 at
+      // dx = 0.006 at 0.23 s.
+      d.reach.push_back(1.5 * dx);
       d.far_side.push_back(false);
     }
   }
-  // Far-side layers: continue each plate's lattice through its exposed faces.
+  // Far-side layers: continue each plate's lattice through its exposed faces
+  // until the face has half the tank wall's layers of its own (2 of 4): what
+  // each face of a 4-layer plate has, the layering that holds at the paper's
+  // dx = 0.006. More (all wall_layers per face) was tried and is worse: with
+  // wall tension on, the extra layers pull fluid in where the liquid draws
+  // back from a plate (case 11 at dx = 0.006 stopped at 0.23 s).
   const std::size_t n_real = d.X.size();
-  const int layers = std::max(1, tank.wall_layers);
+  const int layers = std::max(1, tank.wall_layers / 2);
   for (const Face& f : faces) {
     const Plate& pl = b.plates[f.plate];
     const int nx = std::max(1, static_cast<int>(std::lround(pl.width() / dx)));
@@ -335,6 +343,10 @@ BaffleDummies baffle_dummies(const Baffle& b, const TankSpec& tank, double dx) {
     const double lo = vertical_face ? std::min(f.a.y, f.b.y) : std::min(f.a.x, f.b.x);
     const double hi = vertical_face ? std::max(f.a.y, f.b.y) : std::max(f.a.x, f.b.x);
     const sph::Vec2 inward = -1.0 * f.n;
+    // A plate at least a wall thick along this normal gives each face its
+    // half already (and corner dummies, whose normals are diagonal, must not
+    // get copies): nothing to add.
+    if ((vertical_face ? nx : ny) >= std::max(1, tank.wall_layers)) continue;
     for (int j = 0; j < nt; ++j) {
       const double t = vertical_face ? pl.y0 + (j + 0.5) * sy : pl.x0 + (j + 0.5) * sx;
       if (t < lo - kEps || t > hi + kEps) continue;
