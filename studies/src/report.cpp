@@ -537,8 +537,9 @@ std::string table4_section(Writer& w, const StudySummary& s, const StudySummary*
                                                            : std::string("agrees");
   };
   std::vector<Finding> findings;
-  // Strictly increasing along the list.
-  auto increasing = [&](const std::string& text, std::initializer_list<const char*> cs, int m) {
+  // Each design against the one before it (increasing) or against the first
+  // (lowest): smaller is "for", a tie within the resolution error neither.
+  auto ordered = [&](const std::string& text, std::initializer_list<const char*> cs, int m, bool against_first) {
     std::vector<const char*> v(cs);
     for (const char* c : v)
       if (!by.count(c)) return;
@@ -548,30 +549,20 @@ std::string table4_section(Writer& w, const StudySummary& s, const StudySummary*
       if (k) ours += ", ";
       ours += val(v[k], m);
       if (k) {
-        const int c = cmp(v[k - 1], v[k], m);
+        const int c = cmp(against_first ? v[0] : v[k - 1], v[k], m);
         against = against || c < 0;
         tie = tie || c == 0;
       }
     }
     findings.push_back({text, kMeasureNames[m], ours, verdict(against, tie)});
   };
+  // Strictly increasing along the list.
+  auto increasing = [&](const std::string& text, std::initializer_list<const char*> cs, int m) {
+    ordered(text, cs, m, false);
+  };
   // The first is below each of the others.
   auto lowest = [&](const std::string& text, std::initializer_list<const char*> cs, int m) {
-    std::vector<const char*> v(cs);
-    for (const char* c : v)
-      if (!by.count(c)) return;
-    bool against = false, tie = false;
-    std::string ours;
-    for (std::size_t k = 0; k < v.size(); ++k) {
-      if (k) ours += ", ";
-      ours += val(v[k], m);
-      if (k) {
-        const int c = cmp(v[0], v[k], m);
-        against = against || c < 0;
-        tie = tie || c == 0;
-      }
-    }
-    findings.push_back({text, kMeasureNames[m], ours, verdict(against, tie)});
+    ordered(text, cs, m, true);
   };
   for (int m : {1, 0}) {
     increasing("For a given type, a lower baffle gives larger peaks: vertical D < 0.8D < 0.6D",
