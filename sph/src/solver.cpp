@@ -68,11 +68,12 @@ inline void for_each_within(const std::vector<std::uint32_t>& start, const std::
 constexpr double kFaceSlack = 1.5;
 
 // A dummy acts on a fluid particle unless the particle lies further behind the
-// dummy (along its face normal) than the dummy's reach: for a plate, its
-// mid-plane. In a plate only a few layers thick the far layers belong to the
-// other face and carry the other side's pressure, and must not act through the
-// plate; each face has its own full set of layers instead (the far-side layers
-// of geometry::baffle_dummies). (dx, dy) = fluid - dummy.
+// dummy (along its face normal) than the dummy's reach (Problem::wall_reach).
+// In a plate only a few layers thick the far layers belong to the other face
+// and carry the other side's pressure, and must not act through the plate; a
+// thin plate's faces get layers of their own instead (the far-side copies of
+// geometry::baffle_dummies, whose reach ends at the mid-plane).
+// (dx, dy) = fluid - dummy.
 inline bool dummy_faces(const WallParticles& w, std::uint32_t j, double dx, double dy) {
   return dx * w.nx[j] + dy * w.ny[j] > -w.reach[j];
 }

@@ -56,15 +56,15 @@ std::vector<sph::Vec2> plate_lattice(const Plate& plate, double dx);
 //
 // A plate a few layers thick gives each face only the layers up to its
 // mid-plane (the rest belong to the other face and carry the other side's
-// pressure), where a tank wall gives its fluid tank.wall_layers layers. So
-// each exposed face also gets the layers its lattice would continue with
-// beyond the plate, down to wall_layers deep: far-side layers, with the face's
-// normal and a negative reach, seen only by that face's fluid. Without them a
-// 3-layer plate (0.024 m at dx = 0.008) leaves one face with a single layer
-// and fluid is pushed into the plate within about one roll period.
+// pressure). A 3-layer plate (0.024 m at dx = 0.008) left one face a single
+// layer and fluid was pushed into the plate within about one roll period. So
+// each exposed face of a plate thinner than tank.wall_layers layers also gets
+// copies of the lattice points of its first wall_layers / 2 layers that belong
+// to the other face: far-side layers, with the face's normal and a reach that
+// ends at the mid-plane, seen only by that face's fluid (docs/geometry.md).
 //
 // reach: how far behind the dummy (along n) a fluid particle may lie and still
-// interact with it: the plate's mid-plane along n, T/2 - depth.
+// interact with it: 1.5 dx for the plate's own dummies, T/2 - depth for copies.
 struct BaffleDummies {
   std::vector<sph::Vec2> X, n;
   std::vector<double> reach;

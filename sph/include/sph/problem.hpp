@@ -63,10 +63,10 @@ struct Problem {
   // Empty: no side filter.
   std::vector<Vec2> wall_normal;
   // How far (m) a fluid particle may lie behind each dummy, along its normal,
-  // and still interact with it: up to the mid-plane of a thin plate, so each
-  // face's dummies act on that face's fluid only. Empty: 1.5 dx for all (walls
-  // with nothing behind them). Negative for a plate's far-side layers, which
-  // lie beyond the mid-plane (see geometry::baffle_dummies).
+  // and still interact with it, so that each face's dummies act on that
+  // face's fluid only. Empty: 1.5 dx for all. A thin plate's far-side copies
+  // reach only to its mid-plane (negative beyond it; see
+  // geometry::baffle_dummies).
   std::vector<double> wall_reach;
   std::vector<std::string> body_names;
   std::vector<SolidBox> solids;
