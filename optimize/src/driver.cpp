@@ -22,13 +22,7 @@ using nlohmann::json;
 
 namespace {
 
-std::string hms(double s) {
-  if (!std::isfinite(s) || s < 0) return "?";
-  const long t = std::lround(s);
-  if (t >= 3600) return fmt::format("{}h{:02}m", t / 3600, (t % 3600) / 60);
-  if (t >= 60) return fmt::format("{}m{:02}s", t / 60, t % 60);
-  return fmt::format("{}s", t);
-}
+using studies::hms;
 
 std::string params_text(const json& rec) {
   std::string s;

@@ -106,6 +106,8 @@ bool all_finite(const std::vector<double>& v) {
   return true;
 }
 
+}  // namespace
+
 std::string hms(double s) {
   if (!std::isfinite(s) || s < 0) return "?";
   const long t = std::lround(s);
@@ -113,8 +115,6 @@ std::string hms(double s) {
   if (t >= 60) return fmt::format("{}m{:02}s", t / 60, t % 60);
   return fmt::format("{}s", t);
 }
-
-}  // namespace
 
 RunResult run_scene(const geometry::Scene& scene, const RunOptions& opt) {
   const bool write = !opt.out.empty();

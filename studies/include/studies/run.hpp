@@ -64,6 +64,9 @@ nlohmann::json peak_summary(const History& h, const std::string& column, double 
 nlohmann::json peak_summary(const std::vector<double>& t, const std::vector<double>& v, double period,
                             const PeakSettings& ps);
 
+// A duration for progress lines: "42s", "5m34s", "1h05m"; "?" when unknown.
+std::string hms(double seconds);
+
 // Check that an output folder can be created and written, before any work.
 void prepare_output_dir(const std::filesystem::path& dir);
 
