@@ -17,24 +17,20 @@ namespace {
 // the full support, so fewer candidate pairs fail the distance test.
 constexpr int kReach = 2;
 
-// Collect the particles of the (2 kReach + 1)^2 cells around cell c that lie
-// within the support of (xi, yi) and that `keep(j, dx, dy)` accepts, in storage
-// order, with their offsets. Branch-free: every candidate is written and the
-// count advances only for the kept ones.
+// Collect the particles of a stencil's cells that lie within the support of
+// (xi, yi) and that `keep(j, dx, dy)` accepts, in storage order, with their
+// offsets. Branch-free: every candidate is written and the count advances only
+// for the kept ones.
 template <class Keep>
 inline std::size_t gather(NeighbourScratch& s, const std::vector<std::uint32_t>& start,
-                          const std::vector<double>& x, const std::vector<double>& y, int c, int nx, double xi,
-                          double yi, double s2, Keep keep) {
+                          const std::vector<double>& x, const std::vector<double>& y, const Stencil& st,
+                          double xi, double yi, double s2, Keep keep) {
   std::size_t cand = 0;
-  for (int row = -kReach; row <= kReach; ++row) {
-    const int c0 = c + row * nx;
-    cand += start[c0 + kReach + 1] - start[c0 - kReach];
-  }
+  for (int r = 0; r < st.rows; ++r) cand += start[st.e[r]] - start[st.b[r]];
   if (s.idx.size() < cand) s.resize(2 * cand);
   std::size_t n = 0;
-  for (int row = -kReach; row <= kReach; ++row) {
-    const int c0 = c + row * nx;
-    for (std::uint32_t j = start[c0 - kReach], e = start[c0 + kReach + 1]; j < e; ++j) {
+  for (int r = 0; r < st.rows; ++r) {
+    for (std::uint32_t j = start[st.b[r]], e = start[st.e[r]]; j < e; ++j) {
       const double dx = xi - x[j], dy = yi - y[j];
       const double r2 = dx * dx + dy * dy;
       s.idx[n] = j;
@@ -48,14 +44,14 @@ inline std::size_t gather(NeighbourScratch& s, const std::vector<std::uint32_t>&
 }
 
 // Call fn(j, dx, dy, r2) for every particle j of a set within the support of
-// (px, py), cell c, in storage order; dx, dy = p - x_j. The loops that are not
-// hot enough for gather()'s compaction use this.
+// (px, py), in storage order; dx, dy = p - x_j. The loops that are not hot
+// enough for gather()'s compaction use this.
 template <class Fn>
 inline void for_each_within(const std::vector<std::uint32_t>& start, const std::vector<double>& x,
-                            const std::vector<double>& y, int c, int nx, double px, double py, double s2, Fn fn) {
-  for (int row = -kReach; row <= kReach; ++row) {
-    const int c0 = c + row * nx;
-    for (std::uint32_t j = start[c0 - kReach], e = start[c0 + kReach + 1]; j < e; ++j) {
+                            const std::vector<double>& y, const Stencil& st, double px, double py, double s2,
+                            Fn fn) {
+  for (int r = 0; r < st.rows; ++r) {
+    for (std::uint32_t j = start[st.b[r]], e = start[st.e[r]]; j < e; ++j) {
       const double dx = px - x[j], dy = py - y[j];
       const double r2 = dx * dx + dy * dy;
       if (r2 < s2) fn(j, dx, dy, r2);
@@ -76,6 +72,96 @@ constexpr double kFaceSlack = 1.5;
 // (dx, dy) = fluid - dummy.
 inline bool dummy_faces(const WallParticles& w, std::uint32_t j, double dx, double dy) {
   return dx * w.nx[j] + dy * w.ny[j] > -w.reach[j];
+}
+
+// The pair terms of continuity and momentum (eqs. 8-10) of particle i with
+// the neighbours gathered in s, one independent evaluation per lane; the
+// caller adds them up in neighbour order. Built for AVX2 too where the CPU has
+// it (without FMA: contracting a*b+c would change the result's bits, and the
+// same scene must give the same numbers on any machine of this build).
+struct PairSelf {
+  double vx, vy, rho, c, irho, prho;
+};
+struct PairConst {
+  double m, ah, eta2, hydro;
+};
+
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(SLOSH_NO_CLONES)
+#define SLOSH_SIMD_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define SLOSH_SIMD_CLONES
+#endif
+
+SLOSH_SIMD_CLONES
+void fluid_pair_terms(GaussianKernel::Table F_of, const FluidParticles& f, NeighbourScratch& s, std::size_t n,
+                      PairSelf a, PairConst q) {
+  const std::uint32_t* __restrict idx = s.idx.data();
+  const double* __restrict pdx = s.dx.data();
+  const double* __restrict pdy = s.dy.data();
+  const double* __restrict pr2 = s.r2.data();
+  const double* __restrict vx = f.vxs.data();
+  const double* __restrict vy = f.vys.data();
+  const double* __restrict rho = f.rhos.data();
+  const double* __restrict irho = f.irho.data();
+  const double* __restrict prho = f.prho.data();
+  const double* __restrict c = f.c.data();
+  double* __restrict t_rho = s.t_rho.data();
+  double* __restrict t_diff = s.t_diff.data();
+  double* __restrict t_ax = s.t_ax.data();
+  double* __restrict t_ay = s.t_ay.data();
+#pragma omp simd
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::uint32_t j = idx[k];
+    const double dx = pdx[k], dy = pdy[k], r2 = pr2[k];
+    const double F = F_of(r2);
+    const double vr = (a.vx - vx[j]) * dx + (a.vy - vy[j]) * dy;
+    t_rho[k] = irho[j] * vr * F;
+    // psi_ij . grad W = -2 (rho_j - rho_i - rho_ji^H) F; the hydrostatic part
+    // rho0 g (y_i - y_j) / c0^2 is what a fluid at rest must keep.
+    t_diff[k] = irho[j] * (rho[j] - a.rho - q.hydro * dy) * F;
+    // (P_i + P_j)/(rho_i rho_j) = (P_i/rho_i)(1/rho_j) + (P_j/rho_j)(1/rho_i);
+    // viscosity only for approaching pairs (vr < 0)
+    const double approach = vr < 0 ? vr : 0.0;
+    const double term = a.prho * irho[j] + prho[j] * a.irho -
+                        q.ah * (a.c + c[j]) * approach / ((a.rho + rho[j]) * (r2 + q.eta2));
+    const double coef = q.m * term * F;
+    t_ax[k] = coef * dx;
+    t_ay[k] = coef * dy;
+  }
+}
+
+// The same against dummy particles, whose pressure was extrapolated (eqs.
+// 14-16); there is no density diffusion across a wall.
+SLOSH_SIMD_CLONES
+void wall_pair_terms(GaussianKernel::Table F_of, const WallParticles& w, NeighbourScratch& s, std::size_t n,
+                     PairSelf a, PairConst q) {
+  const std::uint32_t* __restrict idx = s.idx.data();
+  const double* __restrict pdx = s.dx.data();
+  const double* __restrict pdy = s.dy.data();
+  const double* __restrict pr2 = s.r2.data();
+  const double* __restrict vx = w.vx.data();
+  const double* __restrict vy = w.vy.data();
+  const double* __restrict rho = w.rho.data();
+  const double* __restrict irho = w.irho.data();
+  const double* __restrict prho = w.prho.data();
+  const double* __restrict c = w.c.data();
+  double* __restrict t_rho = s.t_rho.data();
+  double* __restrict t_ax = s.t_ax.data();
+  double* __restrict t_ay = s.t_ay.data();
+#pragma omp simd
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::uint32_t j = idx[k];
+    const double dx = pdx[k], dy = pdy[k], r2 = pr2[k];
+    const double F = F_of(r2);
+    const double vr = (a.vx - vx[j]) * dx + (a.vy - vy[j]) * dy;
+    t_rho[k] = irho[j] * vr * F;
+    const double approach = vr < 0 ? vr : 0.0;
+    const double term = a.prho * irho[j] + prho[j] * a.irho -
+                        q.ah * (a.c + c[j]) * approach / ((a.rho + rho[j]) * (r2 + q.eta2));
+    const double coef = q.m * term * F;
+    t_ax[k] = coef * dx;
+    t_ay[k] = coef * dy;
+  }
 }
 
 // Scoped wall-clock timer adding into one PhaseTimes field.
@@ -181,6 +267,10 @@ void NeighbourScratch::resize(std::size_t n) {
   dx.resize(n);
   dy.resize(n);
   r2.resize(n);
+  t_rho.resize(n);
+  t_diff.resize(n);
+  t_ax.resize(n);
+  t_ay.resize(n);
 }
 
 void Solver::place_walls(double t) {
@@ -222,25 +312,34 @@ void Solver::sort_particles() {
   const int nc = grid_.ncells();
   // Fluid: escaped or non-finite particles go to an extra bucket past the last
   // cell; they interact with nothing and the health check reports them.
-  {
-    bin(fluid_.x, fluid_.y);
-    fluid_sort_.sort(cells_scratch_, fluid_.id, nc + 1);
-    const auto& perm = fluid_sort_.perm();
-    for (auto* a : {&fluid_.x, &fluid_.y, &fluid_.vx, &fluid_.vy, &fluid_.rho, &fluid_.ax, &fluid_.ay, &fluid_.drho})
-      permute(*a, perm, dscratch_);
-    permute(fluid_.id, perm, uscratch_);
-  }
+  bin(fluid_.x, fluid_.y);
+  fluid_sort_.sort(cells_scratch_, fluid_.id, nc + 1);
+  auto& arrays = permute_jobs_;
+  arrays.clear();
+  for (auto* a : {&fluid_.x, &fluid_.y, &fluid_.vx, &fluid_.vy, &fluid_.rho, &fluid_.ax, &fluid_.ay, &fluid_.drho})
+    arrays.emplace_back(a, &fluid_sort_.perm());
+  permute(fluid_.id, fluid_sort_.perm(), uscratch_);
   // Walls move rigidly; a static tank keeps its first order.
   if (moving_ || step_ == 0) {
     bin(wall_.x, wall_.y);
     wall_sort_.sort(cells_scratch_, wall_.id, nc + 1);
-    const auto& perm = wall_sort_.perm();
     for (auto* a : {&wall_.X, &wall_.Y, &wall_.x, &wall_.y, &wall_.vx, &wall_.vy, &wall_.awx, &wall_.awy,
                     &wall_.NX, &wall_.NY, &wall_.nx, &wall_.ny, &wall_.reach,
                     &wall_.p, &wall_.rho, &wall_.c})
-      permute(*a, perm, dscratch_);
-    permute(wall_.id, perm, uscratch_);
-    permute(wall_.body, perm, bscratch_);
+      arrays.emplace_back(a, &wall_sort_.perm());
+    permute(wall_.id, wall_sort_.perm(), uscratch_);
+    permute(wall_.body, wall_sort_.perm(), bscratch_);
+  }
+  // One array per thread at a time, each with its thread's scratch buffer: a
+  // serial permute of two dozen arrays was half of this phase, and the phase
+  // was the part of a step that two threads did not share.
+  const auto threads = static_cast<std::size_t>(std::max(1, omp_get_max_threads()));
+  if (permute_scratch_.size() < threads) permute_scratch_.resize(threads);
+  const long na = static_cast<long>(arrays.size());
+#pragma omp parallel for schedule(dynamic, 1)
+  for (long k = 0; k < na; ++k) {
+    auto [a, perm] = arrays[static_cast<std::size_t>(k)];
+    permute(*a, *perm, permute_scratch_[static_cast<std::size_t>(omp_get_thread_num())]);
   }
 }
 
@@ -266,7 +365,6 @@ void Solver::compute_wall_pressure() {
   PhaseTimer timer(times_.wall_pressure);
   const std::size_t n = wall_.size();
   const auto& start = fluid_sort_.start();
-  const int nx = grid_.nx();
   const double s2 = kernel_.support2();
   const double gy = -prob_.physics.g;
   const bool clamp = prob_.physics.clamp_wall_pressure;
@@ -280,15 +378,18 @@ void Solver::compute_wall_pressure() {
 #pragma omp parallel for schedule(dynamic, 64)
   for (std::size_t w = 0; w < n; ++w) {
     const double xw = wall_.x[w], yw = wall_.y[w];
-    const int c = grid_.cell_of(xw, yw);
+    // The whole block, not the trimmed stencil: half the dummies have no fluid
+    // near (the roof, dry walls), and for them the trimming costs more than
+    // it saves (callgrind).
+    const Stencil st = grid_.block(xw, yw);
     double num = 0, den = 0;
-    if (c >= 0) {
+    if (st.c >= 0) {
       const double gax = -wall_.awx[w], gay = gy - wall_.awy[w];
       const double nwx = wall_.nx[w], nwy = wall_.ny[w];
       // Fluid behind the dummy is not extrapolated from; nor, for a plate's
       // far-side layer (negative reach), fluid behind the plate's mid-plane.
       const double behind = std::min(0.0, wall_.reach[w]);
-      for_each_within(start, f.x, f.y, c, nx, xw, yw, s2, [&](std::uint32_t j, double dx, double dy, double r2) {
+      for_each_within(start, f.x, f.y, st, xw, yw, s2, [&](std::uint32_t j, double dx, double dy, double r2) {
         if (dx * nwx + dy * nwy > behind) return;  // fluid behind this particle's face
         const double wk = kernel_.W_inside(r2);
         num += wk * (f.p[j] + f.rhos[j] * (gax * dx + gay * dy));
@@ -323,7 +424,6 @@ void Solver::compute_interactions() {
   const std::size_t n = fluid_.size();
   const auto& fstart = fluid_sort_.start();
   const auto& wstart = wall_sort_.start();
-  const int nx = grid_.nx();
   const double s2 = kernel_.support2();
   const double h = kernel_.h();
   const double eta2 = 0.01 * h * h;
@@ -335,6 +435,7 @@ void Solver::compute_interactions() {
   const double hydro = prob_.physics.rho0 * g / (prob_.physics.c0 * prob_.physics.c0);
   FluidParticles& f = fluid_;
   const WallParticles& wl = wall_;
+  const GaussianKernel::Table F_of = kernel_.F_view();
   double amax = 0;
   const auto threads = static_cast<std::size_t>(std::max(1, omp_get_max_threads()));
   if (scratch_.size() < threads) scratch_.resize(threads);
@@ -350,8 +451,8 @@ void Solver::compute_interactions() {
     // liquid into a bottom and a top part.
 #pragma omp for schedule(dynamic, 128)
     for (std::size_t i = 0; i < n; ++i) {
-      const int c = grid_.cell_of(f.x[i], f.y[i]);
-      if (c < 0) {  // escaped: no neighbours, the health check reports it
+      const Stencil st = grid_.stencil(f.x[i], f.y[i]);
+      if (st.c < 0) {  // escaped: no neighbours, the health check reports it
         f.ax[i] = 0; f.ay[i] = -g; f.drho[i] = 0;
         continue;
       }
@@ -360,42 +461,28 @@ void Solver::compute_interactions() {
       // physics.wall_tension = false: a fluid particle's own tension does not
       // act against a wall, (P_i + P_w) with P_i < 0 would pull it towards the dummies.
       const double prhoi_wall = no_tension ? std::max(prhoi, 0.0) : prhoi;
-      const std::size_t nf = gather(fs, fstart, f.x, f.y, c, nx, xi, yi, s2,
+      const std::size_t nf = gather(fs, fstart, f.x, f.y, st, xi, yi, s2,
                                     [](std::uint32_t, double, double) { return true; });
-      const std::size_t nw = gather(ws, wstart, wl.x, wl.y, c, nx, xi, yi, s2, [&](std::uint32_t j, double dx, double dy) {
+      const std::size_t nw = gather(ws, wstart, wl.x, wl.y, st, xi, yi, s2, [&](std::uint32_t j, double dx, double dy) {
         return dummy_faces(wl, j, dx, dy);
       });
+      // Pair terms first, in a loop with no reduction so that it runs on SIMD
+      // lanes (and with no branch: the viscous term is selected, not jumped
+      // over), then the sums in neighbour order, exactly as a sequential loop
+      // would add them: the result does not depend on the vector width.
+      fluid_pair_terms(F_of, f, fs, nf, {vxi, vyi, rhoi, ci, irhoi, prhoi}, {mf, ah, eta2, hydro});
+      wall_pair_terms(F_of, wl, ws, nw, {vxi, vyi, rhoi, ci, irhoi, prhoi_wall}, {mw, ah, eta2, hydro});
       double sdrho = 0, sdrhow = 0, sdiff = 0, sax = 0, say = 0;
       for (std::size_t k = 0; k < nf; ++k) {
-        const std::uint32_t j = fs.idx[k];
-        const double dx = fs.dx[k], dy = fs.dy[k], r2 = fs.r2[k];
-        const double F = kernel_.F_inside(r2);
-        const double vr = (vxi - f.vxs[j]) * dx + (vyi - f.vys[j]) * dy;
-        sdrho += f.irho[j] * vr * F;
-        // psi_ij . grad W = -2 (rho_j - rho_i - rho_ji^H) F; the hydrostatic part
-        // rho0 g (y_i - y_j) / c0^2 is what a fluid at rest must keep.
-        sdiff -= f.irho[j] * (f.rhos[j] - rhoi - hydro * dy) * F;
-        // (P_i + P_j)/(rho_i rho_j) = (P_i/rho_i)(1/rho_j) + (P_j/rho_j)(1/rho_i);
-        // viscosity only for approaching pairs (vr < 0)
-        const double approach = vr < 0 ? vr : 0.0;
-        const double term = prhoi * f.irho[j] + f.prho[j] * irhoi -
-                            ah * (ci + f.c[j]) * approach / ((rhoi + f.rhos[j]) * (r2 + eta2));
-        const double coef = mf * term * F;
-        sax -= coef * dx;
-        say -= coef * dy;
+        sdrho += fs.t_rho[k];
+        sdiff -= fs.t_diff[k];
+        sax -= fs.t_ax[k];
+        say -= fs.t_ay[k];
       }
       for (std::size_t k = 0; k < nw; ++k) {
-        const std::uint32_t j = ws.idx[k];
-        const double dx = ws.dx[k], dy = ws.dy[k], r2 = ws.r2[k];
-        const double F = kernel_.F_inside(r2);
-        const double vr = (vxi - wl.vx[j]) * dx + (vyi - wl.vy[j]) * dy;
-        sdrhow += wl.irho[j] * vr * F;
-        const double approach = vr < 0 ? vr : 0.0;
-        const double term = prhoi_wall * wl.irho[j] + wl.prho[j] * irhoi -
-                            ah * (ci + wl.c[j]) * approach / ((rhoi + wl.rho[j]) * (r2 + eta2));
-        const double coef = mw * term * F;
-        sax -= coef * dx;
-        say -= coef * dy;
+        sdrhow += ws.t_rho[k];
+        sax -= ws.t_ax[k];
+        say -= ws.t_ay[k];
       }
       f.drho[i] = rhoi * (mf * sdrho + mw * sdrhow) + diff * mf * sdiff;
       f.ax[i] = sax;
@@ -417,7 +504,6 @@ void Solver::shepard_filter() {
   PhaseTimer timer(times_.shepard);
   const std::size_t n = fluid_.size();
   const auto& start = fluid_sort_.start();
-  const int nx = grid_.nx();
   const double s2 = kernel_.support2();
   const FluidParticles& f = fluid_;
   const WallParticles& wl = wall_;
@@ -427,12 +513,11 @@ void Solver::shepard_filter() {
   std::vector<double>& out = dscratch_;
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
-    const int c = grid_.cell_of(f.x[i], f.y[i]);
-    if (c < 0) { out[i] = f.rho[i]; continue; }
+    const Stencil st = grid_.stencil(f.x[i], f.y[i]);
+    if (st.c < 0) { out[i] = f.rho[i]; continue; }
     double num = 0, den = 0;
-    for (int row = -kReach; row <= kReach; ++row) {
-      const int c0 = c + row * nx;
-      for (std::uint32_t j = start[c0 - kReach], e = start[c0 + kReach + 1]; j < e; ++j) {
+    for (int row = 0; row < st.rows; ++row) {
+      for (std::uint32_t j = start[st.b[row]], e = start[st.e[row]]; j < e; ++j) {
         const double dx = f.x[i] - f.x[j], dy = f.y[i] - f.y[j];
         const double r2 = dx * dx + dy * dy;
         if (r2 >= s2) continue;
@@ -441,7 +526,7 @@ void Solver::shepard_filter() {
         den += w / f.rho[j];
       }
       if (with_walls) {
-        for (std::uint32_t j = wstart[c0 - kReach], e = wstart[c0 + kReach + 1]; j < e; ++j) {
+        for (std::uint32_t j = wstart[st.b[row]], e = wstart[st.e[row]]; j < e; ++j) {
           const double dx = f.x[i] - wl.x[j], dy = f.y[i] - wl.y[j];
           const double r2 = dx * dx + dy * dy;
           if (r2 >= s2 || !dummy_faces(wl, j, dx, dy)) continue;
@@ -539,14 +624,13 @@ double Solver::surface_pressure(Vec2 X, Vec2 n) const {
   const Vec2 nw = Motion::rotate(rigid_, n);
   const Vec2 a = m.acceleration(rigid_, xs);
   const double gax = -a.x, gay = -prob_.physics.g - a.y;
-  const int c = grid_.cell_of(xs.x, xs.y);
-  if (c < 0) return 0.0;
+  const Stencil st = grid_.stencil(xs.x, xs.y);
+  if (st.c < 0) return 0.0;
   const auto& start = fluid_sort_.start();
-  const int nx = grid_.nx();
   const double s2 = kernel_.support2();
   const bool sided = n.x != 0.0 || n.y != 0.0;
   double num = 0, den = 0, vol = 0;
-  for_each_within(start, fluid_.x, fluid_.y, c, nx, xs.x, xs.y, s2, [&](std::uint32_t j, double dx, double dy, double r2) {
+  for_each_within(start, fluid_.x, fluid_.y, st, xs.x, xs.y, s2, [&](std::uint32_t j, double dx, double dy, double r2) {
     if (sided && (-dx * nw.x - dy * nw.y) <= 0.0) return;  // only fluid on the probe's side
     const double w = kernel_.W_inside(r2);
     const double rho = fluid_.rho[j];
@@ -571,14 +655,13 @@ std::vector<double> Solver::gauge_levels() const {
   std::vector<double> out;
   const Motion& m = *prob_.motion;
   const auto& start = fluid_sort_.start();
-  const int nx = grid_.nx();
   const double s2 = kernel_.support2();
   auto support_at = [&](double X, double Y) {
     const Vec2 xs = m.to_world(rigid_, {X, Y});
-    const int c = grid_.cell_of(xs.x, xs.y);
-    if (c < 0) return 0.0;
+    const Stencil st = grid_.stencil(xs.x, xs.y);
+    if (st.c < 0) return 0.0;
     double vol = 0;
-    for_each_within(start, fluid_.x, fluid_.y, c, nx, xs.x, xs.y, s2, [&](std::uint32_t j, double, double, double r2) {
+    for_each_within(start, fluid_.x, fluid_.y, st, xs.x, xs.y, s2, [&](std::uint32_t j, double, double, double r2) {
       vol += kernel_.W_inside(r2) * fluid_.mass / fluid_.rho[j];
     });
     return vol;

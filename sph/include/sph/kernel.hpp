@@ -57,22 +57,31 @@ class GaussianKernel {
   // Tabulated forms used by the solver; the caller guarantees r2 < support2.
   double W(double r2) const {
     if (r2 >= support2_) return 0.0;
-    return lookup(wt_, r2);
+    return W_inside(r2);
   }
   double F(double r2) const {
     if (r2 >= support2_) return 0.0;
-    return lookup(ft_, r2);
+    return F_inside(r2);
   }
-  double F_inside(double r2) const { return lookup(ft_, r2); }
-  double W_inside(double r2) const { return lookup(wt_, r2); }
+  double F_inside(double r2) const { return F_view()(r2); }
+  double W_inside(double r2) const { return Table{wt_.data(), scale_}(r2); }
+
+  // A table as a plain pointer and scale, for SIMD loops where a lookup
+  // through the owning vector would reload its data pointer; the same
+  // arithmetic as F_inside.
+  struct Table {
+    const double* t;
+    double scale;
+    double operator()(double r2) const {
+      const double u = r2 * scale;
+      const int k = static_cast<int>(u);
+      const double f = u - k;
+      return t[2 * k] + f * t[2 * k + 1];
+    }
+  };
+  Table F_view() const { return {ft_.data(), scale_}; }
 
  private:
-  double lookup(const std::vector<double>& t, double r2) const {
-    const double u = r2 * scale_;
-    const int k = static_cast<int>(u);
-    const double f = u - k;
-    return t[2 * k] + f * t[2 * k + 1];
-  }
   static constexpr double kE9 = 1.2340980408667956e-4;  // exp(-9)
   double h_, inv_h2_, support_, support2_, sigma_, scale_;
   std::vector<double> wt_, ft_;

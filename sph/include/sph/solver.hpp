@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 #include "sph/eos.hpp"
 #include "sph/kernel.hpp"
@@ -26,6 +27,9 @@ struct HealthIssue {
 struct NeighbourScratch {
   std::vector<std::uint32_t> idx;
   std::vector<double> dx, dy, r2;
+  // per-pair terms of the interaction sums, evaluated lane-parallel and then
+  // added in neighbour order (Solver::compute_interactions)
+  std::vector<double> t_rho, t_diff, t_ax, t_ay;
   void resize(std::size_t n);
 };
 
@@ -110,6 +114,8 @@ class Solver {
   CellSort fluid_sort_, wall_sort_;
   std::vector<int> cells_scratch_;
   std::vector<double> dscratch_;
+  std::vector<std::vector<double>> permute_scratch_;  // one per thread
+  std::vector<std::pair<std::vector<double>*, const std::vector<std::uint32_t>*>> permute_jobs_;
   std::vector<std::uint32_t> uscratch_;
   std::vector<std::uint16_t> bscratch_;
   FluidParticles fluid_;
