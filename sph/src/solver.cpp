@@ -253,6 +253,7 @@ Solver::Solver(Problem problem)
   // First evaluation at t = 0 so that the first half kick has a(0), drho(0).
   place_walls(0.0);
   sort_particles();
+  wall_kinematics();
   fluid_.vxs = fluid_.vx;
   fluid_.vys = fluid_.vy;
   fluid_.rhos = fluid_.rho;
@@ -282,13 +283,26 @@ void Solver::place_walls(double t) {
   // per-point transforms were 11% of a step's instructions).
   const RigidFrame fr = prob_.motion->frame(rigid_);
   const std::size_t n = wall_.size();
+  // Positions only: they decide the cell order. The rest of the kinematics
+  // follows the sort (wall_kinematics), so it is never permuted.
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
     const Vec2 x = fr.to_world({wall_.X[i], wall_.Y[i]});
+    wall_.x[i] = x.x; wall_.y[i] = x.y;
+  }
+}
+
+void Solver::wall_kinematics() {
+  PhaseTimer timer(times_.motion);
+  if (!moving_ && step_ > 0) return;
+  const RigidFrame fr = prob_.motion->frame(rigid_);
+  const std::size_t n = wall_.size();
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec2 x{wall_.x[i], wall_.y[i]};
     const Vec2 v = fr.velocity(x), a = fr.acceleration(x);
     const Vec2 nw = fr.rotate({wall_.NX[i], wall_.NY[i]});
     wall_.nx[i] = nw.x; wall_.ny[i] = nw.y;
-    wall_.x[i] = x.x; wall_.y[i] = x.y;
     wall_.vx[i] = v.x; wall_.vy[i] = v.y;
     wall_.awx[i] = a.x; wall_.awy[i] = a.y;
   }
@@ -323,9 +337,10 @@ void Solver::sort_particles() {
   if (moving_ || step_ == 0) {
     bin(wall_.x, wall_.y);
     wall_sort_.sort(cells_scratch_, wall_.id, nc + 1);
-    for (auto* a : {&wall_.X, &wall_.Y, &wall_.x, &wall_.y, &wall_.vx, &wall_.vy, &wall_.awx, &wall_.awy,
-                    &wall_.NX, &wall_.NY, &wall_.nx, &wall_.ny, &wall_.reach,
-                    &wall_.p, &wall_.rho, &wall_.c})
+    // Velocities, accelerations and normals are set after the sort
+    // (wall_kinematics), pressures by compute_wall_pressure: only what the
+    // body frame defines, and the positions, move with the particles.
+    for (auto* a : {&wall_.X, &wall_.Y, &wall_.x, &wall_.y, &wall_.NX, &wall_.NY, &wall_.reach})
       arrays.emplace_back(a, &wall_sort_.perm());
     permute(wall_.id, wall_sort_.perm(), uscratch_);
     permute(wall_.body, wall_sort_.perm(), bscratch_);
@@ -588,6 +603,7 @@ void Solver::step() {
   dt_ = dt;
   place_walls(t_);
   sort_particles();
+  wall_kinematics();
   {
     PhaseTimer timer(times_.integration);
     // Predicted velocity and density at the end of the step, for the

@@ -99,6 +99,7 @@ class Solver {
 
  private:
   void place_walls(double t);
+  void wall_kinematics();
   void bin(const std::vector<double>& x, const std::vector<double>& y);
   void sort_particles();
   void compute_wall_pressure();
