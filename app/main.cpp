@@ -12,6 +12,7 @@
 #include "commands.hpp"
 #include "convergence_cmd.hpp"
 #include "stability_cmd.hpp"
+#include "theory_cmd.hpp"
 #include "draw.hpp"
 #include "optimize_cmd.hpp"
 #include "plot_cmd.hpp"
@@ -78,6 +79,10 @@ int main(int argc, char** argv) {
   auto* optimize = app.add_subcommand("optimize", "search baffle designs with NLopt under a material budget (docs/optimize.md)");
   slosh::add_optimize_options(*optimize, opt_args);
 
+  slosh::TheoryArgs theory_args;
+  auto* theory = app.add_subcommand("theory", "linear potential-flow pressures at a rolling scene's probes (no SPH)");
+  slosh::add_theory_options(*theory, theory_args);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -95,6 +100,7 @@ int main(int argc, char** argv) {
     if (*study) return slosh::cmd_study(study_args);
     if (*report) return slosh::cmd_report(report_args);
     if (*optimize) return slosh::cmd_optimize(opt_args);
+    if (*theory) return slosh::cmd_theory(theory_args);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "slosh: error: %s\n", e.what());
     return 1;

@@ -1,0 +1,54 @@
+#pragma once
+// Linear potential-flow sloshing of a rectangular tank under forced roll: the
+// pressure at tank-fixed points, from rest, with no damping. A reference the
+// solver is tested against off resonance, where the liquid answers linearly,
+// and that docs/paper-reproduction.md sets beside the paper's Table 3.
+//
+// Inertial frame, origin at the centre of the mean free surface, z up; tank
+// [-L/2, L/2] x [-D, 0]; roll theta(t) = theta0 sin(omega t + phase) about a
+// tank-fixed centre. phi = theta' Psi + sum_n a_n psi_n:
+//  - Psi is harmonic, its normal derivative the wall's normal velocity per
+//    unit theta' on walls and bottom, and zero on z = 0: -(x - xc)(z - zc)
+//    plus a cosine series;
+//  - psi_n = cosh(k_n (z + D)) / cosh(k_n D) cos(k_n (x + L/2)), k_n = n pi/L,
+//    the natural modes, with a_n'' + sigma_n^2 a_n = -g theta' C_n from the
+//    linearised free-surface condition phi_tt + g phi_z = 0 on z = 0.
+// Pressure at a tank-fixed point r0: p = -rho phi_t(r0) - rho g z(t) with
+// z(t) = z0 + theta (x0 - xc), both to first order in theta.
+#include <string>
+#include <vector>
+
+namespace studies {
+
+struct LinearRollInput {
+  double length = 1.2, height = 0.6, depth = 0.18;  // tank and filling, m
+  double theta0_deg = 0, omega = 0, phase_deg = 0;  // roll
+  double centre_x = 0.6, centre_y = 0.3;            // roll centre, tank frame (x from the left wall, y from the bottom)
+  double g = 9.81, rho = 1000.0;
+  double t_end = 10.0;
+  int modes = 60;     // natural modes kept (only odd ones answer a roll about the centreline)
+  double dt = 0.0;    // integration step; 0: 1/200 of the shortest natural period kept, at most T/2000
+};
+
+struct LinearRollProbe {
+  std::string name;
+  double x = 0, y = 0;           // tank frame
+  std::vector<double> p;         // pressure at t[k], Pa
+  std::vector<double> period_max;  // the largest pressure of each whole excitation period
+  double quasi_static = 0;       // hydrostatic pressure with the surface level at the roll amplitude
+};
+
+struct LinearRollResult {
+  std::vector<double> t;
+  std::vector<LinearRollProbe> probes;
+  double period = 0;
+};
+
+// Throws std::invalid_argument naming the field for a depth outside (0, height),
+// a non-positive omega or length, or a probe outside the liquid's rectangle.
+LinearRollResult linear_roll(const LinearRollInput& in, std::vector<LinearRollProbe> probes);
+
+// The largest value of v in each whole period [k T, (k + 1) T) within [0, t_end].
+std::vector<double> period_maxima(const std::vector<double>& t, const std::vector<double>& v, double period);
+
+}  // namespace studies

@@ -1,0 +1,99 @@
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+#include "geometry/scene.hpp"
+#include "studies/linear_roll.hpp"
+#include "studies/peaks.hpp"
+#include "studies/run.hpp"
+
+namespace {
+
+double mean(const std::vector<double>& v) {
+  double s = 0;
+  for (double x : v) s += x;
+  return v.empty() ? 0.0 : s / static_cast<double>(v.size());
+}
+
+studies::LinearRollInput table2(double theta, double omega, double t_end) {
+  studies::LinearRollInput in;  // the paper's tank at 30% filling, rolled about its centre
+  in.theta0_deg = theta;
+  in.omega = omega;
+  in.t_end = t_end;
+  return in;
+}
+
+std::vector<studies::LinearRollProbe> p3() { return {{"P3", 1.2, 0.15, {}, {}, 0.0}}; }
+
+}  // namespace
+
+TEST_CASE("theory: linear roll pressure at rest, quasi-static and at resonance", "[theory]") {
+  const double rho = 1000.0, g = 9.81;
+  SECTION("no roll: hydrostatic, exactly") {
+    const auto r = studies::linear_roll(table2(0.0, 2.0, 3.2), p3());
+    for (double p : r.probes[0].p) REQUIRE(p == Approx(rho * g * 0.03).epsilon(1e-12));
+  }
+  SECTION("a slow roll: the surface stays level, P3 follows the tilt") {
+    // omega = 0.2 is 1/17 of omega_1: the dynamic part is (omega/omega_1)^2 ~ 0.4%
+    const auto r = studies::linear_roll(table2(8.0, 0.2, 2 * 2 * std::numbers::pi / 0.2), p3());
+    const double qs = rho * g * (0.03 + 0.6 * std::sin(8.0 * std::numbers::pi / 180));
+    REQUIRE(r.probes[0].quasi_static == Approx(qs));
+    REQUIRE(r.probes[0].period_max.size() == 2);
+    for (double p : r.probes[0].period_max) CHECK(p == Approx(qs).epsilon(0.03));
+  }
+  SECTION("at omega_1 the undamped response grows period after period") {
+    const double w1 = std::sqrt(g * std::numbers::pi / 1.2 * std::tanh(std::numbers::pi * 0.18 / 1.2));
+    const auto r = studies::linear_roll(table2(4.0, w1, 10.0), p3());
+    const auto& m = r.probes[0].period_max;
+    REQUIRE(m.size() >= 4);
+    for (std::size_t k = 1; k < m.size(); ++k) CHECK(m[k] > m[k - 1] * 1.1);
+  }
+  SECTION("bad input names its field") {
+    auto in = table2(4.0, 2.0, 1.0);
+    in.depth = 0.7;
+    CHECK_THROWS_WITH(studies::linear_roll(in, p3()), Catch::Contains("fluid.depth = 0.7"));
+    in = table2(4.0, 0.0, 1.0);
+    CHECK_THROWS_WITH(studies::linear_roll(in, p3()), Catch::Contains("motion.omega = 0"));
+    CHECK_THROWS_WITH(studies::linear_roll(table2(4.0, 2.0, 1.0), {{"dry", 1.2, 0.3, {}, {}, 0.0}}),
+                      Catch::Contains("probe dry"));
+  }
+}
+
+// Off resonance the liquid answers linearly, so the solver's P3 must agree
+// with potential-flow theory (docs/paper-reproduction.md sets both beside
+// the paper's Table 3, where the paper is 40% above theory at omega = 5).
+// Coarse dx for CI; the per-period maxima of the 10 Hz filtered history
+// (docs/peaks.md), over whole periods from rest, both sides. Above resonance
+// only: three periods of omega = 2 would cost CI 10 s of roll; the full runs
+// below resonance are in the docs.
+TEST_CASE("theory: off resonance the solver's P3 follows linear potential flow", "[theory][physics]") {
+  struct Case { double theta, omega; int periods; };
+  for (const Case c : {Case{4.0, 5.0, 3}, Case{8.0, 5.0, 3}}) {
+    const double T = 2 * std::numbers::pi / c.omega;
+    geometry::Scene s;
+    s.fluid.depth = 0.18;
+    s.dx = 0.02;
+    s.time.dt = 1.6e-4;
+    s.time.end = c.periods * T + 0.01;
+    s.motion.type = "roll";
+    s.motion.amplitude_deg = c.theta;
+    s.motion.omega = c.omega;
+    s.probes = {{"P3", 1.2, 0.15}};
+    s.gauges.clear();
+    studies::RunOptions opt;
+    opt.progress = false;
+    const auto run = studies::run_scene(s, opt);
+    REQUIRE(run.status == "completed");
+    const auto* p = run.probes.column("P3");
+    REQUIRE(p != nullptr);
+    const double dt = run.probes.t[1] - run.probes.t[0];
+    const auto sph = studies::period_maxima(run.probes.t, studies::lowpass(*p, dt, 10.0), T);
+    const auto lin = studies::linear_roll(table2(c.theta, c.omega, s.time.end), p3());
+    REQUIRE(sph.size() == static_cast<std::size_t>(c.periods));
+    REQUIRE(lin.probes[0].period_max.size() == sph.size());
+    INFO("theta0 " << c.theta << " omega " << c.omega << ": SPH " << mean(sph) << " Pa, linear theory "
+                   << mean(lin.probes[0].period_max) << " Pa");
+    CHECK(mean(sph) == Approx(mean(lin.probes[0].period_max)).epsilon(0.10));
+  }
+}
