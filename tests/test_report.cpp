@@ -174,8 +174,9 @@ TEST_CASE("report: Table 3 against the paper's mean P3 peaks and their increase 
   const auto res = studies::write_report(o);
   const std::string md = slurp(res.markdown);
   CHECK_THAT(md, Contains("Table 3. Comparison of mean pressure peaks at 30% filling rate"));
-  CHECK_THAT(md, Contains("| 8 | 3.357 | case06 | 3796 | 4176 | +10.0% | 4555 | +20.0% | 5 (4) |"));
-  CHECK_THAT(md, Contains("| 4 | 2 | case02 | 630 | 693 | +10.0% | 756 | +20.0% | 5 (0) |"));
+  CHECK_THAT(md, Contains("| 8 | 3.357 | case06 | 3796 | 4176 | +10.0% | 4555 | +20.0% | (resonance) | - | 5 (4) |"));
+  // linear theory for 4 deg at 2 rad/s over 10 s: 880 Pa (slosh theory)
+  CHECK_THAT(md, Contains("| 4 | 2 | case02 | 630 | 693 | +10.0% | 756 | +20.0% | 880 | -21.2% | 5 (0) |"));
   CHECK_THAT(md, Contains("| 3.357 | 3 → 6 | 119% | +119.9% | +119.9% |"));
   CHECK_THAT(md, Contains("| 2 | 2 → 5 | 43% | +43.8% | +43.8% |"));
   CHECK_THAT(md, Contains("| case08 | - | - | - | pending |"));

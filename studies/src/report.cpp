@@ -7,11 +7,13 @@
 #include <cmath>
 #include <fstream>
 #include <functional>
+#include <numbers>
 #include <numeric>
 #include <set>
 #include <stdexcept>
 #include <fmt/format.h>
 #include "sph/io.hpp"
+#include "studies/linear_roll.hpp"
 #include "studies/peaks.hpp"
 #include "studies/plot.hpp"
 #include "studies/study_runner.hpp"
@@ -283,20 +285,22 @@ std::string table3_section(Writer& w, const StudySummary& s, const StudySummary*
   md += fmt::format("### Table 3. Comparison of mean pressure peaks at 30% filling rate (P3, filtered at {:g} Hz)\n\n",
                     filter_hz);
   std::vector<std::string> head = {"θ0 / °", "ω / (rad·s⁻¹)", "case", "paper / Pa", "ours, filtered / Pa",
-                                   "difference", "ours, raw / Pa", "difference"};
+                                   "difference", "ours, raw / Pa", "difference", "linear theory / Pa",
+                                   "ours (filtered) vs theory"};
   if (coarse) head.push_back("± resolution error (filtered) / Pa");
   head.push_back("impacts (double, filtered)");
   md += md_row(head) + md_rule(head.size());
   std::vector<std::vector<std::string>> csv = {{"case", "theta0_deg", "omega", "paper_P3_mean_peak",
                                                 "P3_filtered_mean_peak", "filtered_difference_percent",
-                                                "P3_mean_peak", "raw_difference_percent", "filtered_resolution_error",
+                                                "P3_mean_peak", "raw_difference_percent", "linear_theory",
+                                                "filtered_vs_theory_percent", "filtered_resolution_error",
                                                 "impacts", "double_impacts_filtered"}};
   std::map<std::string, std::pair<double, double>> ours;  // case -> (filtered, raw)
   for (const PaperT3& p : kTable3) {
     const json* r = s.row(p.name);
     if (!r || !finished(*r)) {
       w.note(fmt::format("Table 3: {} has no finished run in {}", p.name, s.dir.string()));
-      md += md_row({g(p.theta), g(p.omega), p.name, f0(p.p3), "-", "-", "-", "-"});
+      md += md_row({g(p.theta), g(p.omega), p.name, f0(p.p3), "-", "-", "-", "-", "-", "-"});
       continue;
     }
     const double th = num(*r, "amplitude_deg").value_or(NAN), om = num(*r, "omega").value_or(NAN);
@@ -311,6 +315,30 @@ std::string table3_section(Writer& w, const StudySummary& s, const StudySummary*
     ours[p.name] = {*pf, *pr};
     std::vector<std::string> cells = {g(th),  g(om), p.name, f0(p.p3), f0(*pf), pct(100 * (*pf - p.p3) / p.p3),
                                       f0(*pr), pct(100 * (*pr - p.p3) / p.p3)};
+    // Linear potential flow (studies/linear_roll.hpp) for the paper's tank at
+    // 30% filling over the run's length; at resonance the undamped theory
+    // grows without bound and is no yardstick.
+    std::string lin = "-", vs = "-";
+    const double w1 = std::sqrt(9.81 * std::numbers::pi / 1.2 * std::tanh(std::numbers::pi * 0.18 / 1.2));
+    if (std::abs(om / w1 - 1.0) > 0.15) {
+      LinearRollInput in;
+      in.theta0_deg = th;
+      in.omega = om;
+      in.t_end = num(*r, "t_end").value_or(10.0);
+      const auto lr = linear_roll(in, {{"P3", 1.2, 0.15, {}, {}, 0.0}});
+      const auto& m = lr.probes[0].period_max;
+      double mean = 0;
+      for (double v : m) mean += v;
+      if (!m.empty()) {
+        mean /= static_cast<double>(m.size());
+        lin = f0(mean);
+        vs = pct(100 * (*pf - mean) / mean);
+      }
+    } else {
+      lin = "(resonance)";
+    }
+    cells.push_back(lin);
+    cells.push_back(vs);
     std::string err;
     if (coarse) {
       const json* rc = coarse->row(p.name);
@@ -329,7 +357,7 @@ std::string table3_section(Writer& w, const StudySummary& s, const StudySummary*
     cells.push_back(impacts);
     md += md_row(cells);
     csv.push_back({p.name, g(th), g(om), g(p.p3), g(*pf), g(100 * (*pf - p.p3) / p.p3), g(*pr),
-                   g(100 * (*pr - p.p3) / p.p3), err, g(num(*r, "P3_filtered_peaks").value_or(0)),
+                   g(100 * (*pr - p.p3) / p.p3), lin, vs, err, g(num(*r, "P3_filtered_peaks").value_or(0)),
                    g(num(*r, "P3_filtered_double_peaks").value_or(0))});
   }
   w.text("table3.csv", csv_text(csv));
