@@ -13,6 +13,7 @@
 #include "convergence_cmd.hpp"
 #include "stability_cmd.hpp"
 #include "theory_cmd.hpp"
+#include "peaks_cmd.hpp"
 #include "draw.hpp"
 #include "optimize_cmd.hpp"
 #include "plot_cmd.hpp"
@@ -79,6 +80,10 @@ int main(int argc, char** argv) {
   auto* optimize = app.add_subcommand("optimize", "search baffle designs with NLopt under a material budget (docs/optimize.md)");
   slosh::add_optimize_options(*optimize, opt_args);
 
+  slosh::PeaksArgs peaks_args;
+  auto* peaks = app.add_subcommand("peaks", "a finished run's impact peaks again at other filter cut-offs (no rerun)");
+  slosh::add_peaks_options(*peaks, peaks_args);
+
   slosh::TheoryArgs theory_args;
   auto* theory = app.add_subcommand("theory", "linear potential-flow pressures at a rolling scene's probes (no SPH)");
   slosh::add_theory_options(*theory, theory_args);
@@ -101,6 +106,7 @@ int main(int argc, char** argv) {
     if (*report) return slosh::cmd_report(report_args);
     if (*optimize) return slosh::cmd_optimize(opt_args);
     if (*theory) return slosh::cmd_theory(theory_args);
+    if (*peaks) return slosh::cmd_peaks(peaks_args);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "slosh: error: %s\n", e.what());
     return 1;

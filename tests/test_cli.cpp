@@ -3,11 +3,13 @@
 
 #include <sys/wait.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 namespace fs = std::filesystem;
@@ -115,4 +117,30 @@ TEST_CASE("cli: an unwritable output folder is refused before any work", "[cli]"
   CHECK_THAT(r.err, Catch::Contains("output folder"));
   CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
   fs::remove_all(d);
+}
+
+TEST_CASE("cli: peaks re-measures a finished run at other cut-offs", "[cli][peaks]") {
+  const fs::path d = tmpdir("peaks");
+  // One impact per 1 s period: a 0.02 s spike of 1000 Pa on a 100 Pa base at
+  // t = 0.5, 1.5, 2.5, 3.5 s, and a smooth column that no filter changes much.
+  std::string probes = "t,P3,Q\n", loads = "t,right\n";
+  for (int k = 0; k <= 4000; ++k) {
+    const double t = k * 1e-3, ph = t - std::floor(t);
+    const double spike = std::abs(ph - 0.5) < 0.01 ? 1000.0 : 100.0;
+    probes += fmt::format("{},{},{}\n", t, spike, 100.0 + 50.0 * std::sin(2 * M_PI * (t - 0.25)));
+    loads += fmt::format("{},{}\n", t, 0.0);
+  }
+  write(d / "probes.csv", probes);
+  write(d / "loads.csv", loads);
+  write(d / "summary.json", R"({"excitation_period": 1.0})");
+  const auto r = slosh("peaks " + d.string() + " --column P3 Q --filter-hz 0 5", d);
+  INFO(r.err << r.out);
+  REQUIRE(r.code == 0);
+  CHECK_THAT(r.out, Catch::Contains("| P3 | raw | 1000 | 1000, 1000, 1000, 1000 |"));
+  CHECK_THAT(r.out, Catch::Contains("| Q | raw | 150 |"));
+  // a 20 ms spike through a 5 Hz filter keeps a small fraction of its height
+  CHECK_THAT(r.out, !Catch::Contains("| P3 | 5 Hz | 1000 |"));
+  const auto bad = slosh("peaks " + d.string() + " --column nope", d);
+  CHECK(bad.code != 0);
+  CHECK_THAT(bad.err, Catch::Contains("--column nope"));
 }
