@@ -300,7 +300,9 @@ std::string table3_section(Writer& w, const StudySummary& s, const StudySummary*
     const json* r = s.row(p.name);
     if (!r || !finished(*r)) {
       w.note(fmt::format("Table 3: {} has no finished run in {}", p.name, s.dir.string()));
-      md += md_row({g(p.theta), g(p.omega), p.name, f0(p.p3), "-", "-", "-", "-", "-", "-"});
+      std::vector<std::string> empty = {g(p.theta), g(p.omega), p.name, f0(p.p3)};
+      empty.resize(head.size(), "-");
+      md += md_row(empty);
       continue;
     }
     const double th = num(*r, "amplitude_deg").value_or(NAN), om = num(*r, "omega").value_or(NAN);
