@@ -220,3 +220,32 @@ TEST_CASE("report: a design whose run went unstable is reported, not ranked", "[
   REQUIRE(notes.size() == 1);
   CHECK_THAT(notes[0], Contains("case22 went unstable") && Contains("not ranked") && Contains("inside solid"));
 }
+
+TEST_CASE("report: a history with no impact peak ranks on its largest value, not on 0", "[study][report]") {
+  Dir d;
+  // case14's bottom force barely moves: no impact peak, mean peak 0. Scored as
+  // 0 it would rank first; its largest value after T/4 stands in.
+  json quiet = row("case14", 0.008, 500, 2000, 0.0);
+  quiet["bottom_filtered_peaks"] = 0;
+  quiet["bottom_filtered_largest"] = 2100.0;
+  const auto fine = write_summary(d / "fine", "table4",
+                                  {row("case06", 0.008, 1000, 4000, 2000), row("case10", 0.008, 500, 2000, 1000), quiet});
+  studies::ReportOptions o;
+  o.table4 = fine;
+  o.out = d / "report";
+  o.plots = false;
+  std::vector<std::string> notes;
+  const auto scores = studies::table4_scores(studies::load_study_summary(fine), nullptr, o, notes);
+  REQUIRE(scores.size() == 3);
+  for (const auto& s : scores)
+    if (s.name == "case14") CHECK(s.bottom.value == 2100.0);
+  REQUIRE(!notes.empty());
+  CHECK_THAT(notes[0], Contains("case14") && Contains("no impact peak") && Contains("2100"));
+  // without the stand-in value the design cannot be scored: left out, not ranked at 0
+  quiet.erase("bottom_filtered_largest");
+  const auto fine2 = write_summary(d / "fine2", "table4", {row("case06", 0.008, 1000, 4000, 2000), quiet});
+  o.table4 = fine2;
+  notes.clear();
+  const auto scores2 = studies::table4_scores(studies::load_study_summary(fine2), nullptr, o, notes);
+  for (const auto& s : scores2) CHECK(s.name != "case14");
+}

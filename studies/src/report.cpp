@@ -710,8 +710,20 @@ std::vector<DesignScore> table4_scores(const StudySummary& fine, const StudySumm
     const json* r = s.row(name);
     if (!r || !finished(*r)) return false;
     for (int m = 0; m < 3; ++m) {
-      const auto x = num(*r, peak_key(series[m], opt.filtered));
+      auto x = num(*r, peak_key(series[m], opt.filtered));
       if (!x) return false;
+      // No impact peak at all (a bottom force that barely moves): its largest
+      // value after T/4 stands in, the optimizer's rule, not a mean of 0.
+      const std::string key = peak_key(series[m], opt.filtered);
+      const std::string base = key.substr(0, key.size() - std::string("_mean_peak").size());
+      if (num(*r, base + "_peaks").value_or(1.0) == 0.0) {
+        const auto big = num(*r, base + "_largest");
+        if (!big) return false;
+        x = big;
+        notes.push_back(fmt::format("Table 4: {} in {}: {} has no impact peak; its largest value after T/4 ({:.0f}) "
+                                    "stands in for the mean peak",
+                                    name, s.dir.string(), series[m], *big));
+      }
       v[static_cast<std::size_t>(m)] = *x;
     }
     return true;

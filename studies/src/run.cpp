@@ -5,6 +5,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <cstdio>
 #include <fstream>
 #include <memory>
@@ -62,6 +63,13 @@ nlohmann::json peak_summary(const std::vector<double>& t, const std::vector<doub
     for (const auto& p : peaks) dst["peaks"].push_back({{"t", p.t}, {"value", p.value}});
     dst["mean_peak"] = mean_of(peaks);
     dst["max_peak"] = max_of(peaks);
+    // The largest value after T/4: what stands in for the mean peak of a
+    // history with no impact peak (a bottom force that barely moves), as the
+    // optimizer does; docs/peaks.md.
+    double largest = -std::numeric_limits<double>::infinity();
+    for (std::size_t k = 0; k < t.size(); ++k)
+      if (t[k] >= opt.t_min) largest = std::max(largest, series[k]);
+    dst["largest"] = std::isfinite(largest) ? largest : 0.0;
     nlohmann::json impacts = nlohmann::json::array();
     int doubles = 0;
     double secondary_sum = 0.0;

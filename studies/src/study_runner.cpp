@@ -111,6 +111,7 @@ void put_series(ojson& row, const std::string& name, const std::vector<double>& 
     row[prefix + "_mean_peak"] = has ? ojson(src["mean_peak"].get<double>()) : ojson(nullptr);
     row[prefix + "_max_peak"] = has ? ojson(src["max_peak"].get<double>()) : ojson(nullptr);
     row[prefix + "_double_peaks"] = has ? ojson(src["double_peaks"].get<int>()) : ojson(nullptr);
+    row[prefix + "_largest"] = has && src.contains("largest") ? ojson(src["largest"].get<double>()) : ojson(nullptr);
   };
   put(name, j);
   put(name + "_filtered", j.is_object() && j.contains("filtered") ? j["filtered"] : nlohmann::json());
