@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <type_traits>
 #include <fmt/format.h>
 
 namespace sph {
@@ -92,76 +93,58 @@ struct PairConst {
 #define SLOSH_SIMD_CLONES
 #endif
 
+// The neighbour set's fields a pair term reads: fluid (predicted velocity
+// and density) or dummy particles (prescribed velocity, extrapolated pressure).
+struct PairSide {
+  const double *vx, *vy, *rho, *irho, *prho, *c;
+};
+
+// With `diffusion`, also the density-diffusion term into s.t_diff; there is
+// none across a wall (dummies, eqs. 14-16).
 SLOSH_SIMD_CLONES
-void fluid_pair_terms(GaussianKernel::Table F_of, const FluidParticles& f, NeighbourScratch& s, std::size_t n,
-                      PairSelf a, PairConst q) {
+void pair_terms(GaussianKernel::Table F_of, PairSide b, bool diffusion, NeighbourScratch& s, std::size_t n,
+                PairSelf a, PairConst q) {
   const std::uint32_t* __restrict idx = s.idx.data();
   const double* __restrict pdx = s.dx.data();
   const double* __restrict pdy = s.dy.data();
   const double* __restrict pr2 = s.r2.data();
-  const double* __restrict vx = f.vxs.data();
-  const double* __restrict vy = f.vys.data();
-  const double* __restrict rho = f.rhos.data();
-  const double* __restrict irho = f.irho.data();
-  const double* __restrict prho = f.prho.data();
-  const double* __restrict c = f.c.data();
+  const double* __restrict vx = b.vx;
+  const double* __restrict vy = b.vy;
+  const double* __restrict rho = b.rho;
+  const double* __restrict irho = b.irho;
+  const double* __restrict prho = b.prho;
+  const double* __restrict c = b.c;
   double* __restrict t_rho = s.t_rho.data();
   double* __restrict t_diff = s.t_diff.data();
   double* __restrict t_ax = s.t_ax.data();
   double* __restrict t_ay = s.t_ay.data();
+  // One loop body, instantiated with and without the diffusion term: a
+  // branch (or masked store) inside the loop stops it vectorising.
+  auto sweep = [&](auto with_diffusion) {
 #pragma omp simd
-  for (std::size_t k = 0; k < n; ++k) {
-    const std::uint32_t j = idx[k];
-    const double dx = pdx[k], dy = pdy[k], r2 = pr2[k];
-    const double F = F_of(r2);
-    const double vr = (a.vx - vx[j]) * dx + (a.vy - vy[j]) * dy;
-    t_rho[k] = irho[j] * vr * F;
-    // psi_ij . grad W = -2 (rho_j - rho_i - rho_ji^H) F; the hydrostatic part
-    // rho0 g (y_i - y_j) / c0^2 is what a fluid at rest must keep.
-    t_diff[k] = irho[j] * (rho[j] - a.rho - q.hydro * dy) * F;
-    // (P_i + P_j)/(rho_i rho_j) = (P_i/rho_i)(1/rho_j) + (P_j/rho_j)(1/rho_i);
-    // viscosity only for approaching pairs (vr < 0)
-    const double approach = vr < 0 ? vr : 0.0;
-    const double term = a.prho * irho[j] + prho[j] * a.irho -
-                        q.ah * (a.c + c[j]) * approach / ((a.rho + rho[j]) * (r2 + q.eta2));
-    const double coef = q.m * term * F;
-    t_ax[k] = coef * dx;
-    t_ay[k] = coef * dy;
-  }
-}
-
-// The same against dummy particles, whose pressure was extrapolated (eqs.
-// 14-16); there is no density diffusion across a wall.
-SLOSH_SIMD_CLONES
-void wall_pair_terms(GaussianKernel::Table F_of, const WallParticles& w, NeighbourScratch& s, std::size_t n,
-                     PairSelf a, PairConst q) {
-  const std::uint32_t* __restrict idx = s.idx.data();
-  const double* __restrict pdx = s.dx.data();
-  const double* __restrict pdy = s.dy.data();
-  const double* __restrict pr2 = s.r2.data();
-  const double* __restrict vx = w.vx.data();
-  const double* __restrict vy = w.vy.data();
-  const double* __restrict rho = w.rho.data();
-  const double* __restrict irho = w.irho.data();
-  const double* __restrict prho = w.prho.data();
-  const double* __restrict c = w.c.data();
-  double* __restrict t_rho = s.t_rho.data();
-  double* __restrict t_ax = s.t_ax.data();
-  double* __restrict t_ay = s.t_ay.data();
-#pragma omp simd
-  for (std::size_t k = 0; k < n; ++k) {
-    const std::uint32_t j = idx[k];
-    const double dx = pdx[k], dy = pdy[k], r2 = pr2[k];
-    const double F = F_of(r2);
-    const double vr = (a.vx - vx[j]) * dx + (a.vy - vy[j]) * dy;
-    t_rho[k] = irho[j] * vr * F;
-    const double approach = vr < 0 ? vr : 0.0;
-    const double term = a.prho * irho[j] + prho[j] * a.irho -
-                        q.ah * (a.c + c[j]) * approach / ((a.rho + rho[j]) * (r2 + q.eta2));
-    const double coef = q.m * term * F;
-    t_ax[k] = coef * dx;
-    t_ay[k] = coef * dy;
-  }
+    for (std::size_t k = 0; k < n; ++k) {
+      const std::uint32_t j = idx[k];
+      const double dx = pdx[k], dy = pdy[k], r2 = pr2[k];
+      const double F = F_of(r2);
+      const double vr = (a.vx - vx[j]) * dx + (a.vy - vy[j]) * dy;
+      t_rho[k] = irho[j] * vr * F;
+      // psi_ij . grad W = -2 (rho_j - rho_i - rho_ji^H) F; the hydrostatic part
+      // rho0 g (y_i - y_j) / c0^2 is what a fluid at rest must keep.
+      if constexpr (decltype(with_diffusion)::value) t_diff[k] = irho[j] * (rho[j] - a.rho - q.hydro * dy) * F;
+      // (P_i + P_j)/(rho_i rho_j) = (P_i/rho_i)(1/rho_j) + (P_j/rho_j)(1/rho_i);
+      // viscosity only for approaching pairs (vr < 0)
+      const double approach = vr < 0 ? vr : 0.0;
+      const double term = a.prho * irho[j] + prho[j] * a.irho -
+                          q.ah * (a.c + c[j]) * approach / ((a.rho + rho[j]) * (r2 + q.eta2));
+      const double coef = q.m * term * F;
+      t_ax[k] = coef * dx;
+      t_ay[k] = coef * dy;
+    }
+  };
+  if (diffusion)
+    sweep(std::true_type{});
+  else
+    sweep(std::false_type{});
 }
 
 // Scoped wall-clock timer adding into one PhaseTimes field.
@@ -451,6 +434,8 @@ void Solver::compute_interactions() {
   FluidParticles& f = fluid_;
   const WallParticles& wl = wall_;
   const GaussianKernel::Table F_of = kernel_.F_view();
+  const PairSide fluid_side{f.vxs.data(), f.vys.data(), f.rhos.data(), f.irho.data(), f.prho.data(), f.c.data()};
+  const PairSide wall_side{wl.vx.data(), wl.vy.data(), wl.rho.data(), wl.irho.data(), wl.prho.data(), wl.c.data()};
   double amax = 0;
   const auto threads = static_cast<std::size_t>(std::max(1, omp_get_max_threads()));
   if (scratch_.size() < threads) scratch_.resize(threads);
@@ -485,8 +470,8 @@ void Solver::compute_interactions() {
       // lanes (and with no branch: the viscous term is selected, not jumped
       // over), then the sums in neighbour order, exactly as a sequential loop
       // would add them: the result does not depend on the vector width.
-      fluid_pair_terms(F_of, f, fs, nf, {vxi, vyi, rhoi, ci, irhoi, prhoi}, {mf, ah, eta2, hydro});
-      wall_pair_terms(F_of, wl, ws, nw, {vxi, vyi, rhoi, ci, irhoi, prhoi_wall}, {mw, ah, eta2, hydro});
+      pair_terms(F_of, fluid_side, true, fs, nf, {vxi, vyi, rhoi, ci, irhoi, prhoi}, {mf, ah, eta2, hydro});
+      pair_terms(F_of, wall_side, false, ws, nw, {vxi, vyi, rhoi, ci, irhoi, prhoi_wall}, {mw, ah, eta2, hydro});
       double sdrho = 0, sdrhow = 0, sdiff = 0, sax = 0, say = 0;
       for (std::size_t k = 0; k < nf; ++k) {
         sdrho += fs.t_rho[k];
