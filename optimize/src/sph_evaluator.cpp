@@ -12,27 +12,13 @@ namespace {
 
 using nlohmann::json;
 
-// The largest value after T/4 (the start-up window of docs/peaks.md) of the
-// series as the peaks were measured on it.
-double quiet_max(const studies::History& h, const std::string& col, const std::vector<double>* own, double period,
-                 bool filtered, double filter_hz) {
-  const std::vector<double>* v = own ? own : h.column(col);
-  if (!v || v->empty()) return 0.0;
-  std::vector<double> s = *v;
-  if (filtered && filter_hz > 0 && h.t.size() > 2) {
-    const double dt = (h.t.back() - h.t.front()) / static_cast<double>(h.t.size() - 1);
-    s = studies::lowpass(s, dt, filter_hz);
-  }
-  double m = 0.0;
-  for (std::size_t i = 0; i < s.size() && i < h.t.size(); ++i)
-    if (h.t[i] >= 0.25 * period) m = std::max(m, s[i]);
-  return m;
-}
-
+// The mean impact peak; for a history with none, its largest value after T/4
+// (peak_summary's "largest", never below 0), with `none` set.
 double mean_peak(const json& pj, bool filtered, bool& none) {
   const json& src = filtered && pj.contains("filtered") ? pj["filtered"] : pj;
   none = !src.contains("peaks") || src["peaks"].empty();
-  return none ? 0.0 : src["mean_peak"].get<double>();
+  if (!none) return src["mean_peak"].get<double>();
+  return std::max(0.0, src.value("largest", 0.0));
 }
 
 }  // namespace
@@ -42,18 +28,15 @@ Parts measure_run(const studies::RunResult& r, const geometry::Scene& scene, con
   Parts parts;
   const double T = studies::excitation_period(scene);
   const studies::PeakSettings ps = studies::peak_settings(scene);
-  auto take = [&](const std::string& name, const json& pj, const studies::History& h, const std::string& col,
-                  const std::vector<double>* own, double period) {
+  auto take = [&](const std::string& name, const json& pj) {
     bool none = false;
     double v = mean_peak(pj, filtered, none);
-    if (none) {
-      v = quiet_max(h, col, own, period, filtered, ps.filter_hz);
+    if (none)
       notes.push_back(fmt::format("{}/{}: no impact peak; its largest value after T/4 ({:.4g}) stands in", exc, name, v));
-    }
     parts[exc + "/" + name] = v;
   };
-  for (const auto& p : scene.probes) take(p.name, r.summary["probes"][p.name], r.probes, p.name, nullptr, T);
-  for (const char* w : {"left", "right", "bottom", "top"}) take(w, r.summary["loads"][w], r.loads, w, nullptr, T);
+  for (const auto& p : scene.probes) take(p.name, r.summary["probes"][p.name]);
+  for (const char* w : {"left", "right", "bottom", "top"}) take(w, r.summary["loads"][w]);
   for (const char* comp : {"fx", "fy"}) {
     double total = 0.0;
     for (const auto& b : scene.baffles) {
@@ -70,10 +53,7 @@ Parts measure_run(const studies::RunResult& r, const geometry::Scene& scene, con
       const json pj = studies::peak_summary(h, col, 0.5 * T, ps);
       bool none = false;
       double m = mean_peak(pj, filtered, none);
-      if (none) {
-        m = quiet_max(h, col, &h.values[0], 0.5 * T, filtered, ps.filter_hz);
-        notes.push_back(fmt::format("{}/{}: no impact peak; its largest value ({:.4g}) stands in", exc, col, m));
-      }
+      if (none) notes.push_back(fmt::format("{}/{}: no impact peak; its largest value ({:.4g}) stands in", exc, col, m));
       total += m;
     }
     parts[exc + "/baffle_" + comp] = total;
