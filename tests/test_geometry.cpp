@@ -497,3 +497,66 @@ output: {snapshot_every: 0, probe_every: 1.0e-3}
   INFO((issue ? issue->message() : std::string("healthy")));
   CHECK_FALSE(issue);
 }
+
+TEST_CASE("geometry: the solid guard puts fluid found inside a plate back at the leak depth", "[geometry][health]") {
+  // A T (vertical 0.57-0.63 x 0-0.24, top 0.45-0.75 x 0.24-0.30) in a rolled
+  // tank, so that the guard must work in the tank frame.
+  const std::string base = R"(
+tank: {length: 1.2, height: 0.6}
+fluid: {depth: 0.18}
+time: {end: 1.0, dt: 1.6e-4}
+motion: {type: roll, amplitude_deg: 8, omega: 3.357}
+)";
+  geometry::Scene sc = scene("[{type: T, x: 0.6, height: 0.3, top_width: 0.3, thickness: 0.06}]", 0.02, base);
+  sph::Solver solver(geometry::build_problem(sc));
+  while (solver.time() < 0.3) solver.step();
+  const sph::Motion& m = *solver.problem().motion;
+  const sph::RigidState& rs = solver.rigid_state();
+  REQUIRE(std::abs(rs.theta) > 0.05);
+  const double tol = solver.problem().leak_tolerance * sc.dx;
+  auto& f = solver.mutable_fluid();
+  auto put = [&](std::size_t i, sph::Vec2 X, sph::Vec2 v_rel) {
+    const sph::Vec2 x = m.to_world(rs, X);
+    const sph::Vec2 vw = m.velocity(rs, x), v = vw + sph::Motion::rotate(rs, v_rel);
+    f.x[i] = x.x; f.y[i] = x.y; f.vx[i] = v.x; f.vy[i] = v.y;
+  };
+  auto tank_pos = [&](std::size_t i) { return m.to_tank(rs, {f.x[i], f.y[i]}); };
+  auto rel_vel = [&](std::size_t i) {  // tank-frame velocity relative to the solid
+    const sph::Vec2 x{f.x[i], f.y[i]};
+    const sph::Vec2 d = sph::Vec2{f.vx[i], f.vy[i]} - m.velocity(rs, x);
+    return sph::Motion::rotate(sph::RigidState{-rs.theta}, d);
+  };
+  // 1: in the top plate, 1.25 dx below its top, moving down into it and sideways.
+  put(0, {0.5, 0.275}, {0.3, -0.5});
+  // 2: in the vertical plate under the junction: its nearest face (the top,
+  // 0.022 m away) is covered by the top plate, so it leaves by the right face
+  // (0.025 m), the nearest exposed one.
+  put(1, {0.605, 0.218}, {0.0, 0.0});
+  // 3: near the plate but outside the leak depth: left alone.
+  put(2, {0.6 + 0.03 - 0.5 * tol, 0.1}, {-0.2, 0.0});
+  const sph::Vec2 untouched = {f.x[2], f.y[2]};
+  const sph::Vec2 v0_before = {f.vx[0], f.vy[0]};
+  sc.guard_solids = false;
+  {
+    sph::Solver off(geometry::build_problem(sc));
+    CHECK(off.guard_solids() == 0);  // turned off: nothing moves
+  }
+  CHECK(solver.guard_solids() == 2);
+  CHECK(solver.guarded() == 2);
+  const sph::Vec2 X0 = tank_pos(0), X1 = tank_pos(1);
+  CHECK(X0.x == Approx(0.5).margin(1e-9));
+  CHECK(X0.y == Approx(0.30 - tol).margin(1e-7));
+  // Velocity into the plate (relative to it) removed, along the normal only.
+  CHECK(rel_vel(0).y == Approx(0.0).margin(1e-9));
+  CHECK(rel_vel(0).x > 0.29);
+  const sph::Vec2 tangent = sph::Motion::rotate(rs, {1.0, 0.0});
+  CHECK((f.vx[0] - v0_before.x) * tangent.x + (f.vy[0] - v0_before.y) * tangent.y == Approx(0.0).margin(1e-12));
+  CHECK(X1.x == Approx(0.63 - tol).margin(1e-7));
+  CHECK(X1.y == Approx(0.218).margin(1e-9));
+  CHECK(f.x[2] == untouched.x);
+  CHECK(f.y[2] == untouched.y);
+  CHECK(solver.max_guarded_depth() == Approx(0.025).margin(1e-9));
+  // The health check no longer finds fluid inside a solid.
+  const auto issue = solver.check_health();
+  CHECK((!issue || issue->what.find("inside solid") == std::string::npos));
+}

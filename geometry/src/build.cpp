@@ -143,6 +143,7 @@ sph::Problem build_problem(const Scene& s) {
   p.probe_min_support = s.probe_min_support;
   p.health_every = s.health_every;
   p.leak_tolerance = s.leak_tolerance;
+  p.guard_solids = s.guard_solids;
   p.density_band = s.density_band;
   const double L = s.tank.length, H = s.tank.height;
   p.domain_lo = {0.0, 0.0};

@@ -444,8 +444,9 @@ void parse_measurement(const YAML::Node& n, Scene& sc) {
 }
 
 void parse_health(const YAML::Node& n, Scene& sc) {
-  Section s(n, "health", {"every", "leak_tolerance", "density_band"});
+  Section s(n, "health", {"every", "leak_tolerance", "density_band", "guard_solids"});
   s.read("every", sc.health_every);
+  s.read("guard_solids", sc.guard_solids);
   s.read("leak_tolerance", sc.leak_tolerance);
   s.read("density_band", sc.density_band);
   if (sc.health_every < 1) bad_value(s.path("every"), sc.health_every, "must be >= 1");

@@ -738,6 +738,77 @@ std::array<double, 2> Solver::density_range() const {
   return {lo / prob_.physics.rho0, hi / prob_.physics.rho0};
 }
 
+// Where a run would stop because a fluid particle is inside a solid, the
+// guard puts it back instead. Under impacts near the free surface, fluid with
+// negative pressure is drawn into the ends and tops of baffle plates only
+// four layers thick (each face of such a plate has two layers of its own);
+// eight of the paper's thirteen baffle cases stopped so at its dx = 0.006 m
+// (docs/geometry.md). The guard uses the health check's own test, at its
+// cadence, so it moves nothing in a run that check would not have stopped.
+std::size_t Solver::guard_solids() {
+  if (!prob_.guard_solids || prob_.solids.empty()) return 0;
+  PhaseTimer timer(times_.health);
+  const RigidFrame fr = prob_.motion->frame(rigid_);
+  const double tol = prob_.leak_tolerance * prob_.dx;
+  // A hair short of tol, so that the health check, after the round trip
+  // through the tank frame, never finds the particle still inside.
+  const double back = (1.0 - 1e-7) * tol;
+  const auto& solids = prob_.solids;
+  auto inside = [&](const SolidBox& b, Vec2 X) {
+    return X.x > b.lo.x + tol && X.x < b.hi.x - tol && X.y > b.lo.y + tol && X.y < b.hi.y - tol;
+  };
+  // A face is covered where another solid lies just outside it (a joined
+  // plate, the tank wall a plate stands on).
+  const double eps = 0.25 * prob_.dx;
+  auto covered = [&](std::size_t self, Vec2 O) {
+    for (std::size_t k = 0; k < solids.size(); ++k) {
+      const SolidBox& b = solids[k];
+      if (k != self && O.x > b.lo.x && O.x < b.hi.x && O.y > b.lo.y && O.y < b.hi.y) return true;
+    }
+    return false;
+  };
+  FluidParticles& f = fluid_;
+  const std::size_t n = f.size();
+  std::size_t moved = 0;
+  double deepest = 0;
+#pragma omp parallel for schedule(static) reduction(+ : moved) reduction(max : deepest)
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec2 X = fr.to_tank({f.x[i], f.y[i]});
+    for (std::size_t k = 0; k < solids.size(); ++k) {
+      const SolidBox& b = solids[k];
+      if (!inside(b, X)) continue;
+      // The four ways out, each onto the tol plane under one face (outward
+      // normal N): the shortest through a face no other solid covers.
+      const Vec2 target[4] = {{b.lo.x + back, X.y}, {b.hi.x - back, X.y}, {X.x, b.lo.y + back}, {X.x, b.hi.y - back}};
+      const Vec2 outside[4] = {{b.lo.x - eps, X.y}, {b.hi.x + eps, X.y}, {X.x, b.lo.y - eps}, {X.x, b.hi.y + eps}};
+      const Vec2 N[4] = {{-1, 0}, {1, 0}, {0, -1}, {0, 1}};
+      const double depth[4] = {X.x - b.lo.x, b.hi.x - X.x, X.y - b.lo.y, b.hi.y - X.y};
+      int best = -1, any = 0;
+      for (int q = 1; q < 4; ++q)
+        if (depth[q] < depth[any]) any = q;
+      for (int q = 0; q < 4; ++q)
+        if (!covered(k, outside[q]) && (best < 0 || depth[q] < depth[best])) best = q;
+      if (best < 0) best = any;
+      deepest = std::max(deepest, depth[best]);
+      const Vec2 x = fr.to_world(target[best]);
+      const Vec2 nw = fr.rotate(N[best]);
+      const Vec2 vw = fr.velocity(x);
+      f.x[i] = x.x;
+      f.y[i] = x.y;
+      const double vn = (f.vx[i] - vw.x) * nw.x + (f.vy[i] - vw.y) * nw.y;
+      if (vn < 0) {
+        f.vx[i] -= vn * nw.x;
+        f.vy[i] -= vn * nw.y;
+      }
+      ++moved;
+      break;
+    }
+  }
+  guarded_ += moved;
+  max_guarded_depth_ = std::max(max_guarded_depth_, deepest);
+  return moved;
+}
+
 std::optional<HealthIssue> Solver::check_health() const {
   PhaseTimer timer(const_cast<PhaseTimes&>(times_).health);
   const Motion& m = *prob_.motion;

@@ -224,6 +224,7 @@ RunResult run_scene(const geometry::Scene& scene, const RunOptions& opt) {
   while (solver.time() < t_end - tiny) {
     solver.step();
     if (solver.steps() % health_every == 0) {
+      solver.guard_solids();
       issue = solver.check_health();
       if (issue) break;
     }
@@ -289,6 +290,9 @@ RunResult run_scene(const geometry::Scene& scene, const RunOptions& opt) {
                  {"density_band", P.density_band},
                  {"max_courant", solver.max_courant()},
                  {"max_wall_penetration_dx", solver.max_penetration() / scene.dx},
+                 {"guard_solids", P.guard_solids},
+                 {"guarded", solver.guarded()},
+                 {"max_guarded_depth_dx", solver.max_guarded_depth() / scene.dx},
                  {"leak_tolerance_dx", P.leak_tolerance},
                  {"fluid_mass_initial", mass0},
                  {"fluid_mass_final", solver.total_fluid_mass()}};

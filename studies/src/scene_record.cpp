@@ -83,6 +83,11 @@ nlohmann::json scene_record(const geometry::Scene& s) {
                       {"peak_filter_hz", s.peak_filter_hz},
                       {"peak_min_rise", s.peak_min_rise}};
   r["health"] = {{"every", s.health_every}, {"leak_tolerance", s.leak_tolerance}, {"density_band", s.density_band}};
+  // The guard moves nothing in a run the health check would not have stopped,
+  // so a completed run is the same with it as without: only turning it off
+  // (where runs then stop) enters the hash, and hashes from before the guard
+  // stay valid for completed runs.
+  if (!s.guard_solids) r["health"]["guard_solids"] = false;
   json baffles = json::array();
   for (const auto& b : s.baffles) {
     json plates = json::array();

@@ -109,6 +109,7 @@ struct Scene {
   double peak_filter_hz = 10.0;          // measurement.peak_filter_hz: low-pass cut-off for filtered peaks (0 = none)
   double peak_min_rise = 0.25;           // measurement.peak_min_rise (docs/peaks.md)
   int health_every = 20;
+  bool guard_solids = true;              // health.guard_solids: put fluid found inside a solid back (docs/solver.md)
   double leak_tolerance = 1.0;           // health.leak_tolerance: dx beyond a wall surface that counts as a leak (docs/solver.md)
   double density_band = 0.2;             // health.density_band: |rho/rho0 - 1| that stops the run
   std::vector<Baffle> baffles;           // body i + 1 of the built problem (the tank is body 0)

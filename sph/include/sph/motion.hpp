@@ -24,6 +24,10 @@ struct RigidFrame {
   RigidState state;
   Vec2 rotate(Vec2 v) const { return {c * v.x - s * v.y, s * v.x + c * v.y}; }
   Vec2 to_world(Vec2 X) const { return centre + rotate(X - centre) + d; }
+  Vec2 to_tank(Vec2 x) const {
+    const Vec2 r = x - centre - d;
+    return centre + Vec2{c * r.x + s * r.y, -s * r.x + c * r.y};
+  }
   Vec2 velocity(Vec2 x) const {
     const Vec2 r = x - centre - d;
     return state.omega * Vec2{-r.y, r.x} + state.dv;

@@ -81,6 +81,9 @@ struct Problem {
   int health_every = 20;            // steps between invariant checks
   double density_band = 0.2;        // |rho/rho0 - 1| beyond this stops the run
   double leak_tolerance = 1.0;      // particle spacings beyond a wall surface that count as a leak
+  // Put a fluid particle found deeper than leak_tolerance inside a solid back
+  // on that depth, instead of stopping the run (Solver::guard_solids).
+  bool guard_solids = true;
 };
 
 }  // namespace sph

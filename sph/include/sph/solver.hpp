@@ -79,6 +79,19 @@ class Solver {
   // Invariant checks (finite state, fluid inside the tank and outside solids,
   // density within the weakly compressible band, Courant number).
   std::optional<HealthIssue> check_health() const;
+  // The solid guard, run just before each health check (where that check
+  // would stop the run for "fluid particle inside solid"): a fluid particle
+  // more than leak_tolerance dx inside a solid is moved back onto that depth
+  // below the nearest face that no other solid covers, and its velocity into
+  // the solid, relative to the solid, is removed. Returns how many particles
+  // it moved; none when Problem::guard_solids is off. Particles and their
+  // order are untouched otherwise, so a run the check never stopped is the
+  // same with or without the guard.
+  std::size_t guard_solids();
+  // Particles moved by guard_solids so far, and the deepest any was (m)
+  // before it was moved.
+  std::size_t guarded() const { return guarded_; }
+  double max_guarded_depth() const { return max_guarded_depth_; }
   double total_fluid_mass() const;
   double max_courant() const { return max_courant_; }
   // Steps taken so far: the smallest and largest, and (adaptive step) how many
@@ -132,6 +145,8 @@ class Solver {
   double max_courant_ = 0.0;
   StepStats step_stats_;
   mutable double max_penetration_ = 0.0;
+  std::size_t guarded_ = 0;
+  double max_guarded_depth_ = 0.0;
   PhaseTimes times_;
   bool moving_ = true;
 };
