@@ -4,6 +4,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -30,7 +31,7 @@ double resident_bytes() {
 }
 
 struct Sample {
-  std::size_t particles = 0;
+  std::size_t particles = 0, fluid = 0;
   double rate = 0;              // median particle-steps per second
   std::vector<double> rates;
   sph::PhaseTimes share{};      // fraction of the step per phase (last repetition)
@@ -49,6 +50,7 @@ Sample time_scene(const geometry::Scene& scene, int threads, long steps, int rep
     // Memory is measured on a fresh build only: a copy of a warm state reuses freed pages.
     s.bytes_per_particle = warm ? 0.0 : (resident_bytes() - before_build) / static_cast<double>(solver.particle_count());
     s.particles = solver.particle_count();
+    s.fluid = solver.fluid().size();
     const sph::PhaseTimes b = solver.phase_times();
     const double t0 = omp_get_wtime();
     for (long k = 0; k < steps; ++k) solver.step();
@@ -71,6 +73,8 @@ Sample time_scene(const geometry::Scene& scene, int threads, long steps, int rep
 nlohmann::json to_json(const Sample& s, int threads) {
   return {{"threads", threads},
           {"particles", s.particles},
+          {"fluid_particles", s.fluid},
+          {"fluid_particle_steps_per_second", s.rate * static_cast<double>(s.fluid) / static_cast<double>(s.particles)},
           {"particle_steps_per_second", s.rate},
           {"all_rates", s.rates},
           {"bytes_per_particle", s.bytes_per_particle},
@@ -118,6 +122,8 @@ int cmd_bench(const BenchArgs& a) {
     print_row(a.warm > 0 ? "case01*" : "case01", nt, s, base);
     out["case01"].push_back(to_json(s, nt));
   }
+  // Per thread count, the scaling tanks' (fluid, dummy, seconds per step).
+  std::vector<std::vector<std::array<double, 3>>> fit(a.threads.size());
   if (a.scaling) {
     // The same tank and filling at finer and coarser spacing: about 1e3 to 1e6
     // particles. Steps per size keep each timing to a few seconds.
@@ -135,8 +141,11 @@ int cmd_bench(const BenchArgs& a) {
       g.time.dt = 0.9 * g.time.cfl * g.physics.h_factor * dx / g.physics.c0;
       const long steps = std::max<long>(5, static_cast<long>(3e7 / target));
       double base_t = 0;
-      for (int nt : a.threads) {
+      for (std::size_t ti = 0; ti < a.threads.size(); ++ti) {
+        const int nt = a.threads[ti];
         const Sample s = time_scene(g, nt, steps, target >= 1e6 ? 1 : a.repeat);
+        const double nf = static_cast<double>(s.fluid), nw = static_cast<double>(s.particles - s.fluid);
+        fit[ti].push_back({nf, nw, static_cast<double>(s.particles) / s.rate});
         if (base_t == 0) base_t = s.rate;
         print_row(fmt::format("{:.0e}", target).c_str(), nt, s, base_t);
         nlohmann::json j = to_json(s, nt);
@@ -144,6 +153,41 @@ int cmd_bench(const BenchArgs& a) {
         j["steps"] = steps;
         out["scaling"].push_back(j);
       }
+    }
+  }
+  if (a.scaling) {
+    // Is one step linear in the particle counts? The cost per particle-step
+    // from the smallest to the largest tank, counting all particles and fluid
+    // particles only, and a least-squares fit t = a N_fluid + b N_dummy with
+    // the worst relative misfit: dummies cost far less than fluid, and the
+    // small tanks are mostly dummies.
+    for (std::size_t ti = 0; ti < a.threads.size(); ++ti) {
+      const auto& v = fit[ti];
+      if (v.size() < 2) continue;
+      const auto& lo = v.front();
+      const auto& hi = v.back();
+      const double all = (hi[2] / (hi[0] + hi[1])) / (lo[2] / (lo[0] + lo[1]));
+      const double per_fluid = (hi[2] / hi[0]) / (lo[2] / lo[0]);
+      // Normal equations, each row weighted by 1/t so the misfit is relative.
+      double s00 = 0, s01 = 0, s11 = 0, r0 = 0, r1 = 0;
+      for (const auto& e : v) {
+        const double w = 1.0 / (e[2] * e[2]);
+        s00 += w * e[0] * e[0]; s01 += w * e[0] * e[1]; s11 += w * e[1] * e[1];
+        r0 += w * e[0] * e[2]; r1 += w * e[1] * e[2];
+      }
+      const double det = s00 * s11 - s01 * s01;
+      const double ca = (r0 * s11 - r1 * s01) / det, cb = (s00 * r1 - s01 * r0) / det;
+      double worst = 0;
+      for (const auto& e : v) worst = std::max(worst, std::abs(ca * e[0] + cb * e[1] - e[2]) / e[2]);
+      std::printf("%d threads: cost per particle-step, largest / smallest tank: %.2f (all particles), %.2f (fluid "
+                  "particles); step = %.3g s x N_fluid + %.3g s x N_dummy, worst misfit %.0f%%\n",
+                  a.threads[ti], all, per_fluid, ca, cb, 100 * worst);
+      out["linear_fit"].push_back({{"threads", a.threads[ti]},
+                                   {"cost_ratio_all_particles", all},
+                                   {"cost_ratio_fluid_particles", per_fluid},
+                                   {"seconds_per_fluid_particle_step", ca},
+                                   {"seconds_per_dummy_particle_step", cb},
+                                   {"worst_relative_misfit", worst}});
     }
   }
   if (a.warm > 0) std::printf("case01*: timed from the sloshing state at t = %g s\n", a.warm);
