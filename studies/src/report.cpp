@@ -508,12 +508,12 @@ std::string table4_section(Writer& w, const StudySummary& s, const StudySummary*
   md += fmt::format("### Table 4 ranking. Tanks with baffles, mean impact peaks ({}) as ratios to {}\n\n", kind,
                     opt.reference);
   md += md_row({"rank", "case", "baffle", "H_b", "plate area / (m²/m)", "F_right / (N/m)", "ratio", "P3 / Pa", "ratio",
-                "F_bottom / (N/m)", "ratio", "score"}) +
-        md_rule(12);
+                "F_bottom / (N/m)", "ratio", "score", "guard moves"}) +
+        md_rule(13);
   std::vector<std::vector<std::string>> csv = {
       {"rank", "rank_label", "case", "baffle", "H_b", "baffle_area", "status", "dx", "dx_coarse", "right_mean_peak",
        "right_ratio", "right_ratio_error", "right_rank", "P3_mean_peak", "P3_ratio", "P3_ratio_error", "P3_rank",
-       "bottom_mean_peak", "bottom_ratio", "bottom_ratio_error", "bottom_rank", "score", "score_error"}};
+       "bottom_mean_peak", "bottom_ratio", "bottom_ratio_error", "bottom_rank", "score", "score_error", "guarded"}};
   std::string bars = "place,case,score,error\n";
   int place = 0;
   bool any_unstable = false;
@@ -527,16 +527,19 @@ std::string table4_section(Writer& w, const StudySummary& s, const StudySummary*
                   fmt::format("{:.5f}", area), f0(x.right.value), ratio_cell(x.right), f0(x.p3.value),
                   ratio_cell(x.p3), f0(x.bottom.value), ratio_cell(x.bottom),
                   x.score_error ? fmt::format("**{}** ± {}", f3(x.score), f3(*x.score_error))
-                                : fmt::format("**{}**", f3(x.score))});
+                                : fmt::format("**{}**", f3(x.score)),
+                  x.guarded ? fmt::format("{:.0f}", *x.guarded) : std::string("-")});
     auto opt_str = [](const std::optional<double>& v) { return v ? fmt::format("{}", *v) : std::string(); };
     csv.push_back({std::to_string(r.rank), r.label, x.name, design_type(x.name, row), design_hb(x.name), g(area),
                    x.status, g(x.dx), x.dx_coarse > 0 ? g(x.dx_coarse) : "", g(x.right.value), g(x.right.ratio),
                    opt_str(x.right.error), labels[0][r.index], g(x.p3.value), g(x.p3.ratio), opt_str(x.p3.error),
                    labels[1][r.index], g(x.bottom.value), g(x.bottom.ratio), opt_str(x.bottom.error),
-                   labels[2][r.index], g(x.score), opt_str(x.score_error)});
+                   labels[2][r.index], g(x.score), opt_str(x.score_error), opt_str(x.guarded)});
     bars += fmt::format("{},{},{},{}\n", place++, case_number(x.name), x.score, x.score_error.value_or(0.0));
   }
   if (any_unstable) md += "\n† the run went unstable before its end: its peaks are those of the part it ran.\n";
+  md += "\nGuard moves: fluid particles the solid guard put back out of a plate over the run (docs/solver.md); 0 "
+        "for a run that completed before the guard existed, which by construction would not have moved any.\n";
   w.text("table4.csv", csv_text(csv));
 
   md += "\n### Rank by each measure\n\n";
@@ -761,6 +764,7 @@ std::vector<DesignScore> table4_scores(const StudySummary& fine, const StudySumm
     d.name = name;
     d.status = r.value("status", std::string());
     d.dx = num(r, "dx").value_or(0.0);
+    d.guarded = num(r, "guarded");
     Measure* ms[3] = {&d.right, &d.p3, &d.bottom};
     for (int m = 0; m < 3; ++m) {
       ms[m]->value = v[static_cast<std::size_t>(m)];

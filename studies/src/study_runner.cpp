@@ -258,6 +258,13 @@ ojson case_row(const std::string& case_name, const geometry::Scene& scene, const
   row["steps"] = fact("steps");
   row["t_end"] = fact("t_end");
   row["wall_seconds"] = fact("wall_seconds");
+  // Particles the solid guard moved. A run that completed before the guard
+  // existed has no count, and by construction the guard would have moved
+  // none in it.
+  if (done && s.contains("health") && s["health"].contains("guarded"))
+    row["guarded"] = ojson::parse(s["health"]["guarded"].dump());
+  else
+    row["guarded"] = status == "completed" ? ojson(0) : ojson(nullptr);
   row["motion"] = scene.motion.type;
   row["amplitude_deg"] = scene.motion.amplitude_deg;
   row["omega"] = scene.motion.omega;

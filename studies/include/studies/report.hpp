@@ -59,6 +59,7 @@ struct DesignScore {
   double score = 0.0;        // mean of the three ratios
   std::optional<double> score_error;
   double dx = 0.0, dx_coarse = 0.0;
+  std::optional<double> guarded;  // particles the solid guard moved (docs/solver.md), when known
 };
 
 struct ReportOptions {
