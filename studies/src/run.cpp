@@ -246,7 +246,10 @@ RunResult run_scene(const geometry::Scene& scene, const RunOptions& opt) {
       next_progress = el + 1.0;
     }
   }
-  if (!issue) issue = solver.check_health();
+  if (!issue) {
+    solver.guard_solids();
+    issue = solver.check_health();
+  }
   if (tty) std::fprintf(stderr, "\r%80s\r", "");
 
   r.wall_seconds = elapsed();
