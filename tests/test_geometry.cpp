@@ -560,3 +560,54 @@ motion: {type: roll, amplitude_deg: 8, omega: 3.357}
   const auto issue = solver.check_health();
   CHECK((!issue || issue->what.find("inside solid") == std::string::npos));
 }
+
+TEST_CASE("geometry: with the solid guard a run that leaked into a plate completes, unchanged up to the leak",
+          "[geometry][health][physics]") {
+  // Case 10's plate drawn 4 spacings thick at dx = 0.012: without the guard
+  // fluid pouring over its top is driven into it at about 1.1 s.
+  const std::string base = R"(
+tank: {length: 1.2, height: 0.6}
+fluid: {depth: 0.18}
+time: {end: 2.0, dt: 9.0e-5}
+motion: {type: roll, amplitude_deg: 8, omega: 3.357}
+probes: [{name: P3, x: 1.2, y: 0.15}]
+)";
+  geometry::Scene sc = scene("[{type: vertical, x: 0.6, height: 0.18, thickness: 0.048}]", 0.012, base);
+  struct Outcome {
+    std::vector<double> p3;  // every health check
+    std::optional<sph::HealthIssue> issue;
+    std::size_t guarded = 0, fluid = 0;
+  };
+  auto run = [&](bool guard) {
+    geometry::Scene s = sc;
+    s.guard_solids = guard;
+    sph::Solver solver(geometry::build_problem(s));
+    Outcome o;
+    while (solver.time() < s.time.end - 1e-12 && !o.issue) {
+      solver.step();
+      if (solver.steps() % 20 == 0) {
+        solver.guard_solids();
+        o.issue = solver.check_health();
+        o.p3.push_back(solver.probe_pressures()[0]);
+      }
+    }
+    o.guarded = solver.guarded();
+    o.fluid = solver.fluid().size();
+    return o;
+  };
+  const Outcome off = run(false), on = run(true);
+  REQUIRE(off.issue);
+  CHECK(off.issue->what.find("inside solid") != std::string::npos);
+  INFO((on.issue ? on.issue->message() : std::string("healthy")));
+  CHECK_FALSE(on.issue);
+  CHECK(on.p3.size() > off.p3.size());
+  // Bitwise the same until the check that stopped the unguarded run.
+  REQUIRE(on.p3.size() >= off.p3.size());
+  bool same = true;
+  for (std::size_t k = 0; k + 1 < off.p3.size(); ++k) same = same && on.p3[k] == off.p3[k];
+  CHECK(same);
+  // A few particles moved, none lost.
+  CHECK(on.guarded > 0);
+  CHECK(on.guarded < 100);
+  CHECK(on.fluid == off.fluid);
+}
