@@ -4,7 +4,9 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <filesystem>
+#include <fstream>
 #include <string>
 #include "geometry/layout.hpp"
 #include "geometry/scene.hpp"
@@ -39,7 +41,21 @@ TEST_CASE("stability: the suite at tiny size completes or catches every case", "
       CHECK(r["invariants_held"] == true);
     }
   }
-  CHECK(std::filesystem::exists(opt.out / "stability.md"));
+  REQUIRE(std::filesystem::exists(opt.out / "stability.md"));
+  // Every row of the table has the header's columns (guard moves included).
+  std::ifstream md(opt.out / "stability.md");
+  std::string line, header;
+  int rows = 0;
+  while (std::getline(md, line)) {
+    if (line.empty() || line[0] != '|') continue;
+    if (header.empty()) {
+      header = line;
+      CHECK_THAT(header, Contains("guard moves"));
+    }
+    CHECK(std::count(line.begin(), line.end(), '|') == std::count(header.begin(), header.end(), '|'));
+    ++rows;
+  }
+  CHECK(rows == static_cast<int>(t["rows"].size()) + 2);
 }
 
 TEST_CASE("stability: a CSV with a non-finite number is detected", "[stability]") {

@@ -101,23 +101,23 @@ json run_stability(const StabilityOptions& opt) {
 std::string stability_markdown(const json& t) {
   std::string md =
       "| case | dx / m | c0 / m/s | dt / s | result | t reached / s | rho/rho0 min-max | max Courant | deepest wall "
-      "penetration / dx | mass kept | NaN in output | wall / s | diagnosis |\n"
-      "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+      "penetration / dx | guard moves | mass kept | NaN in output | wall / s | diagnosis |\n"
+      "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& r : t["rows"]) {
     const std::string diag = r.value("diagnosis", std::string());
     if (r["status"] == "refused") {
-      md += fmt::format("| {} | | | | refused at load | | | | | | no | | {} |\n", r["case"].get<std::string>(), diag);
+      md += fmt::format("| {} | | | | refused at load | | | | | | | no | | {} |\n", r["case"].get<std::string>(), diag);
       continue;
     }
     const auto& h = r["health"];
     md += fmt::format(
-        "| {} | {:g} | {:g} | {:.3g} | {} | {:.3f} | {:.4f}-{:.4f} | {:.3f} | {:.2f} | {} | {} | {:.1f} | {} |\n",
+        "| {} | {:g} | {:g} | {:.3g} | {} | {:.3f} | {:.4f}-{:.4f} | {:.3f} | {:.2f} | {} | {} | {} | {:.1f} | {} |\n",
         r["case"].get<std::string>(), r["dx"].get<double>(), r["c0"].get<double>(), r["dt"].get<double>(),
         r["status"].get<std::string>() == "completed"
             ? (r["invariants_held"].get<bool>() ? "completed, invariants held" : "completed, INVARIANT BROKEN")
             : "caught",
         r["t_reached"].get<double>(), h["density_min_over_rho0"].get<double>(), h["density_max_over_rho0"].get<double>(),
-        h["max_courant"].get<double>(), h["max_wall_penetration_dx"].get<double>(),
+        h["max_courant"].get<double>(), h["max_wall_penetration_dx"].get<double>(), h.value("guarded", 0),
         h["fluid_mass_initial"].get<double>() == h["fluid_mass_final"].get<double>() ? "exactly" : "NO",
         r["nonfinite_in_output"].get<bool>() ? "YES" : "no", r["wall_seconds"].get<double>(),
         diag + (r.contains("problem") ? " " + r["problem"].get<std::string>() : ""));
