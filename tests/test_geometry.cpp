@@ -586,8 +586,7 @@ probes: [{name: P3, x: 1.2, y: 0.15}]
     while (solver.time() < s.time.end - 1e-12 && !o.issue) {
       solver.step();
       if (solver.steps() % 20 == 0) {
-        solver.guard_solids();
-        o.issue = solver.check_health();
+        o.issue = solver.guard_and_check_health();
         o.p3.push_back(solver.probe_pressures()[0]);
       }
     }

@@ -738,6 +738,16 @@ std::array<double, 2> Solver::density_range() const {
   return {lo / prob_.physics.rho0, hi / prob_.physics.rho0};
 }
 
+namespace {
+
+// A tank-frame point deeper than tol inside a solid box along both axes: the
+// health check's leak, and what the solid guard moves.
+bool deep_inside(const SolidBox& b, Vec2 X, double tol) {
+  return X.x > b.lo.x + tol && X.x < b.hi.x - tol && X.y > b.lo.y + tol && X.y < b.hi.y - tol;
+}
+
+}  // namespace
+
 // Where a run would stop because a fluid particle is inside a solid, the
 // guard puts it back instead. Under impacts near the free surface, fluid with
 // negative pressure is drawn into the ends and tops of baffle plates only
@@ -754,9 +764,6 @@ std::size_t Solver::guard_solids() {
   // through the tank frame, never finds the particle still inside.
   const double back = (1.0 - 1e-7) * tol;
   const auto& solids = prob_.solids;
-  auto inside = [&](const SolidBox& b, Vec2 X) {
-    return X.x > b.lo.x + tol && X.x < b.hi.x - tol && X.y > b.lo.y + tol && X.y < b.hi.y - tol;
-  };
   // A face is covered where another solid lies just outside it (a joined
   // plate, the tank wall a plate stands on).
   const double eps = 0.25 * prob_.dx;
@@ -776,7 +783,7 @@ std::size_t Solver::guard_solids() {
     const Vec2 X = fr.to_tank({f.x[i], f.y[i]});
     for (std::size_t k = 0; k < solids.size(); ++k) {
       const SolidBox& b = solids[k];
-      if (!inside(b, X)) continue;
+      if (!deep_inside(b, X, tol)) continue;
       // The four ways out, each onto the tol plane under one face (outward
       // normal N): the shortest through a face no other solid covers.
       const Vec2 target[4] = {{b.lo.x + back, X.y}, {b.hi.x - back, X.y}, {X.x, b.lo.y + back}, {X.x, b.hi.y - back}};
@@ -811,7 +818,8 @@ std::size_t Solver::guard_solids() {
 
 std::optional<HealthIssue> Solver::check_health() const {
   PhaseTimer timer(const_cast<PhaseTimes&>(times_).health);
-  const Motion& m = *prob_.motion;
+  // The same transform as the solid guard's, so the two agree on every particle.
+  const RigidFrame fr = prob_.motion->frame(rigid_);
   const double tol = prob_.leak_tolerance * prob_.dx;
   const double band = prob_.density_band;
   const double rho0 = prob_.physics.rho0;
@@ -822,7 +830,7 @@ std::optional<HealthIssue> Solver::check_health() const {
     hi.particle = fluid_.id[i];
     hi.t = t_;
     hi.step = step_;
-    hi.X = m.to_tank(rigid_, {fluid_.x[i], fluid_.y[i]});
+    hi.X = fr.to_tank({fluid_.x[i], fluid_.y[i]});
     return hi;
   };
   // Scan in storage order; the first offender by id is reported so the message
@@ -835,7 +843,7 @@ std::optional<HealthIssue> Solver::check_health() const {
     else if (!finite(fluid_.vx[i]) || !finite(fluid_.vy[i])) what = "non-finite velocity";
     else if (!finite(fluid_.rho[i])) what = "non-finite density";
     else {
-      const Vec2 X = m.to_tank(rigid_, {fluid_.x[i], fluid_.y[i]});
+      const Vec2 X = fr.to_tank({fluid_.x[i], fluid_.y[i]});
       const double pen = std::max({prob_.domain_lo.x - X.x, X.x - prob_.domain_hi.x, prob_.domain_lo.y - X.y,
                                    X.y - prob_.domain_hi.y, 0.0});
       max_penetration_ = std::max(max_penetration_, pen);
@@ -844,7 +852,7 @@ std::optional<HealthIssue> Solver::check_health() const {
         what = "fluid particle outside the tank";
       } else {
         for (const auto& s : prob_.solids) {
-          if (X.x > s.lo.x + tol && X.x < s.hi.x - tol && X.y > s.lo.y + tol && X.y < s.hi.y - tol) {
+          if (deep_inside(s, X, tol)) {
             what = fmt::format("fluid particle inside solid '{}'",
                                s.body < prob_.body_names.size() ? prob_.body_names[s.body] : "?");
             break;

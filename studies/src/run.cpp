@@ -224,8 +224,7 @@ RunResult run_scene(const geometry::Scene& scene, const RunOptions& opt) {
   while (solver.time() < t_end - tiny) {
     solver.step();
     if (solver.steps() % health_every == 0) {
-      solver.guard_solids();
-      issue = solver.check_health();
+      issue = solver.guard_and_check_health();
       if (issue) break;
     }
     if (solver.time() >= next_sample - tiny) {
@@ -246,10 +245,7 @@ RunResult run_scene(const geometry::Scene& scene, const RunOptions& opt) {
       next_progress = el + 1.0;
     }
   }
-  if (!issue) {
-    solver.guard_solids();
-    issue = solver.check_health();
-  }
+  if (!issue) issue = solver.guard_and_check_health();
   if (tty) std::fprintf(stderr, "\r%80s\r", "");
 
   r.wall_seconds = elapsed();

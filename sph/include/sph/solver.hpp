@@ -88,6 +88,11 @@ class Solver {
   // order are untouched otherwise, so a run the check never stopped is the
   // same with or without the guard.
   std::size_t guard_solids();
+  // What a run does at each health check: the guard, then the check.
+  std::optional<HealthIssue> guard_and_check_health() {
+    guard_solids();
+    return check_health();
+  }
   // Particles moved by guard_solids so far, and the deepest any was (m)
   // before it was moved.
   std::size_t guarded() const { return guarded_; }
