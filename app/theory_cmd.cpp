@@ -3,7 +3,6 @@
 #include <CLI/CLI.hpp>
 #include <filesystem>
 #include <fstream>
-#include <numbers>
 #include <stdexcept>
 #include <fmt/format.h>
 
@@ -71,7 +70,7 @@ int cmd_theory(const TheoryArgs& a) {
     }
     std::filesystem::rename(tmp, a.csv);
   }
-  const double w1 = std::sqrt(in.g * std::numbers::pi / in.length * std::tanh(std::numbers::pi * in.depth / in.length));
+  const double w1 = studies::natural_frequency(in);
   fmt::print("linear potential-flow roll response from rest, no damping ({} modes): theta0 {} deg, omega {} rad/s "
              "(omega_1 = {:.3f}), D = {} m, {} s\n",
              in.modes, in.theta0_deg, in.omega, w1, in.depth, in.t_end);

@@ -100,4 +100,9 @@ LinearRollResult linear_roll(const LinearRollInput& in, std::vector<LinearRollPr
   return r;
 }
 
+double natural_frequency(const LinearRollInput& in, int n) {
+  const double k = n * std::numbers::pi / in.length;
+  return std::sqrt(in.g * k * std::tanh(k * in.depth));
+}
+
 }  // namespace studies

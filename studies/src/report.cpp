@@ -7,7 +7,6 @@
 #include <cmath>
 #include <fstream>
 #include <functional>
-#include <numbers>
 #include <numeric>
 #include <set>
 #include <stdexcept>
@@ -321,12 +320,11 @@ std::string table3_section(Writer& w, const StudySummary& s, const StudySummary*
     // 30% filling over the run's length; at resonance the undamped theory
     // grows without bound and is no yardstick.
     std::string lin = "-", vs = "-";
-    const double w1 = std::sqrt(9.81 * std::numbers::pi / 1.2 * std::tanh(std::numbers::pi * 0.18 / 1.2));
-    if (std::abs(om / w1 - 1.0) > 0.15) {
-      LinearRollInput in;
-      in.theta0_deg = th;
-      in.omega = om;
-      in.t_end = num(*r, "t_end").value_or(10.0);
+    LinearRollInput in;  // the paper's tank and 30% filling
+    in.theta0_deg = th;
+    in.omega = om;
+    in.t_end = num(*r, "t_end").value_or(10.0);
+    if (std::abs(om / natural_frequency(in) - 1.0) > 0.15) {
       const auto lr = linear_roll(in, {{"P3", 1.2, 0.15, {}, {}, 0.0}});
       const auto& m = lr.probes[0].period_max;
       double mean = 0;

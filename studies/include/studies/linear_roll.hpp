@@ -48,6 +48,10 @@ struct LinearRollResult {
 // a non-positive omega or length, or a probe outside the liquid's rectangle.
 LinearRollResult linear_roll(const LinearRollInput& in, std::vector<LinearRollProbe> probes);
 
+// The n-th linear natural frequency of the tank's liquid, rad/s (spec eq. 19):
+// sqrt(g (n pi / L) tanh(n pi D / L)).
+double natural_frequency(const LinearRollInput& in, int n = 1);
+
 // The largest value of v in each whole period [k T, (k + 1) T) within [0, t_end].
 std::vector<double> period_maxima(const std::vector<double>& t, const std::vector<double>& v, double period);
 
