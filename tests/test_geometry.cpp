@@ -257,7 +257,7 @@ TEST_CASE("geometry: no fluid particle starts inside or within dx/2 of a plate",
     // the solver's own check agrees: no fluid inside a solid at the start
     sph::Problem copy = p;
     copy.time.end = 0.01;
-    const sph::Solver solver(std::move(copy));
+    sph::Solver solver(std::move(copy));  // the check records what it measured
     CHECK_FALSE(solver.check_health().has_value());
   }
 }
@@ -360,7 +360,7 @@ probes: [{name: L, x: 0.135, y: 0.0}, {name: R, x: 0.465, y: 0.0}]
   for (std::size_t i = 0; i < f0.size(); ++i) side[f0.id[i]] = f0.x[i] < xb ? 0 : 1;
   std::vector<double> pl, pr, fx;
   std::size_t fx_col = 0;
-  const auto cols = solver.load_columns();
+  const auto cols = sph::load_columns(solver.problem());
   for (std::size_t k = 0; k < cols.size(); ++k)
     if (cols[k] == "wall_fx") fx_col = k + 1;
   REQUIRE(fx_col > 0);
@@ -371,10 +371,10 @@ probes: [{name: L, x: 0.135, y: 0.0}, {name: R, x: 0.465, y: 0.0}]
       for (std::size_t i = 0; i < f.size(); ++i) REQUIRE((f.x[i] < xb ? 0 : 1) == side[f.id[i]]);
     }
     if (solver.time() > 1.5 && solver.steps() % 20 == 0) {
-      const auto p = solver.probe_pressures();
+      const auto p = sph::probe_pressures(solver.state());
       pl.push_back(p[0]);
       pr.push_back(p[1]);
-      fx.push_back(solver.loads()[fx_col - 1]);
+      fx.push_back(sph::loads(solver.state())[fx_col - 1]);
     }
   }
   auto mean = [](const std::vector<double>& v) {
@@ -587,7 +587,7 @@ probes: [{name: P3, x: 1.2, y: 0.15}]
       solver.step();
       if (solver.steps() % 20 == 0) {
         o.issue = solver.guard_and_check_health();
-        o.p3.push_back(solver.probe_pressures()[0]);
+        o.p3.push_back(sph::probe_pressures(solver.state())[0]);
       }
     }
     o.guarded = solver.guarded();

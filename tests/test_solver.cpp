@@ -47,7 +47,7 @@ TEST_CASE("solver: a tank at rest settles to hydrostatic pressure", "[solver][ph
   while (solver.time() < 2.0) {
     solver.step();
     if (solver.time() > 1.5 && solver.steps() % 20 == 0)
-      for (double p : solver.probe_pressures()) late.push_back(p);
+      for (double p : sph::probe_pressures(solver.state())) late.push_back(p);
   }
   const double expected = s.physics.rho0 * s.physics.g * D;
   INFO("mean bottom pressure " << mean(late) << " Pa, rho g D = " << expected << " Pa");
@@ -62,8 +62,8 @@ TEST_CASE("solver: a tank at rest settles to hydrostatic pressure", "[solver][ph
     REQUIRE(f.y[i] < s.tank.height);
   }
   // the bottom load is the weight of the water per metre
-  const auto cols = solver.load_columns();
-  const auto loads = solver.loads();
+  const auto cols = sph::load_columns(solver.problem());
+  const auto loads = sph::loads(solver.state());
   for (std::size_t k = 0; k < cols.size(); ++k)
     if (cols[k] == "bottom") CHECK(loads[k] == Approx(expected * s.tank.length).epsilon(0.03));
 }
@@ -101,9 +101,9 @@ TEST_CASE("solver: probe output is bitwise identical at 1 and 2 threads", "[solv
     while (solver.time() < 0.8) {
       solver.step();
       if (solver.steps() % 10 == 0) {
-        for (double p : solver.probe_pressures()) out.push_back(p);
-        for (double g : solver.gauge_levels()) out.push_back(g);
-        for (double l : solver.loads()) out.push_back(l);
+        for (double p : sph::probe_pressures(solver.state())) out.push_back(p);
+        for (double g : sph::gauge_levels(solver.state())) out.push_back(g);
+        for (double l : sph::loads(solver.state())) out.push_back(l);
       }
     }
     return out;
@@ -201,7 +201,7 @@ TEST_CASE("solver: a motion table reproduces the analytic roll it samples", "[so
     std::vector<double> p3;
     while (solver.time() < 1.2) {
       solver.step();
-      if (solver.steps() % 50 == 0) p3.push_back(solver.loads()[1]);  // right-wall force
+      if (solver.steps() % 50 == 0) p3.push_back(sph::loads(solver.state())[1]);  // right-wall force
     }
     return p3;
   };

@@ -1,5 +1,7 @@
 #include "sph/neighbours.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
 
@@ -88,6 +90,84 @@ void CellSort::sort(const std::vector<int>& cells, const std::vector<std::uint32
       perm_[j] = v;
     }
   }
+}
+
+CellGrid covering_grid(const Problem& prob, double support) {
+  double bx0 = prob.domain_lo.x, by0 = prob.domain_lo.y, bx1 = prob.domain_hi.x, by1 = prob.domain_hi.y;
+  for (const Vec2& w : prob.wall) {
+    bx0 = std::min(bx0, w.x); by0 = std::min(by0, w.y);
+    bx1 = std::max(bx1, w.x); by1 = std::max(by1, w.y);
+  }
+  const double pad = support;
+  const double cell = support / kCellsPerSupport;
+  if (!prob.motion->moves()) return CellGrid(bx0 - pad, by0 - pad, bx1 + pad, by1 + pad, cell, kCellsPerSupport);
+  const Vec2 c = prob.motion->centre();
+  double R = 0;
+  for (Vec2 q : {Vec2{bx0, by0}, Vec2{bx1, by0}, Vec2{bx0, by1}, Vec2{bx1, by1}}) R = std::max(R, norm(q - c));
+  double dx0 = 0, dx1 = 0, dy0 = 0, dy1 = 0;
+  const int samples = 4000;
+  for (int k = 0; k <= samples; ++k) {
+    const RigidState s = prob.motion->state(prob.time.end * k / samples);
+    dx0 = std::min(dx0, s.d.x); dx1 = std::max(dx1, s.d.x);
+    dy0 = std::min(dy0, s.d.y); dy1 = std::max(dy1, s.d.y);
+  }
+  return CellGrid(c.x - R + dx0 - pad, c.y - R + dy0 - pad, c.x + R + dx1 + pad, c.y + R + dy1 + pad, cell,
+                  kCellsPerSupport);
+}
+
+// Cell of every particle of a set into cells_; points outside the grid go to
+// the extra bucket ncells.
+void ParticleSort::bin(const CellGrid& grid, const std::vector<double>& x, const std::vector<double>& y) {
+  const int nc = grid.ncells();
+  const std::size_t n = x.size();
+  cells_.resize(n);
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    const int c = grid.cell_of(x[i], y[i]);
+    cells_[i] = c < 0 ? nc : c;
+  }
+}
+
+void ParticleSort::sort(const CellGrid& grid, FluidParticles& f, WallParticles& w, bool walls_moved) {
+  const int nc = grid.ncells();
+  bin(grid, f.x, f.y);
+  fluid_.sort(cells_, f.id, nc + 1);
+  auto& arrays = permute_jobs_;
+  arrays.clear();
+  for (auto* a : {&f.x, &f.y, &f.vx, &f.vy, &f.rho, &f.ax, &f.ay, &f.drho}) arrays.emplace_back(a, &fluid_.perm());
+  permute(f.id, fluid_.perm(), uscratch_);
+  if (walls_moved) {
+    bin(grid, w.x, w.y);
+    wall_.sort(cells_, w.id, nc + 1);
+    // Velocities, accelerations and normals are set after the sort
+    // (wall_kinematics), pressures by compute_wall_pressure: only what the
+    // body frame defines, and the positions, move with the particles.
+    for (auto* a : {&w.X, &w.Y, &w.x, &w.y, &w.NX, &w.NY, &w.reach}) arrays.emplace_back(a, &wall_.perm());
+    permute(w.id, wall_.perm(), uscratch_);
+    permute(w.body, wall_.perm(), bscratch_);
+  }
+  // One array per thread at a time, each with its thread's scratch buffer: a
+  // serial permute of two dozen arrays was half of this phase, and the phase
+  // was the part of a step that two threads did not share.
+  const auto threads = static_cast<std::size_t>(std::max(1, omp_get_max_threads()));
+  if (permute_scratch_.size() < threads) permute_scratch_.resize(threads);
+  const long na = static_cast<long>(arrays.size());
+#pragma omp parallel for schedule(dynamic, 1)
+  for (long k = 0; k < na; ++k) {
+    auto [a, perm] = arrays[static_cast<std::size_t>(k)];
+    permute(*a, *perm, permute_scratch_[static_cast<std::size_t>(omp_get_thread_num())]);
+  }
+}
+
+void NeighbourScratch::resize(std::size_t n) {
+  idx.resize(n);
+  dx.resize(n);
+  dy.resize(n);
+  r2.resize(n);
+  t_rho.resize(n);
+  t_diff.resize(n);
+  t_ax.resize(n);
+  t_ay.resize(n);
 }
 
 }  // namespace sph

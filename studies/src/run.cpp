@@ -145,7 +145,7 @@ RunResult run_scene(const geometry::Scene& scene, const RunOptions& opt) {
 
   for (const auto& p : P.probes) r.probes.names.push_back(p.name);
   for (const auto& g : P.gauges) r.gauges.names.push_back(g.name);
-  r.loads.names = solver.load_columns();
+  r.loads.names = sph::load_columns(solver.problem());
   for (History* h : {&r.probes, &r.gauges, &r.loads}) h->values.resize(h->names.size());
 
   std::unique_ptr<sph::io::SeriesWriter> wp, wg, wl;
@@ -178,9 +178,9 @@ RunResult run_scene(const geometry::Scene& scene, const RunOptions& opt) {
   // Sample the measurements; refuse to record a non-finite value: that is an
   // instability, diagnosed by the health check.
   auto sample = [&]() -> bool {
-    std::vector<double> pv = has_probes ? solver.probe_pressures() : std::vector<double>{};
-    std::vector<double> gv = has_gauges ? solver.gauge_levels() : std::vector<double>{};
-    std::vector<double> lv = solver.loads();
+    std::vector<double> pv = has_probes ? sph::probe_pressures(solver.state()) : std::vector<double>{};
+    std::vector<double> gv = has_gauges ? sph::gauge_levels(solver.state()) : std::vector<double>{};
+    std::vector<double> lv = sph::loads(solver.state());
     if (!all_finite(pv) || !all_finite(gv) || !all_finite(lv)) {
       issue = solver.check_health();
       if (!issue) {

@@ -1,9 +1,17 @@
 #pragma once
 #include <array>
 #include <cstdint>
+#include <utility>
 #include <vector>
+#include "sph/particles.hpp"
+#include "sph/problem.hpp"
 
 namespace sph {
+
+// Cells per kernel support: with cells of half the support, the 5x5 block of
+// cells visited covers 2.0x the support disc instead of 2.9x for 3x3 cells of
+// the full support, so fewer candidate pairs fail the distance test.
+constexpr int kCellsPerSupport = 2;
 
 // The cells a support disc can reach around a point, row by row: row r
 // (r = 0 .. 2 ring, bottom to top) covers the cell indices [b[r], e[r]).
@@ -87,6 +95,96 @@ void permute(std::vector<T>& a, const std::vector<std::uint32_t>& perm, std::vec
   scratch.resize(a.size());
   for (std::size_t i = 0; i < perm.size(); ++i) scratch[i] = a[perm[i]];
   a.swap(scratch);
+}
+
+// The grid over every position the tank can take: the disc swept by its
+// bounding box about the roll centre, shifted by the largest translations,
+// padded by one support; cells of support / kCellsPerSupport.
+CellGrid covering_grid(const Problem& prob, double support);
+
+// Both particle sets in cell order: after sort(), fluid (and wall) particles
+// of cell k are [start[k], start[k+1]) and every per-particle array of the
+// set has followed the permutation. Fluid outside the grid (escaped or
+// non-finite) goes to one extra bucket past the last cell, where it meets
+// nothing and the health check finds it.
+class ParticleSort {
+ public:
+  // The walls only when `walls_moved`: a static tank keeps its first order.
+  void sort(const CellGrid& grid, FluidParticles& fluid, WallParticles& wall, bool walls_moved);
+  const std::vector<std::uint32_t>& fluid_start() const { return fluid_.start(); }
+  const std::vector<std::uint32_t>& wall_start() const { return wall_.start(); }
+  // Fluid particles binned inside the grid.
+  std::size_t fluid_inside(const CellGrid& grid) const {
+    return fluid_.start()[static_cast<std::size_t>(grid.ncells())];
+  }
+
+ private:
+  void bin(const CellGrid& grid, const std::vector<double>& x, const std::vector<double>& y);
+  CellSort fluid_, wall_;
+  std::vector<int> cells_;
+  std::vector<std::vector<double>> permute_scratch_;  // one per thread
+  std::vector<std::pair<std::vector<double>*, const std::vector<std::uint32_t>*>> permute_jobs_;
+  std::vector<std::uint32_t> uscratch_;
+  std::vector<std::uint16_t> bscratch_;
+};
+
+// Per-thread buffers of one particle's neighbours (index, offset, squared
+// distance), and the per-pair terms of the interaction sums, evaluated
+// lane-parallel and then added in neighbour order (compute_interactions).
+struct NeighbourScratch {
+  std::vector<std::uint32_t> idx;
+  std::vector<double> dx, dy, r2;
+  std::vector<double> t_rho, t_diff, t_ax, t_ay;
+  void resize(std::size_t n);
+};
+
+// Collect the particles of a stencil's cells that lie within the support of
+// (xi, yi) and that `keep(j, dx, dy)` accepts, in storage order, with their
+// offsets. Branch-free: every candidate is written and the count advances only
+// for the kept ones.
+template <class Keep>
+inline std::size_t gather(NeighbourScratch& s, const std::vector<std::uint32_t>& start,
+                          const std::vector<double>& x, const std::vector<double>& y, const Stencil& st,
+                          double xi, double yi, double s2, Keep keep) {
+  std::size_t cand = 0;
+  for (int r = 0; r < st.rows; ++r) cand += start[st.e[r]] - start[st.b[r]];
+  if (s.idx.size() < cand) s.resize(2 * cand);
+  std::size_t n = 0;
+  for (int r = 0; r < st.rows; ++r) {
+    for (std::uint32_t j = start[st.b[r]], e = start[st.e[r]]; j < e; ++j) {
+      const double dx = xi - x[j], dy = yi - y[j];
+      const double r2 = dx * dx + dy * dy;
+      s.idx[n] = j;
+      s.dx[n] = dx;
+      s.dy[n] = dy;
+      s.r2[n] = r2;
+      n += static_cast<std::size_t>((r2 < s2) & keep(j, dx, dy));
+    }
+  }
+  return n;
+}
+
+// Call fn(j, dx, dy, r2) for every particle j of a set in row r of a stencil
+// within the support of (px, py), in storage order; dx, dy = p - x_j. For
+// sums that take two sets row by row (the Shepard filter).
+template <class Fn>
+inline void for_each_within_row(const std::vector<std::uint32_t>& start, const std::vector<double>& x,
+                                const std::vector<double>& y, const Stencil& st, int r, double px, double py,
+                                double s2, Fn&& fn) {
+  for (std::uint32_t j = start[st.b[r]], e = start[st.e[r]]; j < e; ++j) {
+    const double dx = px - x[j], dy = py - y[j];
+    const double r2 = dx * dx + dy * dy;
+    if (r2 < s2) fn(j, dx, dy, r2);
+  }
+}
+
+// The same over the whole stencil: the loops that are not hot enough for
+// gather()'s compaction use this.
+template <class Fn>
+inline void for_each_within(const std::vector<std::uint32_t>& start, const std::vector<double>& x,
+                            const std::vector<double>& y, const Stencil& st, double px, double py, double s2,
+                            Fn&& fn) {
+  for (int r = 0; r < st.rows; ++r) for_each_within_row(start, x, y, st, r, px, py, s2, fn);
 }
 
 }  // namespace sph

@@ -1,45 +1,23 @@
 #pragma once
 #include <array>
-#include <cstdint>
+#include <cstddef>
 #include <optional>
-#include <string>
-#include <utility>
 #include <vector>
 #include "sph/eos.hpp"
+#include "sph/fluid_forces.hpp"
+#include "sph/health.hpp"
 #include "sph/kernel.hpp"
+#include "sph/measurements.hpp"
 #include "sph/neighbours.hpp"
 #include "sph/particles.hpp"
+#include "sph/phase_times.hpp"
 #include "sph/problem.hpp"
+#include "sph/time_step.hpp"
 
 namespace sph {
 
-// What a failed invariant check found: what, where, when, which particle.
-struct HealthIssue {
-  std::string what;       // e.g. "non-finite velocity", "fluid particle outside the tank"
-  std::uint32_t particle = 0;
-  double t = 0.0;
-  long step = 0;
-  Vec2 X;                 // tank-frame position of the particle
-  std::string message() const;
-};
-
-// Per-thread buffers of one particle's neighbours (index, offset, squared distance).
-struct NeighbourScratch {
-  std::vector<std::uint32_t> idx;
-  std::vector<double> dx, dy, r2;
-  // per-pair terms of the interaction sums, evaluated lane-parallel and then
-  // added in neighbour order (Solver::compute_interactions)
-  std::vector<double> t_rho, t_diff, t_ax, t_ay;
-  void resize(std::size_t n);
-};
-
-// Wall-clock seconds spent per phase, for the benchmark.
-struct PhaseTimes {
-  double motion = 0, neighbours = 0, wall_pressure = 0, fluid_forces = 0, integration = 0,
-         shepard = 0, measurement = 0, health = 0;
-};
-
-// Weakly compressible SPH solver of spec sections 1-2.
+// Weakly compressible SPH solver of spec sections 1-2: the state, and the
+// stages of a step composed in order (each stage its own unit, sph/README.md).
 //
 // One step (kick-drift-kick leapfrog; docs/solver.md):
 //   v   += dt/2 a(n),  rho += dt/2 drho(n)              half kick
@@ -66,27 +44,16 @@ class Solver {
   const FluidParticles& fluid() const { return fluid_; }
   const WallParticles& walls() const { return wall_; }
   const RigidState& rigid_state() const { return rigid_; }
+  // The state as measurements read it (sph/measurements.hpp): valid until the
+  // next step.
+  ParticleState state() const;
 
-  // Measurements at the current state.
-  std::vector<double> probe_pressures() const;
-  std::vector<double> gauge_levels() const;
-  std::vector<std::string> load_columns() const;
-  std::vector<double> loads() const;
-  // Pressure at a surface point (tank frame X, normal n into the fluid; n = 0 for
-  // an interior point) extrapolated from fluid particles on the fluid side.
-  double surface_pressure(Vec2 X, Vec2 n) const;
-
-  // Invariant checks (finite state, fluid inside the tank and outside solids,
-  // density within the weakly compressible band, Courant number).
-  std::optional<HealthIssue> check_health() const;
-  // The solid guard, run just before each health check (where that check
-  // would stop the run for "fluid particle inside solid"): a fluid particle
-  // more than leak_tolerance dx inside a solid is moved back onto that depth
-  // below the nearest face that no other solid covers, and its velocity into
-  // the solid, relative to the solid, is removed. Returns how many particles
-  // it moved; none when Problem::guard_solids is off. Particles and their
-  // order are untouched otherwise, so a run the check never stopped is the
-  // same with or without the guard.
+  // The health check (sph/health.hpp) at the current state; it also keeps
+  // the deepest wall penetration it saw (max_penetration).
+  std::optional<HealthIssue> check_health();
+  // The solid guard (sph/health.hpp), run just before each health check
+  // (where that check would stop the run for "fluid particle inside solid").
+  // Returns how many particles it moved.
   std::size_t guard_solids();
   // What a run does at each health check: the guard, then the check.
   std::optional<HealthIssue> guard_and_check_health() {
@@ -99,12 +66,6 @@ class Solver {
   double max_guarded_depth() const { return max_guarded_depth_; }
   double total_fluid_mass() const;
   double max_courant() const { return max_courant_; }
-  // Steps taken so far: the smallest and largest, and (adaptive step) how many
-  // were set by each criterion: CFL, force, viscous.
-  struct StepStats {
-    double dt_min = 0.0, dt_max = 0.0;
-    long limited_by[3] = {0, 0, 0};
-  };
   const StepStats& step_stats() const { return step_stats_; }
   // Deepest a fluid particle has been found beyond a tank wall surface (m), over the health checks so far.
   double max_penetration() const { return max_penetration_; }
@@ -116,40 +77,32 @@ class Solver {
   FluidParticles& mutable_fluid() { return fluid_; }
 
  private:
-  void place_walls(double t);
-  void wall_kinematics();
-  void bin(const std::vector<double>& x, const std::vector<double>& y);
-  void sort_particles();
-  void compute_wall_pressure();
-  void compute_interactions();
-  void shepard_filter();
-  void update_eos_from(const std::vector<double>& rho);
-  double adaptive_dt(int* limiter = nullptr) const;
+  // The stages of step(), each timed in its phase.
+  void kick_drift(double dt);
+  void move_walls(double t);
+  void predict(double dt);
+  void wall_pressure();
+  void fluid_forces();
+  void kick(double dt);
+  void shepard();
+  bool walls_move() const { return moving_ || step_ == 0; }
 
   Problem prob_;
   GaussianKernel kernel_;
   TaitEOS eos_;
   CellGrid grid_;
-  CellSort fluid_sort_, wall_sort_;
-  std::vector<int> cells_scratch_;
-  std::vector<double> dscratch_;
-  std::vector<std::vector<double>> permute_scratch_;  // one per thread
-  std::vector<std::pair<std::vector<double>*, const std::vector<std::uint32_t>*>> permute_jobs_;
-  std::vector<std::uint32_t> uscratch_;
-  std::vector<std::uint16_t> bscratch_;
+  ParticleSort sorted_;
   FluidParticles fluid_;
   WallParticles wall_;
-  struct ThreadScratch {
-    NeighbourScratch fluid, wall;
-  };
-  std::vector<ThreadScratch> scratch_;
+  std::vector<ForceScratch> scratch_;
+  std::vector<double> shepard_scratch_;
   RigidState rigid_;
   double t_ = 0.0, dt_ = 0.0;
   long step_ = 0;
-  double max_accel_ = 0.0, max_sound_ = 0.0, max_speed_ = 0.0;
+  StepBounds bounds_;
   double max_courant_ = 0.0;
   StepStats step_stats_;
-  mutable double max_penetration_ = 0.0;
+  double max_penetration_ = 0.0;
   std::size_t guarded_ = 0;
   double max_guarded_depth_ = 0.0;
   PhaseTimes times_;

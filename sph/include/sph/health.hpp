@@ -1,0 +1,52 @@
+#pragma once
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include "sph/measurements.hpp"
+#include "sph/motion.hpp"
+#include "sph/particles.hpp"
+#include "sph/problem.hpp"
+
+namespace sph {
+
+// What a failed invariant check found: what, where, when, which particle.
+struct HealthIssue {
+  std::string what;       // e.g. "non-finite velocity", "fluid particle outside the tank"
+  std::uint32_t particle = 0;
+  double t = 0.0;
+  long step = 0;
+  Vec2 X;                 // tank-frame position of the particle
+  std::string message() const;
+};
+
+// One health check: the first issue found, if any, and the deepest any fluid
+// particle lay beyond a tank wall surface (m), which the solver keeps over
+// the run.
+struct HealthReport {
+  std::optional<HealthIssue> issue;
+  double max_penetration = 0.0;
+};
+
+// Invariant checks: finite state, fluid inside the tank and outside solids,
+// density within the weakly compressible band, every particle in the grid
+// (`inside` of them binned), and the Courant number of the last step (dt at
+// the largest sound speed).
+HealthReport check_health(const ParticleState& s, std::size_t inside, double dt, double max_sound);
+
+// What one pass of the solid guard did: particles moved and the deepest any
+// was (m) before it was moved.
+struct GuardReport {
+  std::size_t moved = 0;
+  double deepest = 0.0;
+};
+
+// The solid guard (Problem::guard_solids; nothing when it is off): a fluid
+// particle more than leak_tolerance dx inside a solid is moved back onto
+// that depth below the nearest face that no other solid covers, and its
+// velocity into the solid, relative to the solid, is removed. Particles and
+// their order are untouched otherwise, so a run the check never stopped is
+// the same with or without the guard.
+GuardReport guard_solids(const Problem& prob, const RigidFrame& fr, FluidParticles& f);
+
+}  // namespace sph

@@ -1,0 +1,165 @@
+#include "sph/health.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <fmt/format.h>
+
+namespace sph {
+
+namespace {
+
+bool finite(double v) { return std::isfinite(v); }
+
+// A tank-frame point deeper than tol inside a solid box along both axes: the
+// health check's leak, and what the solid guard moves.
+bool deep_inside(const SolidBox& b, Vec2 X, double tol) {
+  return X.x > b.lo.x + tol && X.x < b.hi.x - tol && X.y > b.lo.y + tol && X.y < b.hi.y - tol;
+}
+
+}  // namespace
+
+std::string HealthIssue::message() const {
+  return fmt::format("{} (particle {}, tank-frame position ({:.4f}, {:.4f}) m, t = {:.5f} s, step {})",
+                     what, particle, X.x, X.y, t, step);
+}
+
+// Where a run would stop because a fluid particle is inside a solid, the
+// guard puts it back instead. Under impacts near the free surface, fluid with
+// negative pressure is drawn into the ends and tops of baffle plates only
+// four layers thick (each face of such a plate has two layers of its own);
+// eight of the paper's thirteen baffle cases stopped so at its dx = 0.006 m
+// (docs/geometry.md). The guard uses the health check's own test, at its
+// cadence, so it moves nothing in a run that check would not have stopped.
+GuardReport guard_solids(const Problem& prob, const RigidFrame& fr, FluidParticles& f) {
+  if (!prob.guard_solids || prob.solids.empty()) return {};
+  const double tol = prob.leak_tolerance * prob.dx;
+  // A hair short of tol, so that the health check, after the round trip
+  // through the tank frame, never finds the particle still inside.
+  const double back = (1.0 - 1e-7) * tol;
+  const auto& solids = prob.solids;
+  // A face is covered where another solid lies just outside it (a joined
+  // plate, the tank wall a plate stands on).
+  const double eps = 0.25 * prob.dx;
+  auto covered = [&](std::size_t self, Vec2 O) {
+    for (std::size_t k = 0; k < solids.size(); ++k) {
+      const SolidBox& b = solids[k];
+      if (k != self && O.x > b.lo.x && O.x < b.hi.x && O.y > b.lo.y && O.y < b.hi.y) return true;
+    }
+    return false;
+  };
+  const std::size_t n = f.size();
+  std::size_t moved = 0;
+  double deepest = 0;
+#pragma omp parallel for schedule(static) reduction(+ : moved) reduction(max : deepest)
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec2 X = fr.to_tank({f.x[i], f.y[i]});
+    for (std::size_t k = 0; k < solids.size(); ++k) {
+      const SolidBox& b = solids[k];
+      if (!deep_inside(b, X, tol)) continue;
+      // The four ways out, each onto the tol plane under one face (outward
+      // normal N): the shortest through a face no other solid covers.
+      const Vec2 target[4] = {{b.lo.x + back, X.y}, {b.hi.x - back, X.y}, {X.x, b.lo.y + back}, {X.x, b.hi.y - back}};
+      const Vec2 outside[4] = {{b.lo.x - eps, X.y}, {b.hi.x + eps, X.y}, {X.x, b.lo.y - eps}, {X.x, b.hi.y + eps}};
+      const Vec2 N[4] = {{-1, 0}, {1, 0}, {0, -1}, {0, 1}};
+      const double depth[4] = {X.x - b.lo.x, b.hi.x - X.x, X.y - b.lo.y, b.hi.y - X.y};
+      int best = -1, any = 0;
+      for (int q = 1; q < 4; ++q)
+        if (depth[q] < depth[any]) any = q;
+      for (int q = 0; q < 4; ++q)
+        if (!covered(k, outside[q]) && (best < 0 || depth[q] < depth[best])) best = q;
+      if (best < 0) best = any;
+      deepest = std::max(deepest, depth[best]);
+      const Vec2 x = fr.to_world(target[best]);
+      const Vec2 nw = fr.rotate(N[best]);
+      const Vec2 vw = fr.velocity(x);
+      f.x[i] = x.x;
+      f.y[i] = x.y;
+      const double vn = (f.vx[i] - vw.x) * nw.x + (f.vy[i] - vw.y) * nw.y;
+      if (vn < 0) {
+        f.vx[i] -= vn * nw.x;
+        f.vy[i] -= vn * nw.y;
+      }
+      ++moved;
+      break;
+    }
+  }
+  return {moved, deepest};
+}
+
+HealthReport check_health(const ParticleState& s, std::size_t inside, double dt, double max_sound) {
+  const Problem& prob = s.problem;
+  const FluidParticles& fluid = s.fluid;
+  // The same transform as the solid guard's, so the two agree on every particle.
+  const RigidFrame fr = prob.motion->frame(s.rigid);
+  const double tol = prob.leak_tolerance * prob.dx;
+  const double band = prob.density_band;
+  const double rho0 = prob.physics.rho0;
+  const std::size_t n = fluid.size();
+  HealthReport report;
+  auto issue = [&](std::string what) {
+    HealthIssue hi;
+    hi.what = std::move(what);
+    hi.t = s.t;
+    hi.step = s.step;
+    return hi;
+  };
+  auto particle_issue = [&](std::string what, std::size_t i) {
+    HealthIssue hi = issue(std::move(what));
+    hi.particle = fluid.id[i];
+    hi.X = fr.to_tank({fluid.x[i], fluid.y[i]});
+    return hi;
+  };
+  // Scan in storage order; the first offender by id is reported so the message
+  // does not depend on threads.
+  std::uint32_t best = std::numeric_limits<std::uint32_t>::max();
+  for (std::size_t i = 0; i < n; ++i) {
+    std::string what;
+    if (!finite(fluid.x[i]) || !finite(fluid.y[i])) what = "non-finite position";
+    else if (!finite(fluid.vx[i]) || !finite(fluid.vy[i])) what = "non-finite velocity";
+    else if (!finite(fluid.rho[i])) what = "non-finite density";
+    else {
+      const Vec2 X = fr.to_tank({fluid.x[i], fluid.y[i]});
+      const double pen = std::max({prob.domain_lo.x - X.x, X.x - prob.domain_hi.x, prob.domain_lo.y - X.y,
+                                   X.y - prob.domain_hi.y, 0.0});
+      report.max_penetration = std::max(report.max_penetration, pen);
+      if (X.x < prob.domain_lo.x - tol || X.x > prob.domain_hi.x + tol || X.y < prob.domain_lo.y - tol ||
+          X.y > prob.domain_hi.y + tol) {
+        what = "fluid particle outside the tank";
+      } else {
+        for (const auto& b : prob.solids) {
+          if (deep_inside(b, X, tol)) {
+            what = fmt::format("fluid particle inside solid '{}'",
+                               b.body < prob.body_names.size() ? prob.body_names[b.body] : "?");
+            break;
+          }
+        }
+        if (what.empty()) {
+          const double r = fluid.rho[i] / rho0;
+          if (r < 1.0 - band || r > 1.0 + band)
+            what = fmt::format("density {:.4g} rho0 outside the weakly compressible band 1 +- {:g}", r, band);
+        }
+      }
+    }
+    if (!what.empty() && fluid.id[i] < best) {
+      best = fluid.id[i];
+      report.issue = particle_issue(what, i);
+    }
+  }
+  if (report.issue) return report;
+  // Particles carry constant equal masses, so the fluid mass is conserved
+  // exactly as long as every particle is still binned in the grid; one that
+  // left it would silently stop interacting.
+  if (inside != n) {
+    report.issue = issue(
+        fmt::format("fluid mass not conserved: {} of {} particles left the neighbour grid", n - inside, n));
+    return report;
+  }
+  const double courant = max_sound * dt / s.kernel.h();
+  if (dt > 0 && courant > 2.0 * prob.time.cfl)
+    report.issue = issue(fmt::format("Courant number c dt / h = {:.3g} exceeds twice the CFL number {:g}",
+                                     courant, prob.time.cfl));
+  return report;
+}
+
+}  // namespace sph
