@@ -11,16 +11,39 @@
 #include <optional>
 #include <string>
 #include <vector>
+#include <CLI/CLI.hpp>
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 #include "commands.hpp"
 #include "geometry/build.hpp"
 #include "geometry/scene.hpp"
 #include "sph/solver.hpp"
+#include "subcommand.hpp"
 
 namespace slosh {
 
 namespace {
+
+struct BenchArgs {
+  std::string scene;
+  long steps = 400;
+  int repeat = 3;
+  std::vector<int> threads = {1, 2};
+  std::string json;
+  bool scaling = false;  // also time tanks of 1e3 .. 1e6 particles
+  double warm = 0.0;     // time case 1 from the state at this simulated time (s)
+};
+
+void add_bench_options(CLI::App& sub, BenchArgs& a) {
+  sub.add_option("--scene", a.scene, "scene to time (default: the paper's case 1)");
+  sub.add_option("--steps", a.steps, "steps per repetition")->check(CLI::PositiveNumber);
+  sub.add_option("--repeat", a.repeat, "repetitions (the median is reported)")->check(CLI::PositiveNumber);
+  sub.add_option("--threads-list", a.threads, "thread counts to time");
+  sub.add_option("--json", a.json, "also write the results as JSON here");
+  sub.add_flag("--scaling", a.scaling, "also time tanks of about 1e3 to 1e6 particles");
+  sub.add_option("--warm", a.warm, "time case 1 from its sloshing state at this simulated time, s")
+      ->check(CLI::NonNegativeNumber);
+}
 
 // Resident memory of this process in bytes (Linux /proc/self/statm).
 double resident_bytes() {
@@ -95,8 +118,6 @@ void print_row(const char* label, int threads, const Sample& s, double base) {
               100 * s.share.integration, 100 * s.share.shepard);
   std::fflush(stdout);
 }
-
-}  // namespace
 
 int cmd_bench(const BenchArgs& a) {
   const std::string file = a.scene.empty() ? source_root() + "/studies/paper/case01.yaml" : a.scene;
@@ -196,6 +217,13 @@ int cmd_bench(const BenchArgs& a) {
     f << out.dump(2) << "\n";
   }
   return 0;
+}
+
+}  // namespace
+
+Subcommand bench_subcommand() {
+  return make_subcommand("bench", "particle-steps per second on case 1 at 1 and 2 threads", add_bench_options,
+                         cmd_bench);
 }
 
 }  // namespace slosh

@@ -12,17 +12,6 @@ struct RunArgs {
 };
 int cmd_run(const RunArgs& a);
 
-struct BenchArgs {
-  std::string scene;
-  long steps = 400;
-  int repeat = 3;
-  std::vector<int> threads = {1, 2};
-  std::string json;
-  bool scaling = false;  // also time tanks of 1e3 .. 1e6 particles
-  double warm = 0.0;     // time case 1 from the state at this simulated time (s)
-};
-int cmd_bench(const BenchArgs& a);
-
 struct ValidateArgs {
   std::string scene, out = "out/case01", plot;
   std::vector<std::string> overrides;

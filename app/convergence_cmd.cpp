@@ -1,25 +1,36 @@
-#include "convergence_cmd.hpp"
-
+// slosh convergence: one scene at several spacings; accuracy against run time.
 #include <cstdio>
+#include <string>
+#include <vector>
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 #include "commands.hpp"
 #include "studies/convergence.hpp"
+#include "subcommand.hpp"
 
 namespace slosh {
 
+namespace {
+
+struct ConvergenceArgs {
+  std::string scene, out, case_name;
+  std::vector<std::string> overrides;
+  std::vector<double> dx = {0.015, 0.01, 0.008, 0.006, 0.005};  // the paper's five spacings
+  double adaptive_dx = 0.0;
+  bool no_progress = false;
+};
+
 void add_convergence_options(CLI::App& sub, ConvergenceArgs& a) {
-  sub.add_option("scene", a.scene, "scene or study YAML file")->required()->check(CLI::ExistingFile);
-  sub.add_option("--out", a.out, "output folder: one folder per spacing, convergence.{csv,md,json}, error_vs_time.png")
-      ->required();
-  sub.add_option("--case", a.case_name, "case of a study file");
-  sub.add_option("--set", a.overrides, "override a scene key: key.path=value (repeatable)");
+  add_scene_argument(sub, a.scene);
+  add_out_option(sub, a.out, "output folder: one folder per spacing, convergence.{csv,md,json}, error_vs_time.png");
+  add_case_option(sub, a.case_name);
+  add_set_option(sub, a.overrides);
   sub.add_option("--dx", a.dx, "spacings, comma-separated (default: the paper's 0.015,0.01,0.008,0.006,0.005)")
       ->delimiter(',')
       ->check(CLI::PositiveNumber);
   sub.add_option("--adaptive-dx", a.adaptive_dx, "also run the adaptive time step at this spacing")
       ->check(CLI::PositiveNumber);
-  sub.add_flag("--no-progress", a.no_progress, "no progress line");
+  add_no_progress_flag(sub, a.no_progress);
 }
 
 int cmd_convergence(const ConvergenceArgs& a) {
@@ -39,6 +50,13 @@ int cmd_convergence(const ConvergenceArgs& a) {
   for (const auto& r : table["rows"])
     if (r["status"] != "completed") return 3;
   return 0;
+}
+
+}  // namespace
+
+Subcommand convergence_subcommand() {
+  return make_subcommand("convergence", "run a scene at several spacings: error against run time",
+                         add_convergence_options, cmd_convergence);
 }
 
 }  // namespace slosh

@@ -2,8 +2,8 @@
 // snapshots coloured by pressure. Both are gnuplot scripts run here; the image
 // is drawn under "<stem>.part<ext>" and renamed into place when gnuplot
 // succeeded, so a failed drawing never leaves a complete-looking file.
-#include "draw.hpp"
 #include "commands.hpp"
+#include "subcommand.hpp"
 
 #include <sys/wait.h>
 #include <unistd.h>
@@ -30,6 +30,14 @@ namespace fs = std::filesystem;
 
 namespace slosh {
 namespace {
+
+struct DrawArgs {
+  std::string scene, out, case_name, snapshot;
+  std::vector<std::string> overrides;
+  bool particles = false;  // layout: overlay the built particles and baffle load points
+  int width = 1400;        // pixels
+  std::string prange;      // snapshot: colour range "lo:hi" in Pa (default: 0 to the maximum)
+};
 
 constexpr const char* kNoGnuplot =
     "gnuplot not found: install the Debian package gnuplot-nox (apt-get install -y gnuplot-nox)";
@@ -440,13 +448,11 @@ int draw_snapshot(const DrawArgs& a) {
   return 0;
 }
 
-}  // namespace
-
 void add_draw_options(CLI::App& sub, DrawArgs& a) {
   sub.add_option("scene", a.scene, "scene or study YAML file (layout drawing)")->check(CLI::ExistingFile);
-  sub.add_option("--out", a.out, "PNG file to write")->required();
-  sub.add_option("--case", a.case_name, "case of a study file");
-  sub.add_option("--set", a.overrides, "override a scene key: key.path=value (repeatable)");
+  add_out_option(sub, a.out, "PNG file to write");
+  add_case_option(sub, a.case_name);
+  add_set_option(sub, a.overrides);
   sub.add_flag("--particles", a.particles, "overlay the built particles and the baffle load points");
   sub.add_option("--snapshot", a.snapshot, "draw this snapshot (.vtp, or particle .csv) coloured by pressure")
       ->check(CLI::ExistingFile);
@@ -458,6 +464,15 @@ int cmd_draw(const DrawArgs& a) {
   if (a.snapshot.empty() == a.scene.empty())
     throw std::runtime_error("draw: give either a scene (or study) file or --snapshot FILE");
   return a.snapshot.empty() ? draw_layout(a) : draw_snapshot(a);
+}
+
+}  // namespace
+
+// A scene's layout to scale (tank, baffles, fluid, probes, with dimensions),
+// or a particle snapshot coloured by pressure. Drawn by gnuplot.
+Subcommand draw_subcommand() {
+  return make_subcommand("draw", "draw a scene's layout to scale, or a snapshot coloured by pressure (PNG)",
+                         add_draw_options, cmd_draw);
 }
 
 }  // namespace slosh

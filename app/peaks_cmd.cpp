@@ -1,5 +1,5 @@
-#include "peaks_cmd.hpp"
-
+// slosh peaks: a finished run's impact peaks again, at other filter cut-offs,
+// from its CSV histories; nothing is rerun.
 #include <CLI/CLI.hpp>
 #include <filesystem>
 #include <fstream>
@@ -9,10 +9,19 @@
 
 #include "studies/run.hpp"
 #include "studies/study_runner.hpp"
+#include "subcommand.hpp"
 
 namespace fs = std::filesystem;
 
 namespace slosh {
+
+namespace {
+
+struct PeaksArgs {
+  std::string run;  // a run's output folder
+  std::vector<std::string> columns = {"P3"};
+  std::vector<double> filters = {0, 5, 10, 20, 50};
+};
 
 void add_peaks_options(CLI::App& sub, PeaksArgs& a) {
   sub.add_option("run", a.run, "a finished run's output folder (summary.json, probes.csv, loads.csv)")
@@ -51,6 +60,12 @@ int cmd_peaks(const PeaksArgs& a) {
     }
   }
   return 0;
+}
+
+}  // namespace
+
+Subcommand peaks_subcommand() {
+  return make_subcommand("peaks", "a finished run's impact peaks again at other filter cut-offs (no rerun)", add_peaks_options, cmd_peaks);
 }
 
 }  // namespace slosh

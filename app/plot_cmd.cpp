@@ -4,23 +4,28 @@
 #include <vector>
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
-#include "plot_cmd.hpp"
 #include "studies/plot.hpp"
+#include "subcommand.hpp"
 
 namespace slosh {
+
+namespace {
+
+struct PlotArgs {
+  std::vector<std::string> series;
+  std::string out, title, xlabel = "t [s]", ylabel, xrange;
+};
 
 void add_plot_options(CLI::App& cmd, PlotArgs& a) {
   cmd.add_option("--series", a.series,
                  "FILE.csv:COLUMN[:TITLE] (repeatable); COLUMN is a header name, e.g. out/case10/loads.csv:right")
       ->required();
-  cmd.add_option("--out", a.out, "PNG to write")->required();
+  add_out_option(cmd, a.out, "PNG to write");
   cmd.add_option("--title", a.title, "figure title");
   cmd.add_option("--xlabel", a.xlabel, "x axis label");
   cmd.add_option("--ylabel", a.ylabel, "y axis label");
   cmd.add_option("--xrange", a.xrange, "x range as lo:hi");
 }
-
-namespace {
 
 int column_index(const std::string& csv, const std::string& name) {
   std::FILE* f = std::fopen(csv.c_str(), "r");
@@ -43,8 +48,6 @@ int column_index(const std::string& csv, const std::string& name) {
   throw std::runtime_error(fmt::format("plot: '{}' has no column '{}' (header: {})", csv, name, header));
 }
 
-}  // namespace
-
 int cmd_plot(const PlotArgs& a) {
   studies::PlotSpec spec;
   spec.title = a.title;
@@ -65,6 +68,12 @@ int cmd_plot(const PlotArgs& a) {
   studies::plot_png(spec, a.out);
   fmt::print("plot: {}\n", a.out);
   return 0;
+}
+
+}  // namespace
+
+Subcommand plot_subcommand() {
+  return make_subcommand("plot", "plot columns of run outputs (CSV) against time on one figure (PNG)", add_plot_options, cmd_plot);
 }
 
 }  // namespace slosh

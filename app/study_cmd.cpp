@@ -1,7 +1,7 @@
 // slosh study: a thin layer over studies::run_study, which owns the rules for
-// what is reused and what is rerun.
-#include "study_cmd.hpp"
-
+// what is reused and what is rerun. Every case of a study file (or the named
+// ones) into one folder, resumable; DIR/summary.csv with one row per case
+// (docs/studies.md).
 #include <omp.h>
 
 #include <algorithm>
@@ -12,19 +12,29 @@
 #include <fmt/format.h>
 #include "studies/study_file.hpp"
 #include "studies/study_runner.hpp"
+#include "subcommand.hpp"
 
 namespace slosh {
 
+namespace {
+
+struct StudyArgs {
+  std::string study, out;
+  std::vector<std::string> cases, overrides;
+  int parallel_cases = 1;
+  bool dry_run = false, no_progress = false;
+};
+
 void add_study_options(CLI::App& sub, StudyArgs& a) {
   sub.add_option("study", a.study, "study YAML file (study, base, cases)")->required()->check(CLI::ExistingFile);
-  sub.add_option("--out", a.out, "output folder: DIR/<case>/ per case, DIR/summary.csv")->required();
+  add_out_option(sub, a.out, "output folder: DIR/<case>/ per case, DIR/summary.csv");
   sub.add_option("--case", a.cases, "run only this case (repeatable; default: every case)");
-  sub.add_option("--set", a.overrides, "override a scene key of every case: key.path=value (repeatable)");
+  add_set_option(sub, a.overrides, "override a scene key of every case: key.path=value (repeatable)");
   sub.add_option("--parallel-cases", a.parallel_cases,
                  "cases run at the same time, each with max(1, threads / N) OpenMP threads")
       ->check(CLI::PositiveNumber);
   sub.add_flag("--dry-run", a.dry_run, "say which cases would be skipped or run; write nothing");
-  sub.add_flag("--no-progress", a.no_progress, "no progress line within a case");
+  add_no_progress_flag(sub, a.no_progress, "no progress line within a case");
 }
 
 int cmd_study(const StudyArgs& a) {
@@ -65,6 +75,12 @@ int cmd_study(const StudyArgs& a) {
     return 3;
   }
   return 0;
+}
+
+}  // namespace
+
+Subcommand study_subcommand() {
+  return make_subcommand("study", "run every case of a study into one folder, resumably, with a summary CSV", add_study_options, cmd_study);
 }
 
 }  // namespace slosh

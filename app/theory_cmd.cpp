@@ -1,5 +1,4 @@
-#include "theory_cmd.hpp"
-
+// slosh theory: linear potential-flow pressures of a rolling scene's probes.
 #include <CLI/CLI.hpp>
 #include <filesystem>
 #include <fstream>
@@ -8,15 +7,22 @@
 
 #include "commands.hpp"
 #include "studies/linear_roll.hpp"
+#include "subcommand.hpp"
 
 namespace slosh {
 
+namespace {
+
+struct TheoryArgs {
+  std::string scene, case_name, csv;
+  std::vector<std::string> overrides;
+  int modes = 60;
+};
+
 void add_theory_options(CLI::App& sub, TheoryArgs& a) {
-  sub.add_option("scene", a.scene, "scene or study YAML file (a rolling tank filled to a depth)")
-      ->required()
-      ->check(CLI::ExistingFile);
-  sub.add_option("--case", a.case_name, "case of a study file");
-  sub.add_option("--set", a.overrides, "override a scene key: key.path=value (repeatable)");
+  add_scene_argument(sub, a.scene, "scene or study YAML file (a rolling tank filled to a depth)");
+  add_case_option(sub, a.case_name);
+  add_set_option(sub, a.overrides);
   sub.add_option("--modes", a.modes, "natural modes kept")->check(CLI::PositiveNumber);
   sub.add_option("--csv", a.csv, "also write t and each probe's pressure here");
 }
@@ -86,6 +92,12 @@ int cmd_theory(const TheoryArgs& a) {
     fmt::print("| {} | {:.0f} | {:.0f} | {} |\n", p.name, p.quasi_static, mean, list);
   }
   return 0;
+}
+
+}  // namespace
+
+Subcommand theory_subcommand() {
+  return make_subcommand("theory", "linear potential-flow pressures at a rolling scene's probes (no SPH)", add_theory_options, cmd_theory);
 }
 
 }  // namespace slosh

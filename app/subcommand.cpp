@@ -1,0 +1,34 @@
+#include "subcommand.hpp"
+
+#include <CLI/CLI.hpp>
+#include "optimize_cmd.hpp"
+
+namespace slosh {
+
+CLI::Option* add_out_option(CLI::App& sub, std::string& out, const std::string& help) {
+  return sub.add_option("--out", out, help)->required();
+}
+
+CLI::Option* add_set_option(CLI::App& sub, std::vector<std::string>& overrides, const std::string& help) {
+  return sub.add_option("--set", overrides, help);
+}
+
+CLI::Option* add_case_option(CLI::App& sub, std::string& case_name, const std::string& help) {
+  return sub.add_option("--case", case_name, help);
+}
+
+CLI::Option* add_no_progress_flag(CLI::App& sub, bool& no_progress, const std::string& help) {
+  return sub.add_flag("--no-progress", no_progress, help);
+}
+
+CLI::Option* add_scene_argument(CLI::App& sub, std::string& scene, const std::string& help) {
+  return sub.add_option("scene", scene, help)->required()->check(CLI::ExistingFile);
+}
+
+// optimize_cmd.cpp keeps its own option function: the table binds it here.
+Subcommand optimize_subcommand() {
+  return make_subcommand("optimize", "search baffle designs with NLopt under a material budget (docs/optimize.md)",
+                         add_optimize_options, cmd_optimize);
+}
+
+}  // namespace slosh
