@@ -1,4 +1,4 @@
-// slosh study: a thin layer over studies::run_study, which owns the rules for
+// slosh study: a thin layer over studies::run_cases, which owns the rules for
 // what is reused and what is rerun. Every case of a study file (or the named
 // ones) into one folder, resumable; DIR/summary.csv with one row per case
 // (docs/studies.md).
@@ -53,7 +53,7 @@ int cmd_study(const StudyArgs& a) {
   opt.dry_run = a.dry_run;
   opt.progress = !a.no_progress;
   const auto t0 = std::chrono::steady_clock::now();
-  const studies::StudyRunResult r = studies::run_study(st, opt);
+  const studies::StudyRunResult r = studies::run_cases(st, opt);
   if (a.dry_run) return r.busy > 0 ? 4 : 0;
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::printf("study %s: %zu case(s): %d ran, %d skipped, %d busy, %d unstable in %.1f s; summary %s\n",

@@ -38,7 +38,7 @@ std::vector<std::string> labels(const std::vector<studies::Ranked>& r, std::size
   return out;
 }
 
-// A study summary as run_study writes it, with only the columns the report reads.
+// A study summary as run_cases writes it, with only the columns the report reads.
 json row(const std::string& name, double dx, double right, double p3, double bottom) {
   return {{"case", name},
           {"status", "completed"},

@@ -185,13 +185,13 @@ TEST_CASE("study: a finished case is skipped, and a missing, truncated or change
   const fs::path file = d.write("tiny.yaml", kTiny);
   const studies::Study st = studies::load_study(file);
   const fs::path out = d / "out";
-  const auto first = studies::run_study(st, quiet(out));
+  const auto first = studies::run_cases(st, quiet(out));
   CHECK(first.ran == 3);
   const std::string summary = slurp(out / "summary.csv");
 
   // Everything finished: nothing runs, nothing is rewritten.
   const auto t_a = mtime(out / "a" / "summary.json");
-  const auto again = studies::run_study(st, quiet(out));
+  const auto again = studies::run_cases(st, quiet(out));
   CHECK(again.ran == 0);
   CHECK(again.skipped == 3);
   CHECK(mtime(out / "a" / "summary.json") == t_a);
@@ -202,7 +202,7 @@ TEST_CASE("study: a finished case is skipped, and a missing, truncated or change
   const std::string cs = slurp(out / "c" / "summary.json");
   std::ofstream(out / "c" / "summary.json") << cs.substr(0, cs.size() / 2);
   std::ofstream(out / "c" / "stale.txt") << "left by an earlier attempt";
-  const auto fix = studies::run_study(st, quiet(out));
+  const auto fix = studies::run_cases(st, quiet(out));
   CHECK(outcome(fix, "a").action == "skipped");
   CHECK(outcome(fix, "b").action == "ran");
   CHECK(outcome(fix, "b").reason == "no summary.json");
@@ -217,7 +217,7 @@ TEST_CASE("study: a finished case is skipped, and a missing, truncated or change
   auto o = quiet(out);
   o.cases = {"a"};
   o.overrides = {"time.end=0.6"};
-  const auto changed = studies::run_study(st, o);
+  const auto changed = studies::run_cases(st, o);
   REQUIRE(changed.cases.size() == 1);
   CHECK(changed.cases[0].action == "ran");
   CHECK_THAT(changed.cases[0].reason, Contains("scene changed"));
@@ -229,7 +229,7 @@ TEST_CASE("study: a finished case is skipped, and a missing, truncated or change
   CHECK(j["cases"][1]["status"] == "pending");
   CHECK(j["overrides"][0] == "time.end=0.6");
   // ... and the same --set again skips it.
-  CHECK(studies::run_study(st, o).cases[0].action == "skipped");
+  CHECK(studies::run_cases(st, o).cases[0].action == "skipped");
 }
 
 TEST_CASE("study: folders written by slosh run --case count as done", "[study][cli]") {
@@ -331,7 +331,7 @@ TEST_CASE("study: a case folder that another process writes in is left alone", "
   REQUIRE(::read(ready[0], &x, 1) == 1);
   auto o = quiet(out);
   o.cases = {"a"};
-  const auto r = studies::run_study(st, o);
+  const auto r = studies::run_cases(st, o);
   ::kill(pid, SIGKILL);
   ::waitpid(pid, nullptr, 0);
   ::close(ready[0]);

@@ -339,7 +339,7 @@ void write_study_summary(const fs::path& dir, const Study& study, const std::vec
   sph::io::write_text_atomic(dir / "summary.json", j.dump(2) + "\n");
 }
 
-StudyRunResult run_study(const Study& st, const StudyRunOptions& opt) {
+StudyRunResult run_cases(const Study& st, const StudyRunOptions& opt) {
   const auto log = opt.log ? opt.log : [](const std::string& s) {
     std::printf("%s\n", s.c_str());
     std::fflush(stdout);

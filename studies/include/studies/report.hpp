@@ -12,7 +12,7 @@
 // whose scores differ by less than their resolution error reported as tied.
 namespace studies {
 
-// DIR/summary.json of a study folder (written by run_study).
+// DIR/summary.json of a study folder (written by run_cases).
 struct StudySummary {
   std::filesystem::path dir;
   std::string study;

@@ -70,7 +70,7 @@ struct StudyRunResult {
 // the study (unselected ones as they stand in DIR) and are rewritten after
 // each case, so an interrupted study leaves a truthful summary. Throws
 // std::runtime_error when another slosh study holds DIR.
-StudyRunResult run_study(const Study& study, const StudyRunOptions& opt);
+StudyRunResult run_cases(const Study& study, const StudyRunOptions& opt);
 
 // A time series CSV as written by run_scene (header "t,NAME,...", 17 digits).
 History read_history(const std::filesystem::path& csv);
