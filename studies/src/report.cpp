@@ -835,50 +835,94 @@ std::string table4_section(Writer& w, const StudySummary& s, const StudySummary*
   return md;
 }
 
-}  // namespace
+const char* kSeries[3] = {"right", "P3", "bottom"};
+using Values = std::array<double, 3>;  // right, P3, bottom
 
-std::vector<DesignScore> table4_scores(const StudySummary& fine, const StudySummary* coarse, const ReportOptions& opt,
-                                       std::vector<std::string>& notes) {
-  const char* series[3] = {"right", "P3", "bottom"};
-  auto values = [&](const StudySummary& s, const std::string& name, std::array<double, 3>& v) {
-    const json* r = s.row(name);
-    if (!r || !finished(*r)) return false;
-    for (int m = 0; m < 3; ++m) {
-      auto x = num(*r, peak_key(series[m], opt.filtered));
-      if (!x) return false;
-      // No impact peak at all (a bottom force that barely moves): its largest
-      // value after T/4 stands in, the optimizer's rule, not a mean of 0.
-      const std::string key = peak_key(series[m], opt.filtered);
-      const std::string base = key.substr(0, key.size() - std::string("_mean_peak").size());
-      if (num(*r, base + "_peaks").value_or(1.0) == 0.0) {
-        const auto big = num(*r, base + "_largest");
-        if (!big) return false;
-        x = big;
-        notes.push_back(fmt::format("Table 4: {} in {}: {} has no impact peak; its largest value after T/4 ({:.0f}) "
-                                    "stands in for the mean peak",
-                                    name, s.dir.string(), series[m], *big));
-      }
-      v[static_cast<std::size_t>(m)] = *x;
+// A case's three mean impact peaks, when it has a finished run with all
+// three. No impact peak at all (a bottom force that barely moves): its
+// largest value after T/4 stands in, the optimizer's rule, not a mean of 0.
+bool design_values(const StudySummary& s, const std::string& name, bool filtered, std::vector<std::string>& notes,
+                   Values& v) {
+  const json* r = s.row(name);
+  if (!r || !finished(*r)) return false;
+  for (int m = 0; m < 3; ++m) {
+    const std::string key = peak_key(kSeries[m], filtered);
+    auto x = num(*r, key);
+    if (!x) return false;
+    const std::string base = key.substr(0, key.size() - std::string("_mean_peak").size());
+    if (num(*r, base + "_peaks").value_or(1.0) == 0.0) {
+      const auto big = num(*r, base + "_largest");
+      if (!big) return false;
+      x = big;
+      notes.push_back(fmt::format("Table 4: {} in {}: {} has no impact peak; its largest value after T/4 ({:.0f}) "
+                                  "stands in for the mean peak",
+                                  name, s.dir.string(), kSeries[m], *big));
     }
-    return true;
-  };
-  std::array<double, 3> ref{}, ref_c{};
-  if (!values(fine, opt.reference, ref))
+    v[static_cast<std::size_t>(m)] = *x;
+  }
+  return true;
+}
+
+// The reference's values, which every ratio divides by; throws when it has
+// none or a zero one.
+Values reference_values(const StudySummary& fine, const ReportOptions& opt, std::vector<std::string>& notes) {
+  Values ref{};
+  if (!design_values(fine, opt.reference, opt.filtered, notes, ref))
     throw std::runtime_error(fmt::format("report: --table4 {}: the reference case {} has no finished run with right, "
                                          "P3 and bottom peaks",
                                          fine.dir.string(), opt.reference));
   for (int m = 0; m < 3; ++m)
     if (!(ref[static_cast<std::size_t>(m)] > 0))
       throw std::runtime_error(fmt::format("report: --table4 {}: reference {} has mean {} peak {}: cannot divide by it",
-                                           fine.dir.string(), opt.reference, series[m], ref[static_cast<std::size_t>(m)]));
-  const bool coarse_ref = coarse && values(*coarse, opt.reference, ref_c) && ref_c[0] > 0 && ref_c[1] > 0 && ref_c[2] > 0;
+                                           fine.dir.string(), opt.reference, kSeries[m],
+                                           ref[static_cast<std::size_t>(m)]));
+  return ref;
+}
+
+DesignScore design_score(const json& row, const std::string& name, const Values& v, const Values& ref) {
+  DesignScore d;
+  d.name = name;
+  d.status = row.value("status", std::string());
+  d.dx = num(row, "dx").value_or(0.0);
+  d.guarded = num(row, "guarded");
+  Measure* ms[3] = {&d.right, &d.p3, &d.bottom};
+  for (std::size_t m = 0; m < 3; ++m) {
+    ms[m]->value = v[m];
+    ms[m]->ratio = v[m] / ref[m];
+  }
+  d.score = (d.right.ratio + d.p3.ratio + d.bottom.ratio) / 3.0;
+  return d;
+}
+
+// The resolution errors of d's ratios and score from its coarse run's values.
+void add_resolution_errors(DesignScore& d, const json& fine_row, const json& coarse_row, const Values& coarse_values,
+                           const Values& coarse_ref, double order) {
+  const double r = spacing_ratio(fine_row, coarse_row, d.name, "--table4-coarse");
+  d.dx_coarse = num(coarse_row, "dx").value_or(0.0);
+  Measure* ms[3] = {&d.right, &d.p3, &d.bottom};
+  double coarse_score = 0.0;
+  for (std::size_t m = 0; m < 3; ++m) {
+    const double ratio_c = coarse_values[m] / coarse_ref[m];
+    ms[m]->error = resolution_error(ms[m]->ratio, ratio_c, r, order);
+    coarse_score += ratio_c / 3.0;
+  }
+  d.score_error = resolution_error(d.score, coarse_score, r, order);
+}
+
+}  // namespace
+
+std::vector<DesignScore> table4_scores(const StudySummary& fine, const StudySummary* coarse, const ReportOptions& opt,
+                                       std::vector<std::string>& notes) {
+  const Values ref = reference_values(fine, opt, notes);
+  Values ref_c{};
+  const bool coarse_ref = coarse && design_values(*coarse, opt.reference, opt.filtered, notes, ref_c) &&
+                          ref_c[0] > 0 && ref_c[1] > 0 && ref_c[2] > 0;
   if (coarse && !coarse_ref)
     notes.push_back(fmt::format("Table 4: the coarse study {} has no finished {} with peaks: no resolution errors",
                                 coarse->dir.string(), opt.reference));
   std::vector<DesignScore> out;
   for (const auto& r : fine.rows) {
     const std::string name = r.value("case", std::string());
-    std::array<double, 3> v{};
     // An unstable run's peaks are those of the part it ran (a design that
     // leaked within the first impacts scores near 0): it is reported, never ranked.
     if (r.value("status", std::string()) == "unstable") {
@@ -886,38 +930,19 @@ std::vector<DesignScore> table4_scores(const StudySummary& fine, const StudySumm
                                   r.value("diagnosis", std::string("no diagnosis"))));
       continue;
     }
-    if (!values(fine, name, v)) {
+    Values v{};
+    if (!design_values(fine, name, opt.filtered, notes, v)) {
       notes.push_back(fmt::format("Table 4: {} has no finished run in {} (status {}): left out", name,
                                   fine.dir.string(), r.value("status", std::string("?"))));
       continue;
     }
-    DesignScore d;
-    d.name = name;
-    d.status = r.value("status", std::string());
-    d.dx = num(r, "dx").value_or(0.0);
-    d.guarded = num(r, "guarded");
-    Measure* ms[3] = {&d.right, &d.p3, &d.bottom};
-    for (int m = 0; m < 3; ++m) {
-      ms[m]->value = v[static_cast<std::size_t>(m)];
-      ms[m]->ratio = v[static_cast<std::size_t>(m)] / ref[static_cast<std::size_t>(m)];
-    }
-    d.score = (d.right.ratio + d.p3.ratio + d.bottom.ratio) / 3.0;
-    std::array<double, 3> vc{};
-    if (coarse_ref && values(*coarse, name, vc)) {
-      const json* rc = coarse->row(name);
-      const double rr = spacing_ratio(r, *rc, name, "--table4-coarse");
-      d.dx_coarse = num(*rc, "dx").value_or(0.0);
-      double sc = 0.0;
-      for (int m = 0; m < 3; ++m) {
-        const double ratio_c = vc[static_cast<std::size_t>(m)] / ref_c[static_cast<std::size_t>(m)];
-        ms[m]->error = resolution_error(ms[m]->ratio, ratio_c, rr, opt.order);
-        sc += ratio_c / 3.0;
-      }
-      d.score_error = resolution_error(d.score, sc, rr, opt.order);
-    } else if (coarse_ref) {
+    DesignScore d = design_score(r, name, v, ref);
+    Values vc{};
+    if (coarse_ref && design_values(*coarse, name, opt.filtered, notes, vc))
+      add_resolution_errors(d, r, *coarse->row(name), vc, ref_c, opt.order);
+    else if (coarse_ref)
       notes.push_back(fmt::format("Table 4: {} has no finished coarse run in {}: its ranks take no resolution error",
                                   name, coarse->dir.string()));
-    }
     out.push_back(d);
   }
   return out;
