@@ -145,41 +145,56 @@ std::string datablock(const std::string& name, const std::vector<std::array<doub
   return s + "EOD\n";
 }
 
-int draw_layout(const DrawArgs& a) {
-  const geometry::Scene sc = load_scene_or_case(a.scene, a.case_name, a.overrides);
-  const fs::path out = a.out;
-  check_png(out);
-  const double L = sc.tank.length, H = sc.tank.height;
-  const double tw = sc.tank.wall_layers * sc.dx;  // drawn wall = the dummy layers, to scale
-  const double s = std::max(L, H);                // annotation offsets scale with the tank
-  const double xa = -tw - 0.11 * s, xb = L + tw + 0.09 * s, ya = -tw - 0.08 * s, yb = H + tw + 0.035 * s;
-  const int width = a.width;
-  const int height = static_cast<int>(std::lround(width * (yb - ya) / (xb - xa))) + 40;
+// Where the layout drawing puts the tank: its wall drawn to scale, and the
+// margins the annotations need, all scaled with the tank.
+struct LayoutFrame {
+  double L = 0, H = 0;                // the tank
+  double tw = 0;                      // drawn wall = the dummy layers, to scale
+  double s = 0;                       // annotation offsets scale with the tank
+  double xa = 0, xb = 0, ya = 0, yb = 0;  // the plot's range
+  int width = 0, height = 0;          // pixels
+};
 
-  Script S;
-  S.line(fmt::format("set terminal pngcairo size {},{} noenhanced font ',11'", width, height));
+LayoutFrame layout_frame(const geometry::Scene& sc, int width) {
+  LayoutFrame f;
+  f.L = sc.tank.length;
+  f.H = sc.tank.height;
+  f.tw = sc.tank.wall_layers * sc.dx;
+  f.s = std::max(f.L, f.H);
+  f.xa = -f.tw - 0.11 * f.s;
+  f.xb = f.L + f.tw + 0.09 * f.s;
+  f.ya = -f.tw - 0.08 * f.s;
+  f.yb = f.H + f.tw + 0.035 * f.s;
+  f.width = width;
+  f.height = static_cast<int>(std::lround(width * (f.yb - f.ya) / (f.xb - f.xa))) + 40;
+  return f;
+}
+
+// The terminal, ranges and title: the scene, its baffles and their material.
+void layout_preamble(Script& S, const LayoutFrame& f, const fs::path& out, const geometry::Scene& sc,
+                     const geometry::Material& m) {
+  S.line(fmt::format("set terminal pngcairo size {},{} noenhanced font ',11'", f.width, f.height));
   S.line("set output " + gq(part_of(out).string()));
-  S.line(fmt::format("set xrange [{}:{}]", xa, xb));
-  S.line(fmt::format("set yrange [{}:{}]", ya, yb));
+  S.line(fmt::format("set xrange [{}:{}]", f.xa, f.xb));
+  S.line(fmt::format("set yrange [{}:{}]", f.ya, f.yb));
   S.line("set size ratio -1");
   S.line("unset border; unset xtics; unset ytics; unset key");
   S.line("set lmargin 0; set rmargin 0; set bmargin 0; set tmargin 2");
-
-  const geometry::Material m = geometry::material(sc);
   std::string kinds;
   for (const auto& b : sc.baffles) kinds += (kinds.empty() ? "" : ", ") + b.type;
   S.line("set title " +
          gq(fmt::format("{}: {}   |   dx = {} m, plates {:.5f} m^2/m, {:.4g} m long", sc.name,
                         kinds.empty() ? std::string("no baffles") : kinds, g(sc.dx), m.area, m.length)));
+}
 
-  // tank: wall band, interior, fluid
+// The tank (wall band, interior, fluid) and the dimensions of the tank and the fluid.
+void draw_tank(Script& S, const LayoutFrame& f, const geometry::Scene& sc) {
+  const double L = f.L, H = f.H, tw = f.tw, s = f.s;
   S.rect(-tw, -tw, L + tw, H + tw, "#9e9e9e", "back");
   S.rect(0, 0, L, H, "#ffffff", "back");
   std::vector<std::array<double, 4>> fluid = sc.fluid.blocks;
   if (sc.fluid.depth) fluid.push_back({0.0, 0.0, L, *sc.fluid.depth});
-  for (const auto& f : fluid) S.rect(f[0], f[1], f[2], f[3], "#a6cee3", "back");
-
-  // dimensions of the tank and the fluid
+  for (const auto& b : fluid) S.rect(b[0], b[1], b[2], b[3], "#a6cee3", "back");
   const double off = 0.03 * s;
   S.dim(0, -tw - 0.035 * s, L, -tw - 0.035 * s, "#404040");
   S.label(fmt::format("L = {} m", g(L)), 0.5 * L, -tw - 0.06 * s, "center", "#404040");
@@ -190,107 +205,143 @@ int draw_layout(const DrawArgs& a) {
     S.label(fmt::format("D = {} m", g(*sc.fluid.depth)), -tw - off - 0.02 * s, 0.5 * *sc.fluid.depth,
             "center rotate by 90", "#1f5fa0");
   }
+}
 
-  // baffles: plates, then their dimensions
-  const double eps = 1e-9;
-  for (std::size_t i = 0; i < sc.baffles.size(); ++i) {
-    const geometry::Baffle& b = sc.baffles[i];
-    double bx0 = 1e9, bx1 = -1e9, by1 = -1e9;
-    for (const auto& p : b.plates) {
-      S.rect(p.x0, p.y0, p.x1, p.y1, "#2b2b2b", "front", "#000000", !a.particles);  // outline over particles
-      bx0 = std::min(bx0, p.x0);
-      bx1 = std::max(bx1, p.x1);
-      by1 = std::max(by1, p.y1);
+constexpr double kOnEdge = 1e-9;  // a plate this close to a wall or the roof touches it
+
+// A plate standing on the bottom: the height of everything stacked on it, and its position.
+void standing_plate_dimensions(Script& S, const LayoutFrame& f, const geometry::Baffle& b, const geometry::Plate& p) {
+  const double s = f.s, xc = 0.5 * (p.x0 + p.x1);
+  double top = p.y1, right = p.x1;
+  for (const auto& o : b.plates)
+    if (o.x0 <= xc + kOnEdge && o.x1 >= xc - kOnEdge && o.y0 <= top + kOnEdge) {
+      top = std::max(top, o.y1);
+      right = std::max(right, o.x1);
     }
-    double thick = b.plates.front().thickness();
-    for (const auto& [k, v] : b.params)
-      if (k == "thickness") thick = v;
-    const bool spans = bx1 - bx0 > 0.5 * L;  // combined baffles: name over the middle
-    S.label(fmt::format("{}: {}, d = {} m", b.name, b.type, g(thick)), spans ? 0.5 * L : 0.5 * (bx0 + bx1),
-            std::min(by1 + 0.05 * s, H - 0.02 * s), "center", "#000000");
-    for (const auto& p : b.plates) {
-      const double xc = 0.5 * (p.x0 + p.x1);
-      const bool top_plate = p.role.rfind("top", 0) == 0;
-      if (p.upright && p.y0 < eps) {
-        // standing on the bottom: the height of everything stacked on it
-        double top = p.y1, right = p.x1;
-        for (const auto& o : b.plates)
-          if (o.x0 <= xc + eps && o.x1 >= xc - eps && o.y0 <= top + eps) {
-            top = std::max(top, o.y1);
-            right = std::max(right, o.x1);
-          }
-        const double xd = right + 0.014 * s;
-        S.dim(xd, 0, xd, top);
-        if (right > p.x1 + eps) S.segment(right, top, xd + 0.005 * s, top, "#8b0000", "dt 2");
-        S.label(fmt::format("H_b = {}", g(top)), xd + 0.013 * s, 0.5 * top, "center rotate by 90", "#8b0000");
-        S.segment(xc, -tw, xc, -tw - 0.012 * s, "#000000");
-        S.label(fmt::format("x = {}", g(xc)), xc, -tw - 0.02 * s, "center", "#000000");
-      } else if (p.upright && p.y1 > H - eps) {
-        // hanging from the roof
-        const double xd = p.x1 + 0.014 * s;
-        S.dim(xd, H, xd, p.y0);
-        S.label(fmt::format("l = {}", g(H - p.y0)), xd + 0.013 * s, 0.5 * (H + p.y0), "center rotate by 90",
-                "#8b0000");
-        S.segment(xc, H + tw, xc, H + tw + 0.012 * s, "#000000");
-        S.label(fmt::format("x = {}", g(xc)), xc, H + tw + 0.022 * s, "center", "#000000");
-      } else if (top_plate) {
-        S.dim(p.x0, p.y1 + 0.015 * s, p.x1, p.y1 + 0.015 * s);
-        S.label(fmt::format("w = {}", g(p.width())), xc, p.y1 + 0.03 * s, "center", "#8b0000");
-      } else if (!p.upright) {
-        // horizontal plate: its top height at the free end, its length below it
-        const bool at_left = p.x0 < eps, at_right = p.x1 > L - eps;
-        const double xd = at_left && !at_right ? p.x1 + 0.014 * s : p.x0 - 0.014 * s;
-        S.dim(xd, 0, xd, p.y1);
-        S.label(fmt::format("y = {}", g(p.y1)), xd + (xd > p.x1 ? 0.013 : -0.013) * s, 0.5 * p.y1,
-                "center rotate by 90", "#8b0000");
-        S.dim(p.x0, p.y0 - 0.015 * s, p.x1, p.y0 - 0.015 * s);
-        S.label(fmt::format("{}", g(p.width())), xc, p.y0 - 0.03 * s, "center", "#8b0000");
-      } else {
-        // a free upright plate: its span
-        const double xd = p.x1 + 0.014 * s;
-        S.dim(xd, p.y0, xd, p.y1);
-        S.label(fmt::format("y {} .. {}", g(p.y0), g(p.y1)), xd + 0.013 * s, 0.5 * (p.y0 + p.y1),
-                "center rotate by 90", "#8b0000");
-      }
-    }
+  const double xd = right + 0.014 * s;
+  S.dim(xd, 0, xd, top);
+  if (right > p.x1 + kOnEdge) S.segment(right, top, xd + 0.005 * s, top, "#8b0000", "dt 2");
+  S.label(fmt::format("H_b = {}", g(top)), xd + 0.013 * s, 0.5 * top, "center rotate by 90", "#8b0000");
+  S.segment(xc, -f.tw, xc, -f.tw - 0.012 * s, "#000000");
+  S.label(fmt::format("x = {}", g(xc)), xc, -f.tw - 0.02 * s, "center", "#000000");
+}
+
+// A horizontal plate: its top height at the free end, its length below it.
+void horizontal_plate_dimensions(Script& S, const LayoutFrame& f, const geometry::Plate& p) {
+  const double s = f.s, xc = 0.5 * (p.x0 + p.x1);
+  const bool at_left = p.x0 < kOnEdge, at_right = p.x1 > f.L - kOnEdge;
+  const double xd = at_left && !at_right ? p.x1 + 0.014 * s : p.x0 - 0.014 * s;
+  S.dim(xd, 0, xd, p.y1);
+  S.label(fmt::format("y = {}", g(p.y1)), xd + (xd > p.x1 ? 0.013 : -0.013) * s, 0.5 * p.y1, "center rotate by 90",
+          "#8b0000");
+  S.dim(p.x0, p.y0 - 0.015 * s, p.x1, p.y0 - 0.015 * s);
+  S.label(fmt::format("{}", g(p.width())), xc, p.y0 - 0.03 * s, "center", "#8b0000");
+}
+
+// The dimensions that place one plate of a baffle.
+void plate_dimensions(Script& S, const LayoutFrame& f, const geometry::Baffle& b, const geometry::Plate& p) {
+  const double s = f.s, H = f.H, xc = 0.5 * (p.x0 + p.x1);
+  if (p.upright && p.y0 < kOnEdge) {
+    standing_plate_dimensions(S, f, b, p);
+  } else if (p.upright && p.y1 > H - kOnEdge) {
+    // hanging from the roof
+    const double xd = p.x1 + 0.014 * s;
+    S.dim(xd, H, xd, p.y0);
+    S.label(fmt::format("l = {}", g(H - p.y0)), xd + 0.013 * s, 0.5 * (H + p.y0), "center rotate by 90", "#8b0000");
+    S.segment(xc, H + f.tw, xc, H + f.tw + 0.012 * s, "#000000");
+    S.label(fmt::format("x = {}", g(xc)), xc, H + f.tw + 0.022 * s, "center", "#000000");
+  } else if (p.role.rfind("top", 0) == 0) {
+    S.dim(p.x0, p.y1 + 0.015 * s, p.x1, p.y1 + 0.015 * s);
+    S.label(fmt::format("w = {}", g(p.width())), xc, p.y1 + 0.03 * s, "center", "#8b0000");
+  } else if (!p.upright) {
+    horizontal_plate_dimensions(S, f, p);
+  } else {
+    // a free upright plate: its span
+    const double xd = p.x1 + 0.014 * s;
+    S.dim(xd, p.y0, xd, p.y1);
+    S.label(fmt::format("y {} .. {}", g(p.y0), g(p.y1)), xd + 0.013 * s, 0.5 * (p.y0 + p.y1), "center rotate by 90",
+            "#8b0000");
   }
+}
 
-  // probes (and, on request, the built particles and baffle load points)
+// A baffle's plates (outlined only, over particles), its name and thickness,
+// then its dimensions.
+void draw_baffle(Script& S, const LayoutFrame& f, const geometry::Baffle& b, bool outlined) {
+  const double s = f.s;
+  double bx0 = 1e9, bx1 = -1e9, by1 = -1e9;
+  for (const auto& p : b.plates) {
+    S.rect(p.x0, p.y0, p.x1, p.y1, "#2b2b2b", "front", "#000000", !outlined);
+    bx0 = std::min(bx0, p.x0);
+    bx1 = std::max(bx1, p.x1);
+    by1 = std::max(by1, p.y1);
+  }
+  double thick = b.plates.front().thickness();
+  for (const auto& [k, v] : b.params)
+    if (k == "thickness") thick = v;
+  const bool spans = bx1 - bx0 > 0.5 * f.L;  // combined baffles: name over the middle
+  S.label(fmt::format("{}: {}, d = {} m", b.name, b.type, g(thick)), spans ? 0.5 * f.L : 0.5 * (bx0 + bx1),
+          std::min(by1 + 0.05 * s, f.H - 0.02 * s), "center", "#000000");
+  for (const auto& p : b.plates) plate_dimensions(S, f, b, p);
+}
+
+// The drawing's point layers: gnuplot data blocks and the plot clauses that draw them.
+struct PointLayers {
   std::string data;
   std::vector<std::string> plots;
-  if (a.particles) {
-    const sph::Problem pb = geometry::build_problem(sc);
-    std::vector<std::array<double, 4>> fl, tank, baf, pts;
-    for (const auto& X : pb.fluid) fl.push_back({X.x, X.y, 0, 0});
-    for (std::size_t k = 0; k < pb.wall.size(); ++k)
-      (pb.wall_body[k] == 0 ? tank : baf).push_back({pb.wall[k].x, pb.wall[k].y, 0, 0});
-    const double nl = 1.2 * sc.dx;
-    for (const auto& lg : pb.loads)
-      if (!lg.normal_only)
-        for (const auto& sp : lg.points) pts.push_back({sp.X.x, sp.X.y, nl * sp.n.x, nl * sp.n.y});
-    const double ps = std::clamp(0.12 * width / (xb - xa) * sc.dx, 0.1, 1.2);
-    data += datablock("fluid", fl, 2) + datablock("tank", tank, 2) + datablock("baffle", baf, 2) +
-            datablock("loads", pts, 4);
-    plots.push_back(fmt::format("$tank using 1:2 with points pt 7 ps {} lc rgb '#606060'", ps));
-    plots.push_back(fmt::format("$fluid using 1:2 with points pt 7 ps {} lc rgb '#1f78b4'", ps));
-    plots.push_back(fmt::format("$baffle using 1:2 with points pt 7 ps {} lc rgb '#ff7f00'", ps));
-    plots.push_back("$loads using 1:2:3:4 with vectors head size screen 0.003,30 lc rgb '#d00000'");
-    S.line("set label " + gq(fmt::format("{} fluid, {} tank and {} baffle particles (orange); red: baffle load points "
-                                         "and normals",
-                                         fl.size(), tank.size(), baf.size())) +
-           fmt::format(" at {},{} left front", xa + 0.01 * s, yb - 0.02 * s));
-  }
+};
+
+// The built particles (fluid, tank, baffle) and the baffle load points with their normals.
+void add_particle_layers(Script& S, const LayoutFrame& f, const geometry::Scene& sc, PointLayers& layers) {
+  const sph::Problem pb = geometry::build_problem(sc);
+  std::vector<std::array<double, 4>> fl, tank, baf, pts;
+  for (const auto& X : pb.fluid) fl.push_back({X.x, X.y, 0, 0});
+  for (std::size_t k = 0; k < pb.wall.size(); ++k)
+    (pb.wall_body[k] == 0 ? tank : baf).push_back({pb.wall[k].x, pb.wall[k].y, 0, 0});
+  const double nl = 1.2 * sc.dx;
+  for (const auto& lg : pb.loads)
+    if (!lg.normal_only)
+      for (const auto& sp : lg.points) pts.push_back({sp.X.x, sp.X.y, nl * sp.n.x, nl * sp.n.y});
+  const double ps = std::clamp(0.12 * f.width / (f.xb - f.xa) * sc.dx, 0.1, 1.2);
+  layers.data += datablock("fluid", fl, 2) + datablock("tank", tank, 2) + datablock("baffle", baf, 2) +
+                 datablock("loads", pts, 4);
+  layers.plots.push_back(fmt::format("$tank using 1:2 with points pt 7 ps {} lc rgb '#606060'", ps));
+  layers.plots.push_back(fmt::format("$fluid using 1:2 with points pt 7 ps {} lc rgb '#1f78b4'", ps));
+  layers.plots.push_back(fmt::format("$baffle using 1:2 with points pt 7 ps {} lc rgb '#ff7f00'", ps));
+  layers.plots.push_back("$loads using 1:2:3:4 with vectors head size screen 0.003,30 lc rgb '#d00000'");
+  S.line("set label " + gq(fmt::format("{} fluid, {} tank and {} baffle particles (orange); red: baffle load points "
+                                       "and normals",
+                                       fl.size(), tank.size(), baf.size())) +
+         fmt::format(" at {},{} left front", f.xa + 0.01 * f.s, f.yb - 0.02 * f.s));
+}
+
+// The probes, named beside them (outside the tank for one on a wall).
+void add_probe_layer(Script& S, const LayoutFrame& f, const geometry::Scene& sc, PointLayers& layers) {
   std::vector<std::array<double, 4>> probes;
   for (const auto& p : sc.probes) {
     probes.push_back({p.x, p.y, 0, 0});
-    const bool right = p.x > L - 1e-9, left = p.x < 1e-9;
-    S.label(p.name, p.x + (right ? 0.03 : left ? -0.03 : 0.0) * s, p.y + (right || left ? 0.0 : 0.03 * s), "center",
-            "#c00000");
+    const bool right = p.x > f.L - kOnEdge, left = p.x < kOnEdge;
+    S.label(p.name, p.x + (right ? 0.03 : left ? -0.03 : 0.0) * f.s, p.y + (right || left ? 0.0 : 0.03 * f.s),
+            "center", "#c00000");
   }
-  data += datablock("probes", probes, 2);
-  plots.push_back("$probes using 1:2 with points pt 7 ps 1.6 lc rgb '#e00000'");
+  layers.data += datablock("probes", probes, 2);
+  layers.plots.push_back("$probes using 1:2 with points pt 7 ps 1.6 lc rgb '#e00000'");
+}
 
-  std::string script = data + S.text() + "plot " + fmt::format("{}", fmt::join(plots, ", \\\n     ")) + "\nunset output\n";
+int draw_layout(const DrawArgs& a) {
+  const geometry::Scene sc = load_scene_or_case(a.scene, a.case_name, a.overrides);
+  const fs::path out = a.out;
+  check_png(out);
+  const LayoutFrame f = layout_frame(sc, a.width);
+  const geometry::Material m = geometry::material(sc);
+  Script S;
+  layout_preamble(S, f, out, sc, m);
+  draw_tank(S, f, sc);
+  for (const auto& b : sc.baffles) draw_baffle(S, f, b, a.particles);
+  PointLayers layers;
+  if (a.particles) add_particle_layers(S, f, sc, layers);
+  add_probe_layer(S, f, sc, layers);
+  const std::string script = layers.data + S.text() + "plot " +
+                             fmt::format("{}", fmt::join(layers.plots, ", \\\n     ")) + "\nunset output\n";
   render(script, part_of(out), out);
   std::printf("%s: %s (%zu baffles, plates %.5f m^2/m, %.4g m)\n", sc.name.c_str(), out.c_str(), sc.baffles.size(),
               m.area, m.length);
@@ -380,20 +431,16 @@ Snapshot read_csv(const fs::path& file) {
   return s;
 }
 
-int draw_snapshot(const DrawArgs& a) {
-  const fs::path file = a.snapshot, out = a.out;
-  check_png(out);
-  const Snapshot s = file.extension() == ".csv" ? read_csv(file) : read_vtp(file);
-  if (s.x.empty()) throw std::runtime_error(fmt::format("{}: no particles", file.string()));
-  double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300, pmax = 0;
-  for (std::size_t i = 0; i < s.x.size(); ++i) {
-    x0 = std::min(x0, s.x[i]);
-    x1 = std::max(x1, s.x[i]);
-    y0 = std::min(y0, s.y[i]);
-    y1 = std::max(y1, s.y[i]);
-    if (s.kind[i] == 0) pmax = std::max(pmax, s.p[i]);
-  }
-  // particle spacing from nearest neighbours of a sample: sets the dot size
+// The snapshot drawing's extent (the particles' bounds, padded), size and dot size.
+struct SnapshotFrame {
+  double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
+  double pmax = 0;  // the fluid's largest pressure
+  int width = 0, height = 0;
+  double point_size = 0;
+};
+
+// Particle spacing from nearest neighbours of a sample: sets the dot size.
+double typical_spacing(const Snapshot& s) {
   std::vector<double> nn;
   const std::size_t stride = std::max<std::size_t>(1, s.x.size() / 200);
   for (std::size_t i = 0; i < s.x.size(); i += stride) {
@@ -403,35 +450,65 @@ int draw_snapshot(const DrawArgs& a) {
     nn.push_back(best);
   }
   std::nth_element(nn.begin(), nn.begin() + static_cast<std::ptrdiff_t>(nn.size() / 2), nn.end());
-  const double spacing = nn[nn.size() / 2];
-  const double pad = 0.04 * std::max(x1 - x0, y1 - y0);
-  x0 -= pad, x1 += pad, y0 -= pad, y1 += pad;
-  const int width = a.width;
-  const int height = static_cast<int>(std::lround(0.86 * width * (y1 - y0) / (x1 - x0))) + 70;
-  const double ps = std::clamp(0.86 * width / (x1 - x0) * spacing / 6.0, 0.08, 1.5);
+  return nn[nn.size() / 2];
+}
 
-  std::string lo = "0", hi = pmax > 0 ? g(pmax) : "1";
-  if (!a.prange.empty()) {
-    const auto c = a.prange.find(':');
-    if (c == std::string::npos) throw std::runtime_error(fmt::format("--prange {}: expected lo:hi", a.prange));
-    lo = a.prange.substr(0, c);
-    hi = a.prange.substr(c + 1);
-    try {
-      if (!(std::stod(hi) > std::stod(lo))) throw std::invalid_argument("order");
-    } catch (const std::exception&) {
-      throw std::runtime_error(fmt::format("--prange {}: expected two numbers lo:hi with lo < hi", a.prange));
-    }
+SnapshotFrame snapshot_frame(const Snapshot& s, int width) {
+  SnapshotFrame f;
+  for (std::size_t i = 0; i < s.x.size(); ++i) {
+    f.x0 = std::min(f.x0, s.x[i]);
+    f.x1 = std::max(f.x1, s.x[i]);
+    f.y0 = std::min(f.y0, s.y[i]);
+    f.y1 = std::max(f.y1, s.y[i]);
+    if (s.kind[i] == 0) f.pmax = std::max(f.pmax, s.p[i]);
   }
-  std::string script = "$fluid << EOD\n";
+  const double spacing = typical_spacing(s);
+  const double pad = 0.04 * std::max(f.x1 - f.x0, f.y1 - f.y0);
+  f.x0 -= pad, f.x1 += pad, f.y0 -= pad, f.y1 += pad;
+  f.width = width;
+  f.height = static_cast<int>(std::lround(0.86 * width * (f.y1 - f.y0) / (f.x1 - f.x0))) + 70;
+  f.point_size = std::clamp(0.86 * width / (f.x1 - f.x0) * spacing / 6.0, 0.08, 1.5);
+  return f;
+}
+
+// The colour range as gnuplot text: --prange lo:hi, checked, or 0 to the
+// fluid's largest pressure.
+std::pair<std::string, std::string> colour_range(const std::string& prange, double pmax) {
+  if (prange.empty()) return {"0", pmax > 0 ? g(pmax) : "1"};
+  const auto c = prange.find(':');
+  if (c == std::string::npos) throw std::runtime_error(fmt::format("--prange {}: expected lo:hi", prange));
+  const std::string lo = prange.substr(0, c), hi = prange.substr(c + 1);
+  try {
+    if (!(std::stod(hi) > std::stod(lo))) throw std::invalid_argument("order");
+  } catch (const std::exception&) {
+    throw std::runtime_error(fmt::format("--prange {}: expected two numbers lo:hi with lo < hi", prange));
+  }
+  return {lo, hi};
+}
+
+// The particles as two gnuplot data blocks: the fluid with its pressure, the
+// walls and baffles with their kind.
+std::string snapshot_data(const Snapshot& s) {
+  std::string data = "$fluid << EOD\n";
   for (std::size_t i = 0; i < s.x.size(); ++i)
-    if (s.kind[i] == 0) script += fmt::format("{} {} {}\n", s.x[i], s.y[i], s.p[i]);
-  script += "EOD\n$solid << EOD\n";
+    if (s.kind[i] == 0) data += fmt::format("{} {} {}\n", s.x[i], s.y[i], s.p[i]);
+  data += "EOD\n$solid << EOD\n";
   for (std::size_t i = 0; i < s.x.size(); ++i)
-    if (s.kind[i] != 0) script += fmt::format("{} {} {}\n", s.x[i], s.y[i], s.kind[i]);
-  script += "EOD\n";
-  script += fmt::format("set terminal pngcairo size {},{} noenhanced font ',11'\n", width, height);
+    if (s.kind[i] != 0) data += fmt::format("{} {} {}\n", s.x[i], s.y[i], s.kind[i]);
+  return data + "EOD\n";
+}
+
+int draw_snapshot(const DrawArgs& a) {
+  const fs::path file = a.snapshot, out = a.out;
+  check_png(out);
+  const Snapshot s = file.extension() == ".csv" ? read_csv(file) : read_vtp(file);
+  if (s.x.empty()) throw std::runtime_error(fmt::format("{}: no particles", file.string()));
+  const SnapshotFrame f = snapshot_frame(s, a.width);
+  const auto [lo, hi] = colour_range(a.prange, f.pmax);
+  std::string script = snapshot_data(s);
+  script += fmt::format("set terminal pngcairo size {},{} noenhanced font ',11'\n", f.width, f.height);
   script += "set output " + gq(part_of(out).string()) + "\n";
-  script += fmt::format("set xrange [{}:{}]\nset yrange [{}:{}]\nset size ratio -1\n", x0, x1, y0, y1);
+  script += fmt::format("set xrange [{}:{}]\nset yrange [{}:{}]\nset size ratio -1\n", f.x0, f.x1, f.y0, f.y1);
   script += "unset key\nset xlabel 'x [m]'\nset ylabel 'y [m]'\nset grid\n";
   script += "set palette defined (0 '#313695', 1 '#4575b4', 2 '#74add1', 3 '#abd9e9', 4 '#fee090', 5 '#fdae61', "
             "6 '#f46d43', 7 '#d73027', 8 '#a50026')\n";
@@ -442,7 +519,7 @@ int draw_snapshot(const DrawArgs& a) {
   script += fmt::format(
       "plot $solid using 1:2:($3 == 1 ? 0x9e9e9e : 0x202020) with points pt 7 ps {0} lc rgb variable, \\\n"
       "     $fluid using 1:2:3 with points pt 7 ps {0} lc palette\nunset output\n",
-      ps);
+      f.point_size);
   render(script, part_of(out), out);
   std::printf("%s: %s (%zu particles%s)\n", file.c_str(), out.c_str(), s.x.size(), when.c_str());
   return 0;
