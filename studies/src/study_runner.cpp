@@ -19,6 +19,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <thread>
+#include <utility>
 #include <fmt/format.h>
 #include "geometry/build.hpp"
 #include "geometry/layout.hpp"
@@ -339,15 +340,24 @@ void write_study_summary(const fs::path& dir, const Study& study, const std::vec
   sph::io::write_text_atomic(dir / "summary.json", j.dump(2) + "\n");
 }
 
-StudyRunResult run_cases(const Study& st, const StudyRunOptions& opt) {
-  const auto log = opt.log ? opt.log : [](const std::string& s) {
-    std::printf("%s\n", s.c_str());
-    std::fflush(stdout);
-  };
-  if (opt.out.empty()) throw std::runtime_error("study: no output folder");
-  if (opt.parallel_cases < 1)
-    throw std::runtime_error(fmt::format("--parallel-cases = {}: must be >= 1", opt.parallel_cases));
+namespace {
 
+using Log = std::function<void(const std::string&)>;
+
+std::string busy_reason(const std::vector<int>& busy) {
+  return fmt::format("being written by process {}", fmt::join(busy, ", "));
+}
+
+// The study's cases resolved to scenes, before anything is written.
+struct ResolvedCases {
+  std::vector<bool> selected;
+  std::vector<std::size_t> order;      // the selected cases' indices, in study order
+  std::vector<geometry::Scene> scenes;
+  std::vector<std::string> invalid;    // why an unselected case cannot be resolved; empty when it can
+  std::vector<std::string> hashes;     // empty for an invalid case
+};
+
+ResolvedCases resolve_cases(const Study& st, const StudyRunOptions& opt) {
   // The selection, in study order; unknown names throw (listing the cases).
   std::set<std::string> wanted;
   for (const auto& c : opt.cases) {
@@ -355,193 +365,256 @@ StudyRunResult run_cases(const Study& st, const StudyRunOptions& opt) {
     wanted.insert(c);
   }
   const std::size_t ncase = st.case_names.size();
-  std::vector<bool> selected(ncase);
-  for (std::size_t i = 0; i < ncase; ++i) selected[i] = opt.cases.empty() || wanted.count(st.case_names[i]);
-
-  // Resolve every case. A selected case that cannot be resolved or built is
-  // an error before anything is written; an unselected one only gets a row
-  // saying why (an override meant for some cases may not suit the others).
-  std::vector<geometry::Scene> scenes(ncase);
-  std::vector<std::string> invalid(ncase);
+  ResolvedCases rc;
+  rc.selected.resize(ncase);
+  for (std::size_t i = 0; i < ncase; ++i) rc.selected[i] = opt.cases.empty() || wanted.count(st.case_names[i]);
+  // A selected case that cannot be resolved or built is an error before
+  // anything is written; an unselected one only gets a row saying why (an
+  // override meant for some cases may not suit the others).
+  rc.scenes.resize(ncase);
+  rc.invalid.resize(ncase);
   for (std::size_t i = 0; i < ncase; ++i) {
     try {
-      scenes[i] = load_study_case(st, st.case_names[i], opt.overrides);
-      if (selected[i]) (void)geometry::build_problem(scenes[i]);
+      rc.scenes[i] = load_study_case(st, st.case_names[i], opt.overrides);
+      if (rc.selected[i]) (void)geometry::build_problem(rc.scenes[i]);
     } catch (const std::exception& e) {
-      if (selected[i]) throw;
-      invalid[i] = one_line(e.what());
+      if (rc.selected[i]) throw;
+      rc.invalid[i] = one_line(e.what());
     }
   }
-  std::vector<std::string> hashes(ncase);
+  rc.hashes.resize(ncase);
   for (std::size_t i = 0; i < ncase; ++i)
-    if (invalid[i].empty()) hashes[i] = scene_hash(scenes[i]);
-
-  StudyRunResult res;
-  std::vector<std::size_t> order;  // selected case indices
+    if (rc.invalid[i].empty()) rc.hashes[i] = scene_hash(rc.scenes[i]);
   for (std::size_t i = 0; i < ncase; ++i)
-    if (selected[i]) order.push_back(i);
-  const std::size_t n = order.size();
-  auto tag = [&](std::size_t k) { return fmt::format("[{}/{}] {}", k + 1, n, st.case_names[order[k]]); };
+    if (rc.selected[i]) rc.order.push_back(i);
+  return rc;
+}
 
-  auto state_of = [&](std::size_t i, std::vector<int>& busy) {
-    const fs::path dir = opt.out / st.case_names[i];
-    busy = processes_writing(dir);
-    return case_state(dir, hashes[i]);
-  };
+// One study's run over its resolved cases: the summary rows of every case and
+// the outcome of each selected one, guarded by one mutex while cases run side
+// by side.
+class CaseRunner {
+ public:
+  CaseRunner(const Study& st, const StudyRunOptions& opt, const ResolvedCases& rc, Log log)
+      : st_(st), opt_(opt), rc_(rc), log_(std::move(log)) {}
 
-  if (opt.dry_run) {
-    for (std::size_t k = 0; k < n; ++k) {
-      const std::size_t i = order[k];
+  StudyRunResult dry_run() const {
+    StudyRunResult res;
+    for (std::size_t k = 0; k < rc_.order.size(); ++k) {
+      const std::size_t i = rc_.order[k];
       std::vector<int> busy;
       const CaseState cs = state_of(i, busy);
-      CaseOutcome o{st.case_names[i], hashes[i], "", cs.status, cs.reason, "", cs.wall_seconds};
+      CaseOutcome o{st_.case_names[i], rc_.hashes[i], "", cs.status, cs.reason, "", cs.wall_seconds};
       if (!busy.empty()) {
         o.action = "busy";
-        o.reason = fmt::format("being written by process {}", fmt::join(busy, ", "));
+        o.reason = busy_reason(busy);
         ++res.busy;
       } else {
         o.action = cs.done ? "would skip" : "would run";
       }
-      log(fmt::format("{}: {}, {} (scene {})", tag(k), o.action, o.reason, hashes[i]));
+      log_(fmt::format("{}: {}, {} (scene {})", tag(k), o.action, o.reason, rc_.hashes[i]));
       res.cases.push_back(o);
     }
     return res;
   }
 
-  prepare_output_dir(opt.out);
-  const StudyLock lock(opt.out);
-  res.summary_csv = opt.out / "summary.csv";
-  res.summary_json = opt.out / "summary.json";
+  StudyRunResult run() {
+    prepare_output_dir(opt_.out);
+    const StudyLock lock(opt_.out);
+    const std::vector<std::size_t> to_run = take_stock();
+    write_study_summary(opt_.out, st_, opt_.overrides, rows_);
+    run_all(to_run);
+    StudyRunResult res = tally();
+    res.summary_csv = opt_.out / "summary.csv";
+    res.summary_json = opt_.out / "summary.json";
+    return res;
+  }
 
-  std::vector<ojson> rows(ncase);
-  std::vector<CaseOutcome> outcome(ncase);
-  std::vector<std::size_t> to_run;  // positions k in order
-  for (std::size_t i = 0; i < ncase; ++i) {
-    const std::string& name = st.case_names[i];
-    const fs::path dir = opt.out / name;
-    if (!invalid[i].empty()) {
-      rows[i] = ojson{{"case", name}, {"status", "invalid"}, {"diagnosis", invalid[i]}};
-      continue;
+ private:
+  std::string tag(std::size_t k) const {
+    return fmt::format("[{}/{}] {}", k + 1, rc_.order.size(), st_.case_names[rc_.order[k]]);
+  }
+
+  CaseState state_of(std::size_t i, std::vector<int>& busy) const {
+    const fs::path dir = opt_.out / st_.case_names[i];
+    busy = processes_writing(dir);
+    return case_state(dir, rc_.hashes[i]);
+  }
+
+  // Every case's row as its folder stands, and each selected case skipped,
+  // left alone (busy) or to run; returns the positions (in order) to run.
+  std::vector<std::size_t> take_stock() {
+    const std::size_t ncase = st_.case_names.size();
+    rows_.assign(ncase, ojson());
+    outcome_.assign(ncase, CaseOutcome());
+    std::vector<std::size_t> to_run;
+    for (std::size_t i = 0; i < ncase; ++i) {
+      const std::string& name = st_.case_names[i];
+      if (!rc_.invalid[i].empty()) {
+        rows_[i] = ojson{{"case", name}, {"status", "invalid"}, {"diagnosis", rc_.invalid[i]}};
+        continue;
+      }
+      std::vector<int> busy;
+      CaseState cs = state_of(i, busy);
+      if (!busy.empty()) cs.done = false;
+      const fs::path dir = opt_.out / name;
+      try {
+        rows_[i] = case_row(name, rc_.scenes[i], dir, !busy.empty() ? "busy" : cs.done ? cs.status : "pending");
+      } catch (const std::exception& e) {
+        // A finished-looking folder whose histories cannot be read is not done.
+        cs.done = false;
+        cs.reason = one_line(e.what());
+        rows_[i] = case_row(name, rc_.scenes[i], dir, "pending");
+      }
+      if (!rc_.selected[i]) continue;
+      const std::size_t k =
+          static_cast<std::size_t>(std::find(rc_.order.begin(), rc_.order.end(), i) - rc_.order.begin());
+      if (sort_case(i, k, cs, busy)) to_run.push_back(k);
     }
-    std::vector<int> busy;
-    CaseState cs = state_of(i, busy);
-    if (!busy.empty()) cs.done = false;
-    try {
-      rows[i] = case_row(name, scenes[i], dir, !busy.empty() ? "busy" : cs.done ? cs.status : "pending");
-    } catch (const std::exception& e) {
-      // A finished-looking folder whose histories cannot be read is not done.
-      cs.done = false;
-      cs.reason = one_line(e.what());
-      rows[i] = case_row(name, scenes[i], dir, "pending");
-    }
-    if (!selected[i]) continue;
-    CaseOutcome& o = outcome[i];
-    o.name = name;
-    o.scene_hash = hashes[i];
+    return to_run;
+  }
+
+  // The outcome of selected case i (at position k) before anything runs;
+  // true when it is to run.
+  bool sort_case(std::size_t i, std::size_t k, const CaseState& cs, const std::vector<int>& busy) {
+    CaseOutcome& o = outcome_[i];
+    o.name = st_.case_names[i];
+    o.scene_hash = rc_.hashes[i];
     o.reason = cs.reason;
-    const std::size_t k = static_cast<std::size_t>(std::find(order.begin(), order.end(), i) - order.begin());
     if (!busy.empty()) {
       o.action = "busy";
-      o.reason = fmt::format("being written by process {}", fmt::join(busy, ", "));
-      log(fmt::format("{}: busy, {}; left alone", tag(k), o.reason));
-    } else if (cs.done) {
-      o.action = "skipped";
-      o.status = cs.status;
-      o.seconds = cs.wall_seconds;
-      o.diagnosis = rows[i].value("diagnosis", std::string());
-      log(fmt::format("{}: skipped, {} earlier (run took {})", tag(k), cs.status, duration(cs.wall_seconds)));
-    } else {
-      to_run.push_back(k);
+      o.reason = busy_reason(busy);
+      log_(fmt::format("{}: busy, {}; left alone", tag(k), o.reason));
+      return false;
     }
+    if (!cs.done) return true;
+    o.action = "skipped";
+    o.status = cs.status;
+    o.seconds = cs.wall_seconds;
+    o.diagnosis = rows_[i].value("diagnosis", std::string());
+    log_(fmt::format("{}: skipped, {} earlier (run took {})", tag(k), cs.status, duration(cs.wall_seconds)));
+    return false;
   }
-  write_study_summary(opt.out, st, opt.overrides, rows);
 
-  std::mutex mu;
-  std::atomic<std::size_t> next{0};
-  std::exception_ptr failure;
-  const bool serial = opt.parallel_cases == 1 || to_run.size() <= 1;
-  auto worker = [&]() {
-    if (opt.threads_per_case > 0) omp_set_num_threads(opt.threads_per_case);
-    while (true) {
-      {
-        std::lock_guard<std::mutex> g(mu);
-        if (failure) return;
-      }
-      const std::size_t q = next.fetch_add(1);
-      if (q >= to_run.size()) return;
-      const std::size_t k = to_run[q];
-      const std::size_t i = order[k];
-      const std::string& name = st.case_names[i];
-      const fs::path dir = opt.out / name;
-      try {
-        // Checked again here: a slosh run may have been started by hand into
-        // this folder while earlier cases ran.
-        const std::vector<int> busy = processes_writing(dir);
-        if (!busy.empty()) {
-          std::lock_guard<std::mutex> g(mu);
-          CaseOutcome& o = outcome[i];
-          o.action = "busy";
-          o.reason = fmt::format("being written by process {}", fmt::join(busy, ", "));
-          rows[i]["status"] = "busy";
-          write_study_summary(opt.out, st, opt.overrides, rows);
-          log(fmt::format("{}: busy, {}; left alone", tag(k), o.reason));
-          continue;
-        }
+  // The cases at positions to_run, one at a time on this thread or
+  // opt.parallel_cases side by side; the first failure stops the rest and is
+  // rethrown.
+  void run_all(const std::vector<std::size_t>& to_run) {
+    std::atomic<std::size_t> next{0};
+    std::exception_ptr failure;
+    const bool serial = opt_.parallel_cases == 1 || to_run.size() <= 1;
+    auto worker = [&]() {
+      if (opt_.threads_per_case > 0) omp_set_num_threads(opt_.threads_per_case);
+      while (true) {
         {
-          std::lock_guard<std::mutex> g(mu);
-          log(fmt::format("{}: running ({})", tag(k), outcome[i].reason));
+          std::lock_guard<std::mutex> g(mu_);
+          if (failure) return;
         }
-        // What an earlier attempt left (partial histories, an old scene's
-        // outputs) must not mix with the new run's files.
-        std::error_code ec;
-        fs::remove_all(dir, ec);
-        if (ec)
-          throw std::runtime_error(
-              fmt::format("case folder {}: cannot remove old outputs ({})", dir.string(), ec.message()));
-        RunOptions ro;
-        ro.out = dir;
-        ro.progress = opt.progress && serial;
-        const RunResult r = run_scene(scenes[i], ro);
-        std::lock_guard<std::mutex> g(mu);
-        CaseOutcome& o = outcome[i];
-        o.action = "ran";
-        o.status = r.status;
-        o.diagnosis = r.diagnosis;
-        o.seconds = r.wall_seconds;
-        rows[i] = case_row(name, scenes[i], dir, r.status);
-        write_study_summary(opt.out, st, opt.overrides, rows);
-        log(fmt::format("{}: ran, {} in {}{}", tag(k), r.status, duration(r.wall_seconds),
-                        r.status == "completed" ? "" : ": " + r.diagnosis));
-      } catch (...) {
-        std::lock_guard<std::mutex> g(mu);
-        if (!failure) failure = std::current_exception();
-        return;
+        const std::size_t q = next.fetch_add(1);
+        if (q >= to_run.size()) return;
+        try {
+          run_case(to_run[q], serial);
+        } catch (...) {
+          std::lock_guard<std::mutex> g(mu_);
+          if (!failure) failure = std::current_exception();
+          return;
+        }
       }
+    };
+    if (serial) {
+      // The worker runs on the caller's thread: give the caller its own
+      // OpenMP setting back afterwards.
+      const int before = omp_get_max_threads();
+      worker();
+      if (opt_.threads_per_case > 0) omp_set_num_threads(before);
+    } else {
+      std::vector<std::thread> pool;
+      const int nt = std::min<int>(opt_.parallel_cases, static_cast<int>(to_run.size()));
+      for (int w = 0; w < nt; ++w) pool.emplace_back(worker);
+      for (auto& th : pool) th.join();
     }
-  };
-  if (serial) {
-    // The worker runs on the caller's thread: give the caller its own
-    // OpenMP setting back afterwards.
-    const int before = omp_get_max_threads();
-    worker();
-    if (opt.threads_per_case > 0) omp_set_num_threads(before);
-  } else {
-    std::vector<std::thread> pool;
-    const int nt = std::min<int>(opt.parallel_cases, static_cast<int>(to_run.size()));
-    for (int w = 0; w < nt; ++w) pool.emplace_back(worker);
-    for (auto& th : pool) th.join();
+    if (failure) std::rethrow_exception(failure);
   }
-  if (failure) std::rethrow_exception(failure);
 
-  for (std::size_t i : order) {
-    const CaseOutcome& o = outcome[i];
-    res.cases.push_back(o);
-    if (o.action == "ran") ++res.ran;
-    if (o.action == "skipped") ++res.skipped;
-    if (o.action == "busy") ++res.busy;
-    if (o.status == "unstable") ++res.unstable;
+  // Run the case at position k into its emptied folder, unless another
+  // process has started writing there; the summary is rewritten after it.
+  void run_case(std::size_t k, bool serial) {
+    const std::size_t i = rc_.order[k];
+    const std::string& name = st_.case_names[i];
+    const fs::path dir = opt_.out / name;
+    // Checked again here: a slosh run may have been started by hand into
+    // this folder while earlier cases ran.
+    const std::vector<int> busy = processes_writing(dir);
+    if (!busy.empty()) {
+      std::lock_guard<std::mutex> g(mu_);
+      CaseOutcome& o = outcome_[i];
+      o.action = "busy";
+      o.reason = busy_reason(busy);
+      rows_[i]["status"] = "busy";
+      write_study_summary(opt_.out, st_, opt_.overrides, rows_);
+      log_(fmt::format("{}: busy, {}; left alone", tag(k), o.reason));
+      return;
+    }
+    {
+      std::lock_guard<std::mutex> g(mu_);
+      log_(fmt::format("{}: running ({})", tag(k), outcome_[i].reason));
+    }
+    // What an earlier attempt left (partial histories, an old scene's
+    // outputs) must not mix with the new run's files.
+    std::error_code ec;
+    fs::remove_all(dir, ec);
+    if (ec) throw std::runtime_error(fmt::format("case folder {}: cannot remove old outputs ({})", dir.string(), ec.message()));
+    RunOptions ro;
+    ro.out = dir;
+    ro.progress = opt_.progress && serial;
+    const RunResult r = run_scene(rc_.scenes[i], ro);
+    std::lock_guard<std::mutex> g(mu_);
+    CaseOutcome& o = outcome_[i];
+    o.action = "ran";
+    o.status = r.status;
+    o.diagnosis = r.diagnosis;
+    o.seconds = r.wall_seconds;
+    rows_[i] = case_row(name, rc_.scenes[i], dir, r.status);
+    write_study_summary(opt_.out, st_, opt_.overrides, rows_);
+    log_(fmt::format("{}: ran, {} in {}{}", tag(k), r.status, duration(r.wall_seconds),
+                     r.status == "completed" ? "" : ": " + r.diagnosis));
   }
-  return res;
+
+  StudyRunResult tally() const {
+    StudyRunResult res;
+    for (std::size_t i : rc_.order) {
+      const CaseOutcome& o = outcome_[i];
+      res.cases.push_back(o);
+      if (o.action == "ran") ++res.ran;
+      if (o.action == "skipped") ++res.skipped;
+      if (o.action == "busy") ++res.busy;
+      if (o.status == "unstable") ++res.unstable;
+    }
+    return res;
+  }
+
+  const Study& st_;
+  const StudyRunOptions& opt_;
+  const ResolvedCases& rc_;
+  Log log_;
+  std::vector<ojson> rows_;
+  std::vector<CaseOutcome> outcome_;
+  std::mutex mu_;
+};
+
+}  // namespace
+
+StudyRunResult run_cases(const Study& st, const StudyRunOptions& opt) {
+  Log log = opt.log ? opt.log : [](const std::string& s) {
+    std::printf("%s\n", s.c_str());
+    std::fflush(stdout);
+  };
+  if (opt.out.empty()) throw std::runtime_error("study: no output folder");
+  if (opt.parallel_cases < 1)
+    throw std::runtime_error(fmt::format("--parallel-cases = {}: must be >= 1", opt.parallel_cases));
+  const ResolvedCases rc = resolve_cases(st, opt);
+  CaseRunner runner(st, opt, rc, std::move(log));
+  return opt.dry_run ? runner.dry_run() : runner.run();
 }
 
 }  // namespace studies
