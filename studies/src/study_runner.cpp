@@ -238,19 +238,10 @@ History read_history(const fs::path& csv) {
   return h;
 }
 
-ojson case_row(const std::string& case_name, const geometry::Scene& scene, const fs::path& dir,
-               const std::string& status) {
-  ojson row;
-  row["case"] = case_name;
-  row["status"] = status;
-  row["scene_hash"] = scene_hash(scene);
-  row["dx"] = scene.dx;
-  nlohmann::json s;
-  const bool done = status == "completed" || status == "unstable";
-  if (done) {
-    std::ifstream f(dir / "summary.json");
-    s = nlohmann::json::parse(f);
-  }
+namespace {
+
+// The run's own facts from its summary.json (s), when it finished.
+void put_run_facts(ojson& row, const nlohmann::json& s, bool done, const std::string& status) {
   auto fact = [&](const char* key) -> ojson {
     if (!done || !s.contains(key)) return nullptr;
     return ojson::parse(s[key].dump());
@@ -266,12 +257,15 @@ ojson case_row(const std::string& case_name, const geometry::Scene& scene, const
     row["guarded"] = ojson::parse(s["health"]["guarded"].dump());
   else
     row["guarded"] = status == "completed" ? ojson(0) : ojson(nullptr);
+}
+
+// What the scene says: motion, filling, excitation period, baffles and their material.
+void put_scene_facts(ojson& row, const geometry::Scene& scene, double period) {
   row["motion"] = scene.motion.type;
   row["amplitude_deg"] = scene.motion.amplitude_deg;
   row["omega"] = scene.motion.omega;
   row["depth"] = scene.fluid.depth ? ojson(*scene.fluid.depth) : ojson(nullptr);
   row["filling"] = scene.fluid.depth ? ojson(*scene.fluid.depth / scene.tank.height) : ojson(nullptr);
-  const double period = excitation_period(scene);
   row["period"] = period;
   row["filter_hz"] = scene.peak_filter_hz;
   std::string types;
@@ -283,9 +277,10 @@ ojson case_row(const std::string& case_name, const geometry::Scene& scene, const
   const geometry::Material m = geometry::material(scene);
   row["baffle_area"] = m.area;
   row["baffle_length"] = m.length;
-  row["diagnosis"] = done && s.contains("diagnosis") ? s["diagnosis"].get<std::string>() : std::string();
-  if (!done) return row;
+}
 
+// The peak statistics of every probe and load history the run wrote.
+void put_peak_columns(ojson& row, const geometry::Scene& scene, const fs::path& dir, double period) {
   const PeakSettings ps = peak_settings(scene);
   const History probes = read_history(dir / "probes.csv");
   for (std::size_t k = 0; k < probes.names.size(); ++k)
@@ -307,6 +302,28 @@ ojson case_row(const std::string& case_name, const geometry::Scene& scene, const
       put_series(row, name + "_neg", loads.t, neg, period, ps);
     }
   }
+}
+
+}  // namespace
+
+ojson case_row(const std::string& case_name, const geometry::Scene& scene, const fs::path& dir,
+               const std::string& status) {
+  ojson row;
+  row["case"] = case_name;
+  row["status"] = status;
+  row["scene_hash"] = scene_hash(scene);
+  row["dx"] = scene.dx;
+  nlohmann::json s;
+  const bool done = status == "completed" || status == "unstable";
+  if (done) {
+    std::ifstream f(dir / "summary.json");
+    s = nlohmann::json::parse(f);
+  }
+  put_run_facts(row, s, done, status);
+  const double period = excitation_period(scene);
+  put_scene_facts(row, scene, period);
+  row["diagnosis"] = done && s.contains("diagnosis") ? s["diagnosis"].get<std::string>() : std::string();
+  if (done) put_peak_columns(row, scene, dir, period);
   return row;
 }
 
