@@ -119,16 +119,8 @@ void print_row(const char* label, int threads, const Sample& s, double base) {
   std::fflush(stdout);
 }
 
-int cmd_bench(const BenchArgs& a) {
-  const std::string file = a.scene.empty() ? source_root() + "/studies/paper/case01.yaml" : a.scene;
-  geometry::Scene scene = geometry::load_scene(file);
-  scene.time.end = 1e9;  // the benchmark decides how many steps
-  nlohmann::json out;
-  out["scene"] = file;
-  out["steps"] = a.steps;
-  out["repeat"] = a.repeat;
-  std::printf("%-10s %7s %10s %12s %8s %9s   phase shares: motion neighbours wall-p fluid integrate shepard\n",
-              "case", "threads", "particles", "p-steps/s", "ratio", "B/part");
+// Case 1 at each thread count, from rest or from its sloshing state.
+void time_case01(const geometry::Scene& scene, const BenchArgs& a, nlohmann::json& out) {
   std::optional<sph::Solver> warm;
   if (a.warm > 0) {
     // Advance case 1 into sloshing once; every timing starts from this state.
@@ -143,74 +135,109 @@ int cmd_bench(const BenchArgs& a) {
     print_row(a.warm > 0 ? "case01*" : "case01", nt, s, base);
     out["case01"].push_back(to_json(s, nt));
   }
-  // Per thread count, the scaling tanks' (fluid, dummy, seconds per step).
-  std::vector<std::vector<std::array<double, 3>>> fit(a.threads.size());
-  if (a.scaling) {
-    // The same tank and filling at finer and coarser spacing: about 1e3 to 1e6
-    // particles. Steps per size keep each timing to a few seconds.
-    for (double target : {1e3, 1e4, 1e5, 1e6}) {
-      geometry::Scene g = scene;
-      // particles ~ (L + 8dx)(H + 8dx)/dx^2 - (L H - fluid): solve roughly for dx
-      const double area = g.tank.length * g.tank.height;
-      double dx = std::sqrt(area / target);
-      for (int it = 0; it < 30; ++it) {
-        const double n_wall = ((g.tank.length + 2 * g.tank.wall_layers * dx) * (g.tank.height + 2 * g.tank.wall_layers * dx) - area) / (dx * dx);
-        const double n_fluid = g.tank.length * g.fluid.depth.value_or(0.12) / (dx * dx);
-        dx *= std::sqrt((n_wall + n_fluid) / target);
-      }
-      g.dx = dx;
-      g.time.dt = 0.9 * g.time.cfl * g.physics.h_factor * dx / g.physics.c0;
-      const long steps = std::max<long>(5, static_cast<long>(3e7 / target));
-      double base_t = 0;
-      for (std::size_t ti = 0; ti < a.threads.size(); ++ti) {
-        const int nt = a.threads[ti];
-        const Sample s = time_scene(g, nt, steps, target >= 1e6 ? 1 : a.repeat);
-        const double nf = static_cast<double>(s.fluid), nw = static_cast<double>(s.particles - s.fluid);
-        fit[ti].push_back({nf, nw, static_cast<double>(s.particles) / s.rate});
-        if (base_t == 0) base_t = s.rate;
-        print_row(fmt::format("{:.0e}", target).c_str(), nt, s, base_t);
-        nlohmann::json j = to_json(s, nt);
-        j["dx"] = dx;
-        j["steps"] = steps;
-        out["scaling"].push_back(j);
-      }
-    }
+}
+
+// The same tank and filling at the spacing that gives about `target` particles.
+geometry::Scene scaled_scene(const geometry::Scene& scene, double target) {
+  geometry::Scene g = scene;
+  // particles ~ (L + 8dx)(H + 8dx)/dx^2 - (L H - fluid): solve roughly for dx
+  const double area = g.tank.length * g.tank.height;
+  double dx = std::sqrt(area / target);
+  for (int it = 0; it < 30; ++it) {
+    const double n_wall = ((g.tank.length + 2 * g.tank.wall_layers * dx) * (g.tank.height + 2 * g.tank.wall_layers * dx) - area) / (dx * dx);
+    const double n_fluid = g.tank.length * g.fluid.depth.value_or(0.12) / (dx * dx);
+    dx *= std::sqrt((n_wall + n_fluid) / target);
   }
-  if (a.scaling) {
-    // Is one step linear in the particle counts? The cost per particle-step
-    // from the smallest to the largest tank, counting all particles and fluid
-    // particles only, and a least-squares fit t = a N_fluid + b N_dummy with
-    // the worst relative misfit: dummies cost far less than fluid, and the
-    // small tanks are mostly dummies.
+  g.dx = dx;
+  g.time.dt = 0.9 * g.time.cfl * g.physics.h_factor * dx / g.physics.c0;
+  return g;
+}
+
+// Per thread count, the scaling tanks' (fluid, dummy, seconds per step).
+using CostPoints = std::vector<std::vector<std::array<double, 3>>>;
+
+// Tanks of about 1e3 to 1e6 particles at each thread count. Steps per size
+// keep each timing to a few seconds.
+CostPoints time_scaling(const geometry::Scene& scene, const BenchArgs& a, nlohmann::json& out) {
+  CostPoints fit(a.threads.size());
+  for (double target : {1e3, 1e4, 1e5, 1e6}) {
+    const geometry::Scene g = scaled_scene(scene, target);
+    const long steps = std::max<long>(5, static_cast<long>(3e7 / target));
+    double base_t = 0;
     for (std::size_t ti = 0; ti < a.threads.size(); ++ti) {
-      const auto& v = fit[ti];
-      if (v.size() < 2) continue;
-      const auto& lo = v.front();
-      const auto& hi = v.back();
-      const double all = (hi[2] / (hi[0] + hi[1])) / (lo[2] / (lo[0] + lo[1]));
-      const double per_fluid = (hi[2] / hi[0]) / (lo[2] / lo[0]);
-      // Normal equations, each row weighted by 1/t so the misfit is relative.
-      double s00 = 0, s01 = 0, s11 = 0, r0 = 0, r1 = 0;
-      for (const auto& e : v) {
-        const double w = 1.0 / (e[2] * e[2]);
-        s00 += w * e[0] * e[0]; s01 += w * e[0] * e[1]; s11 += w * e[1] * e[1];
-        r0 += w * e[0] * e[2]; r1 += w * e[1] * e[2];
-      }
-      const double det = s00 * s11 - s01 * s01;
-      const double ca = (r0 * s11 - r1 * s01) / det, cb = (s00 * r1 - s01 * r0) / det;
-      double worst = 0;
-      for (const auto& e : v) worst = std::max(worst, std::abs(ca * e[0] + cb * e[1] - e[2]) / e[2]);
-      std::printf("%d threads: cost per particle-step, largest / smallest tank: %.2f (all particles), %.2f (fluid "
-                  "particles); step = %.3g s x N_fluid + %.3g s x N_dummy, worst misfit %.0f%%\n",
-                  a.threads[ti], all, per_fluid, ca, cb, 100 * worst);
-      out["linear_fit"].push_back({{"threads", a.threads[ti]},
-                                   {"cost_ratio_all_particles", all},
-                                   {"cost_ratio_fluid_particles", per_fluid},
-                                   {"seconds_per_fluid_particle_step", ca},
-                                   {"seconds_per_dummy_particle_step", cb},
-                                   {"worst_relative_misfit", worst}});
+      const int nt = a.threads[ti];
+      const Sample s = time_scene(g, nt, steps, target >= 1e6 ? 1 : a.repeat);
+      const double nf = static_cast<double>(s.fluid), nw = static_cast<double>(s.particles - s.fluid);
+      fit[ti].push_back({nf, nw, static_cast<double>(s.particles) / s.rate});
+      if (base_t == 0) base_t = s.rate;
+      print_row(fmt::format("{:.0e}", target).c_str(), nt, s, base_t);
+      nlohmann::json j = to_json(s, nt);
+      j["dx"] = g.dx;
+      j["steps"] = steps;
+      out["scaling"].push_back(j);
     }
   }
+  return fit;
+}
+
+// A least-squares fit t = a N_fluid + b N_dummy, each row weighted by 1/t so
+// the misfit is relative, and its worst relative misfit.
+struct CostFit {
+  double per_fluid = 0, per_dummy = 0, worst = 0;
+};
+
+CostFit fit_costs(const std::vector<std::array<double, 3>>& v) {
+  double s00 = 0, s01 = 0, s11 = 0, r0 = 0, r1 = 0;
+  for (const auto& e : v) {
+    const double w = 1.0 / (e[2] * e[2]);
+    s00 += w * e[0] * e[0]; s01 += w * e[0] * e[1]; s11 += w * e[1] * e[1];
+    r0 += w * e[0] * e[2]; r1 += w * e[1] * e[2];
+  }
+  const double det = s00 * s11 - s01 * s01;
+  CostFit f;
+  f.per_fluid = (r0 * s11 - r1 * s01) / det;
+  f.per_dummy = (s00 * r1 - s01 * r0) / det;
+  for (const auto& e : v) f.worst = std::max(f.worst, std::abs(f.per_fluid * e[0] + f.per_dummy * e[1] - e[2]) / e[2]);
+  return f;
+}
+
+// Is one step linear in the particle counts? The cost per particle-step from
+// the smallest to the largest tank, counting all particles and fluid
+// particles only, and the fit: dummies cost far less than fluid, and the
+// small tanks are mostly dummies.
+void report_linearity(const BenchArgs& a, const CostPoints& points, nlohmann::json& out) {
+  for (std::size_t ti = 0; ti < a.threads.size(); ++ti) {
+    const auto& v = points[ti];
+    if (v.size() < 2) continue;
+    const auto& lo = v.front();
+    const auto& hi = v.back();
+    const double all = (hi[2] / (hi[0] + hi[1])) / (lo[2] / (lo[0] + lo[1]));
+    const double per_fluid = (hi[2] / hi[0]) / (lo[2] / lo[0]);
+    const CostFit f = fit_costs(v);
+    std::printf("%d threads: cost per particle-step, largest / smallest tank: %.2f (all particles), %.2f (fluid "
+                "particles); step = %.3g s x N_fluid + %.3g s x N_dummy, worst misfit %.0f%%\n",
+                a.threads[ti], all, per_fluid, f.per_fluid, f.per_dummy, 100 * f.worst);
+    out["linear_fit"].push_back({{"threads", a.threads[ti]},
+                                 {"cost_ratio_all_particles", all},
+                                 {"cost_ratio_fluid_particles", per_fluid},
+                                 {"seconds_per_fluid_particle_step", f.per_fluid},
+                                 {"seconds_per_dummy_particle_step", f.per_dummy},
+                                 {"worst_relative_misfit", f.worst}});
+  }
+}
+
+int cmd_bench(const BenchArgs& a) {
+  const std::string file = a.scene.empty() ? source_root() + "/studies/paper/case01.yaml" : a.scene;
+  geometry::Scene scene = geometry::load_scene(file);
+  scene.time.end = 1e9;  // the benchmark decides how many steps
+  nlohmann::json out;
+  out["scene"] = file;
+  out["steps"] = a.steps;
+  out["repeat"] = a.repeat;
+  std::printf("%-10s %7s %10s %12s %8s %9s   phase shares: motion neighbours wall-p fluid integrate shepard\n",
+              "case", "threads", "particles", "p-steps/s", "ratio", "B/part");
+  time_case01(scene, a, out);
+  if (a.scaling) report_linearity(a, time_scaling(scene, a, out), out);
   if (a.warm > 0) std::printf("case01*: timed from the sloshing state at t = %g s\n", a.warm);
   if (!a.json.empty()) {
     std::ofstream f(a.json);
