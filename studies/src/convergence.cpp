@@ -54,97 +54,114 @@ std::string cell(double v, const char* f = "{:.1f}") {
   return std::isfinite(v) ? fmt::format(fmt::runtime(f), v) : std::string("-");
 }
 
-}  // namespace
-
-json convergence_table(const std::vector<json>& summaries) {
-  json table;
+// Coarse to fine; an adaptive run after the fixed-step run of its spacing.
+std::vector<const json*> coarse_to_fine(const std::vector<json>& summaries) {
   std::vector<const json*> rows;
   for (const auto& s : summaries) rows.push_back(&s);
-  // Coarse to fine; an adaptive run after the fixed-step run of its spacing.
   std::sort(rows.begin(), rows.end(), [](const json* a, const json* b) {
     const double da = (*a)["dx"], db = (*b)["dx"];
     if (da != db) return da > db;
     return !(*a)["dt"].is_string() && (*b)["dt"].is_string();
   });
+  return rows;
+}
+
+// The probes with peaks in any run, in order of first appearance.
+std::vector<std::string> probes_with_peaks(const std::vector<const json*>& rows) {
+  std::vector<std::string> names;
+  for (const json* r : rows)
+    for (const auto& [name, pj] : (*r)["probes"].items())
+      if (chosen(pj).contains("peaks") && std::find(names.begin(), names.end(), name) == names.end())
+        names.push_back(name);
+  return names;
+}
+
+// One probe of one run: its peaks, their errors against the reference, and
+// the mean peak and first peak against the finest run's.
+json probe_entry(const json& s, const std::string& name, const json* finest) {
+  const json& pj = chosen(s["probes"][name]);
+  json p;
+  json values = json::array();
+  for (const auto& pk : pj["peaks"]) values.push_back(pk["value"]);
+  p["peaks"] = values;
+  p["mean_peak"] = pj["mean_peak"];
+  if (pj.contains("reference_peaks")) {
+    p["error_vs_reference_pct"] = pj["reference_peaks"].value("mean_abs_error_pct", json(nullptr));
+    p["mean_error_vs_reference_pct"] = pj["reference_peaks"].value("mean_peak_error_pct", json(nullptr));
+  }
+  if (s["probes"][name].contains("reference_series")) p["series_nrms"] = s["probes"][name]["reference_series"]["nrms"];
+  if (finest && (*finest)["probes"].contains(name)) {
+    const json& fj = chosen((*finest)["probes"][name]);
+    const double mf = num_or_nan(fj, "mean_peak"), m = num_or_nan(pj, "mean_peak");
+    if (std::isfinite(mf) && mf != 0 && std::isfinite(m)) p["mean_vs_finest_pct"] = 100.0 * (m - mf) / mf;
+    if (!fj["peaks"].empty() && !pj["peaks"].empty()) {
+      const double f1 = fj["peaks"][0]["value"], v1 = pj["peaks"][0]["value"];
+      p["peak1_vs_finest_pct"] = 100.0 * (v1 - f1) / f1;
+    }
+  }
+  return p;
+}
+
+json convergence_row(const json& s, const std::vector<std::string>& probe_names, const json* finest) {
+  json row = {{"dx", s["dx"]},
+              {"dt", s["dt"]},
+              {"status", s["status"]},
+              {"particles", s["particles"]},
+              {"fluid_particles", s["fluid_particles"]},
+              {"steps", s["steps"]},
+              {"wall_seconds", s["wall_seconds"]},
+              {"particle_steps_per_second", s["particle_steps_per_second"]},
+              {"threads", s["threads"]}};
+  if (s.contains("dt_range")) row["dt_range"] = s["dt_range"];
+  if (s.contains("diagnosis")) row["diagnosis"] = s["diagnosis"];
+  json probes = json::object();
+  for (const auto& name : probe_names)
+    if (s["probes"].contains(name)) probes[name] = probe_entry(s, name, finest);
+  row["probes"] = probes;
+  return row;
+}
+
+// Observed order per probe from the three finest completed fixed-step runs.
+json observed_orders(const json& rows, const std::vector<std::string>& probe_names) {
+  std::vector<const json*> fixed;
+  for (const auto& row : rows)
+    if (!row["dt"].is_string() && row["status"] == "completed") fixed.push_back(&row);
+  json order = json::object();
+  if (fixed.size() < 3) return order;
+  const json &c = *fixed[fixed.size() - 3], &m = *fixed[fixed.size() - 2], &f = *fixed.back();
+  for (const auto& name : probe_names) {
+    auto get = [&](const json& row, const char* what) {
+      const json& p = row["probes"].contains(name) ? row["probes"][name] : json();
+      if (std::string(what) == "mean") return num_or_nan(p, "mean_peak");
+      return p.contains("peaks") && !p["peaks"].empty() ? p["peaks"][0].get<double>()
+                                                        : std::numeric_limits<double>::quiet_NaN();
+    };
+    json o;
+    for (const char* what : {"mean", "peak1"}) {
+      const double p = observed_order(f["dx"], m["dx"], c["dx"], get(f, what), get(m, what), get(c, what));
+      o[std::string(what) == "mean" ? "mean_peak" : "peak1"] = std::isfinite(p) ? json(p) : json(nullptr);
+    }
+    o["from_dx"] = {c["dx"], m["dx"], f["dx"]};
+    order[name] = o;
+  }
+  return order;
+}
+
+}  // namespace
+
+json convergence_table(const std::vector<json>& summaries) {
+  const std::vector<const json*> rows = coarse_to_fine(summaries);
   const json* finest = nullptr;
   for (const json* r : rows)
     if (!(*r)["dt"].is_string() && (*r)["status"] == "completed") finest = r;
-  std::vector<std::string> probe_names;
-  for (const json* r : rows)
-    for (const auto& [name, pj] : (*r)["probes"].items())
-      if (chosen(pj).contains("peaks") &&
-          std::find(probe_names.begin(), probe_names.end(), name) == probe_names.end())
-        probe_names.push_back(name);
+  const std::vector<std::string> probe_names = probes_with_peaks(rows);
+  json table;
   table["probes"] = probe_names;
   table["finest_dx"] = finest ? json((*finest)["dx"]) : json(nullptr);
   json out_rows = json::array();
-  for (const json* r : rows) {
-    const json& s = *r;
-    json row = {{"dx", s["dx"]},
-                {"dt", s["dt"]},
-                {"status", s["status"]},
-                {"particles", s["particles"]},
-                {"fluid_particles", s["fluid_particles"]},
-                {"steps", s["steps"]},
-                {"wall_seconds", s["wall_seconds"]},
-                {"particle_steps_per_second", s["particle_steps_per_second"]},
-                {"threads", s["threads"]}};
-    if (s.contains("dt_range")) row["dt_range"] = s["dt_range"];
-    if (s.contains("diagnosis")) row["diagnosis"] = s["diagnosis"];
-    json probes = json::object();
-    for (const auto& name : probe_names) {
-      if (!s["probes"].contains(name)) continue;
-      const json& pj = chosen(s["probes"][name]);
-      json p;
-      json values = json::array();
-      for (const auto& pk : pj["peaks"]) values.push_back(pk["value"]);
-      p["peaks"] = values;
-      p["mean_peak"] = pj["mean_peak"];
-      if (pj.contains("reference_peaks")) {
-        p["error_vs_reference_pct"] = pj["reference_peaks"].value("mean_abs_error_pct", json(nullptr));
-        p["mean_error_vs_reference_pct"] = pj["reference_peaks"].value("mean_peak_error_pct", json(nullptr));
-      }
-      if (s["probes"][name].contains("reference_series"))
-        p["series_nrms"] = s["probes"][name]["reference_series"]["nrms"];
-      if (finest && (*finest)["probes"].contains(name)) {
-        const json& fj = chosen((*finest)["probes"][name]);
-        const double mf = num_or_nan(fj, "mean_peak"), m = num_or_nan(pj, "mean_peak");
-        if (std::isfinite(mf) && mf != 0 && std::isfinite(m)) p["mean_vs_finest_pct"] = 100.0 * (m - mf) / mf;
-        if (!fj["peaks"].empty() && !pj["peaks"].empty()) {
-          const double f1 = fj["peaks"][0]["value"], v1 = pj["peaks"][0]["value"];
-          p["peak1_vs_finest_pct"] = 100.0 * (v1 - f1) / f1;
-        }
-      }
-      probes[name] = p;
-    }
-    row["probes"] = probes;
-    out_rows.push_back(row);
-  }
+  for (const json* r : rows) out_rows.push_back(convergence_row(*r, probe_names, finest));
   table["rows"] = out_rows;
-  // Observed order from the three finest completed fixed-step runs.
-  std::vector<const json*> fixed;
-  for (const auto& row : table["rows"])
-    if (!row["dt"].is_string() && row["status"] == "completed") fixed.push_back(&row);
-  json order = json::object();
-  if (fixed.size() >= 3) {
-    const json &c = *fixed[fixed.size() - 3], &m = *fixed[fixed.size() - 2], &f = *fixed.back();
-    for (const auto& name : probe_names) {
-      auto get = [&](const json& row, const char* what) {
-        const json& p = row["probes"].contains(name) ? row["probes"][name] : json();
-        if (std::string(what) == "mean") return num_or_nan(p, "mean_peak");
-        return p.contains("peaks") && !p["peaks"].empty() ? p["peaks"][0].get<double>()
-                                                          : std::numeric_limits<double>::quiet_NaN();
-      };
-      json o;
-      for (const char* what : {"mean", "peak1"}) {
-        const double p = observed_order(f["dx"], m["dx"], c["dx"], get(f, what), get(m, what), get(c, what));
-        o[std::string(what) == "mean" ? "mean_peak" : "peak1"] = std::isfinite(p) ? json(p) : json(nullptr);
-      }
-      o["from_dx"] = {c["dx"], m["dx"], f["dx"]};
-      order[name] = o;
-    }
-  }
-  table["order"] = order;
+  table["order"] = observed_orders(table["rows"], probe_names);
   return table;
 }
 
