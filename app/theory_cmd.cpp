@@ -27,8 +27,8 @@ void add_theory_options(CLI::App& sub, TheoryArgs& a) {
   sub.add_option("--csv", a.csv, "also write t and each probe's pressure here");
 }
 
-int cmd_theory(const TheoryArgs& a) {
-  const geometry::Scene s = load_scene_or_case(a.scene, a.case_name, a.overrides);
+// The theory's input from a rolling scene filled to a depth; throws for any other.
+studies::LinearRollInput roll_input(const geometry::Scene& s, int modes) {
   if (s.motion.type != "roll")
     throw std::invalid_argument(fmt::format("motion.type = {}: linear roll theory needs 'roll'", s.motion.type));
   if (!s.fluid.depth)
@@ -53,29 +53,31 @@ int cmd_theory(const TheoryArgs& a) {
   in.g = s.physics.g;
   in.rho = s.physics.rho0;
   in.t_end = s.time.end;
-  in.modes = a.modes;
-  std::vector<studies::LinearRollProbe> probes;
-  for (const auto& p : s.probes) probes.push_back({p.name, p.x, p.y, {}, {}, 0.0});
-  if (probes.empty()) throw std::invalid_argument("probes: the scene has none");
-  // Write the CSV only once it is complete: no half file on a bad path.
-  const auto r = studies::linear_roll(in, probes);
-  if (!a.csv.empty()) {
-    const std::filesystem::path tmp = a.csv + ".partial";
-    {
-      std::ofstream f(tmp);
-      if (!f) throw std::runtime_error(fmt::format("--csv {}: cannot write", a.csv));
-      f << "t";
-      for (const auto& p : r.probes) f << "," << p.name;
+  in.modes = modes;
+  return in;
+}
+
+// t and each probe's pressure, every tenth sample. Written only once it is
+// complete: no half file on a bad path.
+void write_theory_csv(const studies::LinearRollResult& r, const std::string& csv) {
+  const std::filesystem::path tmp = csv + ".partial";
+  {
+    std::ofstream f(tmp);
+    if (!f) throw std::runtime_error(fmt::format("--csv {}: cannot write", csv));
+    f << "t";
+    for (const auto& p : r.probes) f << "," << p.name;
+    f << "\n";
+    for (std::size_t k = 0; k < r.t.size(); k += 10) {
+      f << fmt::format("{:.5f}", r.t[k]);
+      for (const auto& p : r.probes) f << fmt::format(",{:.3f}", p.p[k]);
       f << "\n";
-      for (std::size_t k = 0; k < r.t.size(); k += 10) {
-        f << fmt::format("{:.5f}", r.t[k]);
-        for (const auto& p : r.probes) f << fmt::format(",{:.3f}", p.p[k]);
-        f << "\n";
-      }
-      if (!f) throw std::runtime_error(fmt::format("--csv {}: write failed", a.csv));
     }
-    std::filesystem::rename(tmp, a.csv);
+    if (!f) throw std::runtime_error(fmt::format("--csv {}: write failed", csv));
   }
+  std::filesystem::rename(tmp, csv);
+}
+
+void print_theory(const studies::LinearRollInput& in, const studies::LinearRollResult& r) {
   const double w1 = studies::natural_frequency(in);
   fmt::print("linear potential-flow roll response from rest, no damping ({} modes): theta0 {} deg, omega {} rad/s "
              "(omega_1 = {:.3f}), D = {} m, {} s\n",
@@ -91,6 +93,17 @@ int cmd_theory(const TheoryArgs& a) {
     for (double v : p.period_max) list += fmt::format("{}{:.0f}", list.empty() ? "" : ", ", v);
     fmt::print("| {} | {:.0f} | {:.0f} | {} |\n", p.name, p.quasi_static, mean, list);
   }
+}
+
+int cmd_theory(const TheoryArgs& a) {
+  const geometry::Scene s = load_scene_or_case(a.scene, a.case_name, a.overrides);
+  const studies::LinearRollInput in = roll_input(s, a.modes);
+  std::vector<studies::LinearRollProbe> probes;
+  for (const auto& p : s.probes) probes.push_back({p.name, p.x, p.y, {}, {}, 0.0});
+  if (probes.empty()) throw std::invalid_argument("probes: the scene has none");
+  const auto r = studies::linear_roll(in, probes);
+  if (!a.csv.empty()) write_theory_csv(r, a.csv);
+  print_theory(in, r);
   return 0;
 }
 
