@@ -120,7 +120,7 @@ TEST_CASE("study: an unknown case, a bad study and a scene are told apart", "[st
   try {
     (void)studies::load_study_case(f, "case99");
     FAIL("no error for an unknown case");
-  } catch (const geometry::SceneError& e) {
+  } catch (const studies::StudyFileError& e) {
     const std::string msg = e.what();
     CHECK(msg.find('\n') == std::string::npos);
     CHECK_THAT(msg, Contains("no case 'case99'") && Contains("cases: plain, slow, deep, still, fin"));

@@ -19,146 +19,48 @@
 
 #include "geometry/layout.hpp"
 #include "geometry/motion_table.hpp"
+#include "geometry/yaml_reader.hpp"
 
 namespace geometry {
 namespace {
 
 namespace fs = std::filesystem;
 
-// One line, always: a stray newline (from yaml-cpp or a file name) would break
-// the one-line contract, so it becomes a space.
-[[noreturn]] void fail(std::string msg) {
-  std::replace(msg.begin(), msg.end(), '\n', ' ');
-  std::replace(msg.begin(), msg.end(), '\r', ' ');
-  throw SceneError("scene: " + msg);
+[[noreturn]] void raise_scene_error(const std::string& message) { throw SceneError(message); }
+
+const YamlReader& scene_reader() {
+  static const YamlReader reader("scene", raise_scene_error);
+  return reader;
 }
 
-std::string join(const std::string& path, const std::string& key) {
-  return path.empty() ? key : path + "." + key;
-}
-
-std::string item(const std::string& path, std::size_t i) { return fmt::format("{}[{}]", path, i); }
-
-std::string num(double v) { return fmt::format("{}", v); }
-
-// A node as the user wrote it, shortened, for messages.
-std::string show(const YAML::Node& n) {
-  std::string s;
-  if (!n.IsDefined() || n.IsNull()) return "(empty)";
-  if (n.IsScalar()) {
-    s = "'" + n.Scalar() + "'";
-  } else {
-    YAML::Emitter e;
-    e << YAML::Flow << n;
-    s = e.c_str();
-  }
-  if (s.size() > 60) s = s.substr(0, 57) + "...";
-  return s;
-}
-
+// The section parsers' names for the shared reader (geometry/yaml_reader.hpp).
+[[noreturn]] void fail(std::string msg) { scene_reader().fail(std::move(msg)); }
+std::string join(const std::string& path, const std::string& key) { return key_path(path, key); }
+std::string item(const std::string& path, std::size_t i) { return item_path(path, i); }
+std::string num(double v) { return shown(v); }
+std::string show(const YAML::Node& n) { return shown(n); }
 [[noreturn]] void bad_type(const std::string& path, const YAML::Node& n, const char* expected) {
-  fail(fmt::format("{} = {}: expected {}", path, show(n), expected));
+  scene_reader().bad_type(path, n, expected);
 }
-
 [[noreturn]] void bad_value(const std::string& path, double v, const std::string& why) {
-  fail(fmt::format("{} = {}: {}", path, num(v), why));
+  scene_reader().bad_value(path, v, why);
 }
+double as_double(const YAML::Node& n, const std::string& path) { return scene_reader().number(n, path); }
+std::string as_string(const YAML::Node& n, const std::string& path) { return scene_reader().string(n, path); }
+std::string as_name(const YAML::Node& n, const std::string& path) { return scene_reader().name(n, path); }
+YAML::Node sequence(const YAML::Node& n, const std::string& path) { return scene_reader().sequence(n, path); }
+
+// A map section of the scene with a closed set of keys.
+class Section : public YamlMap {
+ public:
+  Section(const YAML::Node& node, std::string path, std::initializer_list<const char*> allowed)
+      : YamlMap(scene_reader(), node, std::move(path), allowed) {}
+};
 
 std::string_view trim(std::string_view s) {
   while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
   while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) s.remove_suffix(1);
   return s;
-}
-
-// Numbers are parsed with from_chars (locale independent, whole string
-// consumed; no octal surprise for "010").
-double as_double(const YAML::Node& n, const std::string& path) {
-  if (!n.IsScalar()) bad_type(path, n, "a number");
-  std::string_view s = trim(n.Scalar());
-  if (!s.empty() && s.front() == '+') s.remove_prefix(1);
-  double v = 0.0;
-  auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
-  if (s.empty() || ec != std::errc() || p != s.data() + s.size() || !std::isfinite(v)) {
-    std::string lower(s);
-    std::transform(lower.begin(), lower.end(), lower.begin(), [](unsigned char c) { return std::tolower(c); });
-    const bool special = lower.find("inf") != std::string::npos || lower.find("nan") != std::string::npos;
-    bad_type(path, n, special ? "a finite number" : "a number");
-  }
-  return v;
-}
-
-int as_int(const YAML::Node& n, const std::string& path) {
-  if (!n.IsScalar()) bad_type(path, n, "an integer");
-  std::string_view s = trim(n.Scalar());
-  if (!s.empty() && s.front() == '+') s.remove_prefix(1);
-  int v = 0;
-  auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
-  if (s.empty() || ec != std::errc() || p != s.data() + s.size()) bad_type(path, n, "an integer");
-  return v;
-}
-
-bool as_bool(const YAML::Node& n, const std::string& path) {
-  bool v = false;
-  if (!n.IsScalar() || !YAML::convert<bool>::decode(n, v)) bad_type(path, n, "true or false");
-  return v;
-}
-
-std::string as_string(const YAML::Node& n, const std::string& path) {
-  if (!n.IsScalar()) bad_type(path, n, "a string");
-  return n.Scalar();
-}
-
-std::string as_name(const YAML::Node& n, const std::string& path) {
-  std::string s = as_string(n, path);
-  if (trim(s).empty()) fail(fmt::format("{} = '{}': must not be empty", path, s));
-  return s;
-}
-
-// A map section with a closed set of keys. Unknown and duplicate keys are
-// errors; get() returns an undefined node for an absent key.
-class Section {
- public:
-  Section(const YAML::Node& node, std::string path, std::initializer_list<const char*> allowed)
-      : node_(node), path_(std::move(path)) {
-    if (!node_.IsMap()) bad_type(path_.empty() ? std::string("(top level)") : path_, node_, "a map");
-    std::set<std::string> seen;
-    for (const auto& kv : node_) {
-      if (!kv.first.IsScalar()) fail(fmt::format("{}: keys must be plain names, got {}", where(), show(kv.first)));
-      const std::string key = kv.first.Scalar();
-      const bool known = std::any_of(allowed.begin(), allowed.end(), [&](const char* a) { return key == a; });
-      if (!known) fail(fmt::format("unknown key '{}'", join(path_, key)));
-      if (!seen.insert(key).second) fail(fmt::format("duplicate key '{}'", join(path_, key)));
-    }
-  }
-
-  bool has(const char* key) const { return static_cast<bool>(node_[key]); }
-  YAML::Node get(const char* key) const { return node_[key]; }
-  std::string path(const char* key) const { return join(path_, key); }
-  const std::string& path() const { return path_; }
-
-  // Reads key into out when present; out keeps its default otherwise.
-  void read(const char* key, double& out) const {
-    if (has(key)) out = as_double(get(key), path(key));
-  }
-  void read(const char* key, int& out) const {
-    if (has(key)) out = as_int(get(key), path(key));
-  }
-  void read(const char* key, bool& out) const {
-    if (has(key)) out = as_bool(get(key), path(key));
-  }
-  void read(const char* key, std::string& out) const {
-    if (has(key)) out = as_string(get(key), path(key));
-  }
-
- private:
-  std::string where() const { return path_.empty() ? "(top level)" : path_; }
-  YAML::Node node_;
-  std::string path_;
-};
-
-YAML::Node sequence(const YAML::Node& n, const std::string& path) {
-  if (!n.IsSequence()) bad_type(path, n, "a list");
-  return n;
 }
 
 fs::path resolve(const fs::path& base_dir, const std::string& file) {
@@ -897,15 +799,7 @@ void apply_overrides(YAML::Node& root, const std::vector<std::string>& overrides
 }
 
 Scene load_scene(const std::filesystem::path& file, const std::vector<std::string>& overrides) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(file.string());
-  } catch (const YAML::BadFile&) {
-    fail(fmt::format("cannot open '{}'", file.string()));
-  } catch (const YAML::Exception& e) {
-    // yaml-cpp lines are 0-based
-    fail(fmt::format("{}:{}:{}: YAML syntax error: {}", file.string(), e.mark.line + 1, e.mark.column + 1, e.msg));
-  }
+  YAML::Node root = scene_reader().load_file(file);
   apply_overrides(root, overrides);
   Scene sc = parse_scene(root, fs::absolute(file).parent_path());
   if (sc.name.empty()) sc.name = file.stem().string();

@@ -9,6 +9,7 @@
 #include <set>
 #include <fmt/format.h>
 #include "geometry/layout.hpp"
+#include "geometry/yaml_reader.hpp"
 #include "studies/run.hpp"
 #include "studies/study_file.hpp"
 
@@ -71,73 +72,30 @@ bool is_optimization_file(const fs::path& file) {
 
 namespace {
 
-// Messages: "<file>: <key> = <value>: <what is wrong>", one line.
+[[noreturn]] void raise_study_error(const std::string& message) { throw StudyError(message); }
+
+// The shared reader (geometry/yaml_reader.hpp) under the names the study's
+// reading uses. Messages: "<file>: <key> = <value>: <what is wrong>", one line.
 class Reader {
  public:
-  explicit Reader(std::string file) : file_(std::move(file)) {}
+  explicit Reader(std::string file)
+      : yaml_(std::move(file), raise_study_error, geometry::YamlReader::AllowedKeys::listed) {}
 
-  [[noreturn]] void fail(std::string msg) const {
-    std::replace(msg.begin(), msg.end(), '\n', ' ');
-    throw StudyError(fmt::format("{}: {}", file_, msg));
-  }
-
-  static std::string show(const YAML::Node& n) {
-    if (!n.IsDefined() || n.IsNull()) return "(empty)";
-    if (n.IsScalar()) return "'" + n.Scalar() + "'";
-    YAML::Emitter e;
-    e << YAML::Flow << n;
-    std::string s = e.c_str();
-    return s.size() > 60 ? s.substr(0, 57) + "..." : s;
-  }
-
+  [[noreturn]] void fail(std::string msg) const { yaml_.fail(std::move(msg)); }
+  static std::string show(const YAML::Node& n) { return geometry::shown(n); }
   void keys(const YAML::Node& n, const std::string& path, std::initializer_list<const char*> allowed) const {
-    if (!n.IsMap()) fail(fmt::format("{} = {}: expected a map", path, show(n)));
-    for (const auto& kv : n) {
-      const std::string k = kv.first.IsScalar() ? kv.first.Scalar() : "?";
-      if (std::none_of(allowed.begin(), allowed.end(), [&](const char* a) { return k == a; }))
-        fail(fmt::format("unknown key '{}{}{}' ({})", path, path.empty() ? "" : ".", k, fmt::join(allowed, ", ")));
-    }
+    yaml_.check_keys(n, path, allowed);
   }
-
-  double number(const YAML::Node& n, const std::string& path) const {
-    if (!n.IsScalar()) fail(fmt::format("{} = {}: expected a number", path, show(n)));
-    std::string_view s = n.Scalar();
-    while (!s.empty() && std::isspace(static_cast<unsigned char>(s.front()))) s.remove_prefix(1);
-    while (!s.empty() && std::isspace(static_cast<unsigned char>(s.back()))) s.remove_suffix(1);
-    if (!s.empty() && s.front() == '+') s.remove_prefix(1);
-    double v = 0.0;
-    const auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
-    if (s.empty() || ec != std::errc() || p != s.data() + s.size() || !std::isfinite(v))
-      fail(fmt::format("{} = {}: expected a number", path, show(n)));
-    return v;
-  }
-
-  int integer(const YAML::Node& n, const std::string& path) const {
-    const double v = number(n, path);
-    if (v != std::floor(v) || std::abs(v) > 1e9) fail(fmt::format("{} = {}: expected a whole number", path, show(n)));
-    return static_cast<int>(v);
-  }
-
-  std::string text(const YAML::Node& n, const std::string& path) const {
-    if (!n.IsScalar() || n.Scalar().empty()) fail(fmt::format("{} = {}: expected a name", path, show(n)));
-    return n.Scalar();
-  }
-
+  double number(const YAML::Node& n, const std::string& path) const { return yaml_.number(n, path); }
+  int integer(const YAML::Node& n, const std::string& path) const { return yaml_.integer(n, path); }
+  std::string text(const YAML::Node& n, const std::string& path) const { return yaml_.name(n, path); }
   std::string word(const YAML::Node& n, const std::string& path, const std::vector<std::string>& allowed) const {
-    const std::string v = text(n, path);
-    if (std::find(allowed.begin(), allowed.end(), v) == allowed.end())
-      fail(fmt::format("{} = '{}': expected one of {}", path, v, fmt::join(allowed, ", ")));
-    return v;
+    return yaml_.word(n, path, allowed);
   }
-
-  void positive(double v, const std::string& path, bool zero_ok = false) const {
-    if (zero_ok ? v < 0 : v <= 0) fail(fmt::format("{} = {}: must be {}", path, v, zero_ok ? ">= 0" : "> 0"));
-  }
-
-  const std::string& file() const { return file_; }
+  void positive(double v, const std::string& path, bool zero_ok = false) const { yaml_.positive(path, v, zero_ok); }
 
  private:
-  std::string file_;
+  geometry::YamlReader yaml_;
 };
 
 bool plain_name(const std::string& s) {
@@ -249,7 +207,7 @@ OptimizationStudy load_optimization_study(const fs::path& file, const std::vecto
         if (base["case"]) rd.fail(fmt::format("base.case: '{}' is a scene file, not a study", from_text));
         doc = YAML::LoadFile(from.string());
       }
-    } catch (const geometry::SceneError& e) {
+    } catch (const geometry::InputError& e) {
       rd.fail(fmt::format("base.from = '{}': {}", from_text, e.what()));
     } catch (const YAML::Exception& e) {
       rd.fail(fmt::format("base.from = '{}': {}", from_text, e.msg));
@@ -417,7 +375,7 @@ OptimizationStudy load_optimization_study(const fs::path& file, const std::vecto
     studies::Study cs;
     try {
       cs = studies::load_study(sfile);
-    } catch (const geometry::SceneError& e) {
+    } catch (const geometry::InputError& e) {
       rd.fail(fmt::format("compare.study = '{}': {}", stext, e.what()));
     }
     if (!c["cases"].IsSequence()) rd.fail(fmt::format("compare.cases = {}: expected a list of case names", Reader::show(c["cases"])));
@@ -436,7 +394,7 @@ OptimizationStudy load_optimization_study(const fs::path& file, const std::vecto
       YAML::Node doc;
       try {
         doc = studies::case_document(cs, cc.name);
-      } catch (const geometry::SceneError& e) {
+      } catch (const geometry::InputError& e) {
         rd.fail(fmt::format("{} = '{}': {}", key, cc.name, e.what()));
       }
       cc.baffles = doc["baffles"] ? YAML::Clone(doc["baffles"]) : YAML::Node(YAML::NodeType::Sequence);

@@ -4,26 +4,18 @@
 
 #include <algorithm>
 #include <set>
+#include "geometry/yaml_reader.hpp"
 
 namespace studies {
 namespace {
 
 namespace fs = std::filesystem;
 
-[[noreturn]] void fail(std::string msg) {
-  std::replace(msg.begin(), msg.end(), '\n', ' ');
-  std::replace(msg.begin(), msg.end(), '\r', ' ');
-  throw geometry::SceneError("study: " + msg);
-}
+[[noreturn]] void raise_study_error(const std::string& message) { throw StudyFileError(message); }
 
-YAML::Node load_yaml(const fs::path& file) {
-  try {
-    return YAML::LoadFile(file.string());
-  } catch (const YAML::BadFile&) {
-    fail(fmt::format("cannot open '{}'", file.string()));
-  } catch (const YAML::Exception& e) {
-    fail(fmt::format("{}:{}:{}: YAML syntax error: {}", file.string(), e.mark.line + 1, e.mark.column + 1, e.msg));
-  }
+// Messages: "study: <file>: <key> = <value>: <what is wrong>".
+geometry::YamlReader reader_of(const fs::path& file) {
+  return geometry::YamlReader("study: " + file.string(), raise_study_error, geometry::YamlReader::AllowedKeys::listed);
 }
 
 std::string available(const Study& st) { return fmt::format("{}", fmt::join(st.case_names, ", ")); }
@@ -55,41 +47,30 @@ YAML::Node merge_documents(const YAML::Node& base, const YAML::Node& over) {
 }
 
 Study load_study(const fs::path& file) {
-  const YAML::Node root = load_yaml(file);
-  if (!root.IsMap()) fail(fmt::format("{}: expected a map with 'study', 'base' and 'cases'", file.string()));
+  const YAML::Node root = geometry::YamlReader("study", raise_study_error).load_file(file);
+  const geometry::YamlReader rd = reader_of(file);
+  if (!root.IsMap()) rd.fail("expected a map with 'study', 'base' and 'cases'");
+  const geometry::YamlMap top(rd, root, "", {"study", "description", "base", "cases"});
+  for (const char* key : {"study", "base", "cases"}) (void)top.required(key);
   Study st;
   st.file = file;
-  for (const auto& kv : root) {
-    const std::string key = kv.first.IsScalar() ? kv.first.Scalar() : "?";
-    if (key != "study" && key != "description" && key != "base" && key != "cases")
-      fail(fmt::format("{}: unknown key '{}' (study, description, base, cases)", file.string(), key));
-  }
-  for (const char* key : {"study", "base", "cases"})
-    if (!root[key]) fail(fmt::format("{}: missing '{}'", file.string(), key));
-  if (!root["study"].IsScalar() || root["study"].Scalar().empty())
-    fail(fmt::format("{}: study must be a name", file.string()));
-  st.name = root["study"].Scalar();
-  if (root["description"]) {
-    if (!root["description"].IsScalar()) fail(fmt::format("{}: description must be text", file.string()));
-    st.description = root["description"].Scalar();
-  }
-  st.base = root["base"];
-  if (!st.base.IsMap()) fail(fmt::format("{}: base must be a map (a scene)", file.string()));
-  const YAML::Node cases = root["cases"];
-  if (!cases.IsMap() || cases.size() == 0)
-    fail(fmt::format("{}: cases must be a non-empty map of case name -> variation", file.string()));
+  st.name = rd.name(top.get("study"), "study");
+  top.read("description", st.description);
+  st.base = top.get("base");
+  if (!st.base.IsMap()) rd.bad_type("base", st.base, "a map (a scene)");
+  const YAML::Node cases = top.get("cases");
+  if (!cases.IsMap() || cases.size() == 0) rd.bad_type("cases", cases, "a non-empty map of case name -> variation");
   for (const auto& kv : cases) {
     if (!kv.first.IsScalar() || kv.first.Scalar().empty())
-      fail(fmt::format("{}: case names must be plain names", file.string()));
+      rd.fail(fmt::format("cases: case names must be plain names, got {}", geometry::shown(kv.first)));
     const std::string name = kv.first.Scalar();
     if (name.find('/') != std::string::npos || name.find('\\') != std::string::npos)
-      fail(fmt::format("{}: case '{}': a case name must not contain a path separator", file.string(), name));
+      rd.fail(fmt::format("case '{}': a case name must not contain a path separator", name));
     if (std::find(st.case_names.begin(), st.case_names.end(), name) != st.case_names.end())
-      fail(fmt::format("{}: case '{}' is listed twice", file.string(), name));
+      rd.fail(fmt::format("case '{}' is listed twice", name));
     const YAML::Node v = kv.second;
     if (!v.IsNull() && !v.IsMap())
-      fail(fmt::format("{}: case '{}' must be a map of the keys it changes ({{}} for the base as it is)",
-                       file.string(), name));
+      rd.fail(fmt::format("case '{}' must be a map of the keys it changes ({{}} for the base as it is)", name));
     st.case_names.push_back(name);
     st.cases.push_back(v);
   }
@@ -99,7 +80,7 @@ Study load_study(const fs::path& file) {
 YAML::Node case_document(const Study& st, const std::string& case_name) {
   const auto it = std::find(st.case_names.begin(), st.case_names.end(), case_name);
   if (it == st.case_names.end())
-    fail(fmt::format("{}: no case '{}' in study {} (cases: {})", st.file.string(), case_name, st.name, available(st)));
+    reader_of(st.file).fail(fmt::format("no case '{}' in study {} (cases: {})", case_name, st.name, available(st)));
   const YAML::Node& v = st.cases[static_cast<std::size_t>(it - st.case_names.begin())];
   YAML::Node doc = v.IsNull() ? YAML::Clone(st.base) : merge_documents(st.base, v);
   doc["name"] = case_name;

@@ -7,6 +7,7 @@
 #include <string>
 #include <utility>
 #include <vector>
+#include "geometry/input_error.hpp"
 #include "sph/config.hpp"
 
 namespace YAML { class Node; }
@@ -15,9 +16,9 @@ namespace geometry {
 
 // A scene file that cannot be used. what() is one line naming the key path and
 // the offending value, e.g. "scene: resolution.dx = -0.01: must be > 0".
-class SceneError : public std::runtime_error {
+class SceneError : public InputError {
  public:
-  using std::runtime_error::runtime_error;
+  using InputError::InputError;
 };
 
 struct TankSpec {

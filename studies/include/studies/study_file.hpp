@@ -20,6 +20,14 @@
 // the case name. Command-line overrides apply after the merge.
 namespace studies {
 
+// A study file that cannot be used (its own structure, or an unknown case):
+// one line, "study: <file>: <what is wrong>". A case's scene errors are
+// geometry::SceneError.
+class StudyFileError : public geometry::InputError {
+ public:
+  using geometry::InputError::InputError;
+};
+
 struct Study {
   std::string name;                     // the 'study' key
   std::string description;
@@ -30,14 +38,14 @@ struct Study {
 };
 
 // Read and check a study file's structure (not yet its scenes). Errors are
-// geometry::SceneError with a one-line message starting "study: ".
+// StudyFileError.
 Study load_study(const std::filesystem::path& file);
 
 // Deep merge of over onto base (a new document; neither input changes).
 YAML::Node merge_documents(const YAML::Node& base, const YAML::Node& over);
 
 // The merged scene document of one case (name set to the case name), before
-// overrides. An unknown case name throws, listing the available ones.
+// overrides. An unknown case name throws StudyFileError, listing the available ones.
 YAML::Node case_document(const Study& study, const std::string& case_name);
 
 // One case as a validated scene: merged, overrides applied, parsed. Scene
