@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 #include "geometry/build.hpp"
 #include "geometry/scene.hpp"
+#include "sph/csv.hpp"
 #include "sph/solver.hpp"
 #include "studies/peaks.hpp"
 #include "studies/plot.hpp"
@@ -97,14 +98,19 @@ int cmd_validate(const ValidateArgs& a) {
   const auto& pj = summary["probes"]["P1"];
   const nlohmann::json none = nlohmann::json::object();
   const auto& pf = pj.contains("filtered") ? pj["filtered"] : none;
-  auto cell = [](const nlohmann::json& src, std::size_t k, double e, std::string& val, std::string& err, std::string& tt) {
-    val = err = tt = "-";
+  // One peak's columns: value, error against the experiment, time; "-" when there is no such peak.
+  struct PeakCells {
+    std::string value = "-", error = "-", time = "-";
+  };
+  auto cells = [](const nlohmann::json& src, std::size_t k, double e) {
+    PeakCells c;
     if (src.contains("peaks") && k < src["peaks"].size()) {
       const double v = src["peaks"][k]["value"];
-      val = fmt::format("{:.1f}", v);
-      err = fmt::format("{:+.2f}%", 100.0 * (v - e) / e);
-      tt = fmt::format("{:.3f}", src["peaks"][k]["t"].get<double>());
+      c.value = fmt::format("{:.1f}", v);
+      c.error = fmt::format("{:+.2f}%", 100.0 * (v - e) / e);
+      c.time = fmt::format("{:.3f}", src["peaks"][k]["t"].get<double>());
     }
+    return c;
   };
   std::printf("Case 1 (20%% filling, 10 deg, 2.79 rad/s), P1 impact peaks (raw, and low-pass %g Hz)\n",
               pf.contains("filter_hz") ? pf["filter_hz"].get<double>() : 0.0);
@@ -113,11 +119,10 @@ int cmd_validate(const ValidateArgs& a) {
   for (std::size_t k = 0; k < ref->second.peaks.size(); ++k) {
     const double e = ref->second.peaks[k];
     const double ps = k < 4 ? paper_sph[k] : 0.0;
-    std::string v1, e1, t1, v2, e2, t2;
-    cell(pj, k, e, v1, e1, t1);
-    cell(pf, k, e, v2, e2, t2);
-    std::printf("%-5zu %13.2f %13.2f %8.2f%% | %10s %9s %7s | %10s %9s %7s\n", k + 1, e, ps,
-                100.0 * (ps - e) / e, v1.c_str(), e1.c_str(), t1.c_str(), v2.c_str(), e2.c_str(), t2.c_str());
+    const PeakCells raw = cells(pj, k, e), filtered = cells(pf, k, e);
+    std::printf("%-5zu %13.2f %13.2f %8.2f%% | %10s %9s %7s | %10s %9s %7s\n", k + 1, e, ps, 100.0 * (ps - e) / e,
+                raw.value.c_str(), raw.error.c_str(), raw.time.c_str(), filtered.value.c_str(), filtered.error.c_str(),
+                filtered.time.c_str());
   }
   std::printf("particles %d, steps %ld, wall time %.1f s, %.3g particle-steps/s, status %s\n",
               summary["particles"].get<int>(), summary["steps"].get<long>(), summary["wall_seconds"].get<double>(),
@@ -127,16 +132,8 @@ int cmd_validate(const ValidateArgs& a) {
     // times of ours (the experiment's times are not published).
     const fs::path csv = out / "p1_history.csv";
     {
-      std::ifstream in(out / "probes.csv");
-      std::string line;
-      std::getline(in, line);
-      std::vector<double> t, p;
-      while (std::getline(in, line)) {
-        const auto c1 = line.find(',');
-        const auto c2 = line.find(',', c1 + 1);
-        t.push_back(std::stod(line.substr(0, c1)));
-        p.push_back(std::stod(line.substr(c1 + 1, c2 - c1 - 1)));
-      }
+      const sph::io::CsvTable probes = sph::io::CsvTable::read(out / "probes.csv");
+      const std::vector<double> t = probes.numbers("t"), p = probes.numbers("P1");
       const double dt = t.size() > 1 ? (t.back() - t.front()) / static_cast<double>(t.size() - 1) : 1.0;
       const double fc = pf.contains("filter_hz") ? pf["filter_hz"].get<double>() : 0.0;
       const std::vector<double> f = studies::lowpass(p, dt, fc);

@@ -1,12 +1,9 @@
 // slosh draw: pictures of a scene's layout, to scale, and of particle
-// snapshots coloured by pressure. Both are gnuplot scripts run here; the image
-// is drawn under "<stem>.part<ext>" and renamed into place when gnuplot
-// succeeded, so a failed drawing never leaves a complete-looking file.
+// snapshots coloured by pressure. Both are gnuplot scripts, run by
+// studies::run_gnuplot, which puts the image into place only when gnuplot
+// succeeded.
 #include "draw.hpp"
 #include "commands.hpp"
-
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
@@ -18,12 +15,13 @@
 #include <limits>
 #include <sstream>
 #include <stdexcept>
-#include <string_view>
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 #include "geometry/build.hpp"
 #include "geometry/layout.hpp"
 #include "geometry/scene.hpp"
+#include "sph/csv.hpp"
+#include "studies/gnuplot.hpp"
 #include "studies/study_file.hpp"
 
 namespace fs = std::filesystem;
@@ -31,68 +29,11 @@ namespace fs = std::filesystem;
 namespace slosh {
 namespace {
 
-constexpr const char* kNoGnuplot =
-    "gnuplot not found: install the Debian package gnuplot-nox (apt-get install -y gnuplot-nox)";
+using studies::gnuplot_part_path;
+using studies::gnuplot_string;
 
-std::string gq(std::string_view s) {  // a gnuplot string literal
-  std::string out = "'";
-  for (char c : s) {
-    if (c == '\'') out += '\'';
-    out += c;
-  }
-  return out + "'";
-}
-
-std::string sh(std::string_view s) {  // a /bin/sh word
-  std::string out = "'";
-  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
-
-std::string g(double v) { return fmt::format("{:.4g}", v); }
-
-// Run a gnuplot script that writes `part`, then move it to `out`.
-void render(const std::string& script, const fs::path& part, const fs::path& out) {
-  std::string tmpl = (fs::temp_directory_path() / "slosh-draw-XXXXXX").string();
-  const int fd = ::mkstemp(tmpl.data());
-  if (fd < 0) throw std::runtime_error(fmt::format("cannot create '{}': {}", tmpl, std::strerror(errno)));
-  ::close(fd);
-  {
-    std::ofstream f(tmpl);
-    f << script;
-    if (!f) throw std::runtime_error(fmt::format("cannot write '{}'", tmpl));
-  }
-  std::FILE* pipe = ::popen(("gnuplot " + sh(tmpl) + " 2>&1").c_str(), "r");
-  std::string output;
-  int status = -1;
-  if (pipe) {
-    char buf[4096];
-    std::size_t n;
-    while ((n = std::fread(buf, 1, sizeof buf, pipe)) > 0) output.append(buf, n);
-    status = ::pclose(pipe);
-  }
-  std::error_code ec;
-  fs::remove(tmpl, ec);
-  const int code = status != -1 && WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  if (code == 127) {
-    fs::remove(part, ec);
-    throw std::runtime_error(kNoGnuplot);
-  }
-  std::replace(output.begin(), output.end(), '\n', ' ');
-  if (code != 0 || !fs::exists(part, ec) || fs::file_size(part, ec) == 0) {
-    fs::remove(part, ec);
-    throw std::runtime_error(fmt::format("gnuplot failed drawing '{}': {}", out.string(),
-                                         output.empty() ? std::string("no output") : output.substr(0, 400)));
-  }
-  fs::rename(part, out, ec);
-  if (ec) throw std::runtime_error(fmt::format("cannot rename '{}' to '{}': {}", part.string(), out.string(), ec.message()));
-}
-
-fs::path part_of(const fs::path& out) {
-  fs::path p = out;
-  p.replace_filename(out.stem().string() + ".part" + out.extension().string());
-  return p;
-}
+// A length or coordinate on a drawing's labels: four significant digits.
+std::string label_number(double v) { return fmt::format("{:.4g}", v); }
 
 void check_png(const fs::path& out) {
   if (out.extension() != ".png") throw std::runtime_error(fmt::format("--out {}: expected a .png file", out.string()));
@@ -111,7 +52,7 @@ class Script {
                      border[0] ? fmt::format("border lc rgb '{}'", border) : std::string("noborder"), layer));
   }
   void label(const std::string& text, double x, double y, const char* how = "center", const char* colour = "#000000") {
-    line(fmt::format("set label {} at {},{} {} tc rgb '{}' front", gq(text), x, y, how, colour));
+    line(fmt::format("set label {} at {},{} {} tc rgb '{}' front", gnuplot_string(text), x, y, how, colour));
   }
   // A dimension line with arrow heads at both ends.
   void dim(double x0, double y0, double x1, double y1, const char* colour = "#8b0000") {
@@ -150,7 +91,7 @@ int draw_layout(const DrawArgs& a) {
 
   Script S;
   S.line(fmt::format("set terminal pngcairo size {},{} noenhanced font ',11'", width, height));
-  S.line("set output " + gq(part_of(out).string()));
+  S.line("set output " + gnuplot_string(gnuplot_part_path(out).string()));
   S.line(fmt::format("set xrange [{}:{}]", xa, xb));
   S.line(fmt::format("set yrange [{}:{}]", ya, yb));
   S.line("set size ratio -1");
@@ -161,8 +102,8 @@ int draw_layout(const DrawArgs& a) {
   std::string kinds;
   for (const auto& b : sc.baffles) kinds += (kinds.empty() ? "" : ", ") + b.type;
   S.line("set title " +
-         gq(fmt::format("{}: {}   |   dx = {} m, plates {:.5f} m^2/m, {:.4g} m long", sc.name,
-                        kinds.empty() ? std::string("no baffles") : kinds, g(sc.dx), m.area, m.length)));
+         gnuplot_string(fmt::format("{}: {}   |   dx = {} m, plates {:.5f} m^2/m, {:.4g} m long", sc.name,
+                        kinds.empty() ? std::string("no baffles") : kinds, label_number(sc.dx), m.area, m.length)));
 
   // tank: wall band, interior, fluid
   S.rect(-tw, -tw, L + tw, H + tw, "#9e9e9e", "back");
@@ -174,12 +115,12 @@ int draw_layout(const DrawArgs& a) {
   // dimensions of the tank and the fluid
   const double off = 0.03 * s;
   S.dim(0, -tw - 0.035 * s, L, -tw - 0.035 * s, "#404040");
-  S.label(fmt::format("L = {} m", g(L)), 0.5 * L, -tw - 0.06 * s, "center", "#404040");
+  S.label(fmt::format("L = {} m", label_number(L)), 0.5 * L, -tw - 0.06 * s, "center", "#404040");
   S.dim(L + tw + off, 0, L + tw + off, H, "#404040");
-  S.label(fmt::format("H = {} m", g(H)), L + tw + off + 0.018 * s, 0.5 * H, "center rotate by 90", "#404040");
+  S.label(fmt::format("H = {} m", label_number(H)), L + tw + off + 0.018 * s, 0.5 * H, "center rotate by 90", "#404040");
   if (sc.fluid.depth) {
     S.dim(-tw - off, 0, -tw - off, *sc.fluid.depth, "#1f5fa0");
-    S.label(fmt::format("D = {} m", g(*sc.fluid.depth)), -tw - off - 0.02 * s, 0.5 * *sc.fluid.depth,
+    S.label(fmt::format("D = {} m", label_number(*sc.fluid.depth)), -tw - off - 0.02 * s, 0.5 * *sc.fluid.depth,
             "center rotate by 90", "#1f5fa0");
   }
 
@@ -198,7 +139,7 @@ int draw_layout(const DrawArgs& a) {
     for (const auto& [k, v] : b.params)
       if (k == "thickness") thick = v;
     const bool spans = bx1 - bx0 > 0.5 * L;  // combined baffles: name over the middle
-    S.label(fmt::format("{}: {}, d = {} m", b.name, b.type, g(thick)), spans ? 0.5 * L : 0.5 * (bx0 + bx1),
+    S.label(fmt::format("{}: {}, d = {} m", b.name, b.type, label_number(thick)), spans ? 0.5 * L : 0.5 * (bx0 + bx1),
             std::min(by1 + 0.05 * s, H - 0.02 * s), "center", "#000000");
     for (const auto& p : b.plates) {
       const double xc = 0.5 * (p.x0 + p.x1);
@@ -214,34 +155,34 @@ int draw_layout(const DrawArgs& a) {
         const double xd = right + 0.014 * s;
         S.dim(xd, 0, xd, top);
         if (right > p.x1 + eps) S.segment(right, top, xd + 0.005 * s, top, "#8b0000", "dt 2");
-        S.label(fmt::format("H_b = {}", g(top)), xd + 0.013 * s, 0.5 * top, "center rotate by 90", "#8b0000");
+        S.label(fmt::format("H_b = {}", label_number(top)), xd + 0.013 * s, 0.5 * top, "center rotate by 90", "#8b0000");
         S.segment(xc, -tw, xc, -tw - 0.012 * s, "#000000");
-        S.label(fmt::format("x = {}", g(xc)), xc, -tw - 0.02 * s, "center", "#000000");
+        S.label(fmt::format("x = {}", label_number(xc)), xc, -tw - 0.02 * s, "center", "#000000");
       } else if (p.upright && p.y1 > H - eps) {
         // hanging from the roof
         const double xd = p.x1 + 0.014 * s;
         S.dim(xd, H, xd, p.y0);
-        S.label(fmt::format("l = {}", g(H - p.y0)), xd + 0.013 * s, 0.5 * (H + p.y0), "center rotate by 90",
+        S.label(fmt::format("l = {}", label_number(H - p.y0)), xd + 0.013 * s, 0.5 * (H + p.y0), "center rotate by 90",
                 "#8b0000");
         S.segment(xc, H + tw, xc, H + tw + 0.012 * s, "#000000");
-        S.label(fmt::format("x = {}", g(xc)), xc, H + tw + 0.022 * s, "center", "#000000");
+        S.label(fmt::format("x = {}", label_number(xc)), xc, H + tw + 0.022 * s, "center", "#000000");
       } else if (top_plate) {
         S.dim(p.x0, p.y1 + 0.015 * s, p.x1, p.y1 + 0.015 * s);
-        S.label(fmt::format("w = {}", g(p.width())), xc, p.y1 + 0.03 * s, "center", "#8b0000");
+        S.label(fmt::format("w = {}", label_number(p.width())), xc, p.y1 + 0.03 * s, "center", "#8b0000");
       } else if (!p.upright) {
         // horizontal plate: its top height at the free end, its length below it
         const bool at_left = p.x0 < eps, at_right = p.x1 > L - eps;
         const double xd = at_left && !at_right ? p.x1 + 0.014 * s : p.x0 - 0.014 * s;
         S.dim(xd, 0, xd, p.y1);
-        S.label(fmt::format("y = {}", g(p.y1)), xd + (xd > p.x1 ? 0.013 : -0.013) * s, 0.5 * p.y1,
+        S.label(fmt::format("y = {}", label_number(p.y1)), xd + (xd > p.x1 ? 0.013 : -0.013) * s, 0.5 * p.y1,
                 "center rotate by 90", "#8b0000");
         S.dim(p.x0, p.y0 - 0.015 * s, p.x1, p.y0 - 0.015 * s);
-        S.label(fmt::format("{}", g(p.width())), xc, p.y0 - 0.03 * s, "center", "#8b0000");
+        S.label(fmt::format("{}", label_number(p.width())), xc, p.y0 - 0.03 * s, "center", "#8b0000");
       } else {
         // a free upright plate: its span
         const double xd = p.x1 + 0.014 * s;
         S.dim(xd, p.y0, xd, p.y1);
-        S.label(fmt::format("y {} .. {}", g(p.y0), g(p.y1)), xd + 0.013 * s, 0.5 * (p.y0 + p.y1),
+        S.label(fmt::format("y {} .. {}", label_number(p.y0), label_number(p.y1)), xd + 0.013 * s, 0.5 * (p.y0 + p.y1),
                 "center rotate by 90", "#8b0000");
       }
     }
@@ -267,7 +208,7 @@ int draw_layout(const DrawArgs& a) {
     plots.push_back(fmt::format("$fluid using 1:2 with points pt 7 ps {} lc rgb '#1f78b4'", ps));
     plots.push_back(fmt::format("$baffle using 1:2 with points pt 7 ps {} lc rgb '#ff7f00'", ps));
     plots.push_back("$loads using 1:2:3:4 with vectors head size screen 0.003,30 lc rgb '#d00000'");
-    S.line("set label " + gq(fmt::format("{} fluid, {} tank and {} baffle particles (orange); red: baffle load points "
+    S.line("set label " + gnuplot_string(fmt::format("{} fluid, {} tank and {} baffle particles (orange); red: baffle load points "
                                          "and normals",
                                          fl.size(), tank.size(), baf.size())) +
            fmt::format(" at {},{} left front", xa + 0.01 * s, yb - 0.02 * s));
@@ -283,7 +224,7 @@ int draw_layout(const DrawArgs& a) {
   plots.push_back("$probes using 1:2 with points pt 7 ps 1.6 lc rgb '#e00000'");
 
   std::string script = data + S.text() + "plot " + fmt::format("{}", fmt::join(plots, ", \\\n     ")) + "\nunset output\n";
-  render(script, part_of(out), out);
+  studies::run_gnuplot(script, out);
   std::printf("%s: %s (%zu baffles, plates %.5f m^2/m, %.4g m)\n", sc.name.c_str(), out.c_str(), sc.baffles.size(),
               m.area, m.length);
   return 0;
@@ -344,30 +285,17 @@ Snapshot read_vtp(const fs::path& file) {
 
 // The particle CSV of sph::io: x,y,vx,vy,rho,p,kind (kind as text).
 Snapshot read_csv(const fs::path& file) {
-  std::ifstream f(file);
-  if (!f) throw std::runtime_error(fmt::format("cannot read '{}': {}", file.string(), std::strerror(errno)));
-  std::string line;
-  std::getline(f, line);
-  if (line.rfind("x,y,vx,vy,rho,p,kind", 0) != 0)
+  const sph::io::CsvTable table = sph::io::CsvTable::read(file);
+  if (table.header() != std::vector<std::string>{"x", "y", "vx", "vy", "rho", "p", "kind"})
     throw std::runtime_error(fmt::format("{}: expected the header x,y,vx,vy,rho,p,kind", file.string()));
   Snapshot s;
-  int row = 1;
-  while (std::getline(f, line)) {
-    ++row;
-    if (line.empty()) continue;
-    std::vector<std::string> cell;
-    std::stringstream ls(line);
-    std::string c;
-    while (std::getline(ls, c, ',')) cell.push_back(c);
-    if (cell.size() != 7) throw std::runtime_error(fmt::format("{}:{}: expected 7 columns", file.string(), row));
-    try {
-      s.x.push_back(std::stod(cell[0]));
-      s.y.push_back(std::stod(cell[1]));
-      s.p.push_back(std::stod(cell[5]));
-    } catch (const std::exception&) {
-      throw std::runtime_error(fmt::format("{}:{}: not a number", file.string(), row));
-    }
-    s.kind.push_back(cell[6] == "fluid" ? 0 : cell[6] == "wall" ? 1 : 2);
+  s.x = table.numbers("x");
+  s.y = table.numbers("y");
+  s.p = table.numbers("p");
+  const std::size_t kind = table.column("kind");
+  for (std::size_t r = 0; r < table.rows(); ++r) {
+    const std::string& k = table.cell(r, kind);
+    s.kind.push_back(k == "fluid" ? 0 : k == "wall" ? 1 : 2);
   }
   return s;
 }
@@ -402,7 +330,7 @@ int draw_snapshot(const DrawArgs& a) {
   const int height = static_cast<int>(std::lround(0.86 * width * (y1 - y0) / (x1 - x0))) + 70;
   const double ps = std::clamp(0.86 * width / (x1 - x0) * spacing / 6.0, 0.08, 1.5);
 
-  std::string lo = "0", hi = pmax > 0 ? g(pmax) : "1";
+  std::string lo = "0", hi = pmax > 0 ? label_number(pmax) : "1";
   if (!a.prange.empty()) {
     const auto c = a.prange.find(':');
     if (c == std::string::npos) throw std::runtime_error(fmt::format("--prange {}: expected lo:hi", a.prange));
@@ -422,20 +350,20 @@ int draw_snapshot(const DrawArgs& a) {
     if (s.kind[i] != 0) script += fmt::format("{} {} {}\n", s.x[i], s.y[i], s.kind[i]);
   script += "EOD\n";
   script += fmt::format("set terminal pngcairo size {},{} noenhanced font ',11'\n", width, height);
-  script += "set output " + gq(part_of(out).string()) + "\n";
+  script += "set output " + gnuplot_string(gnuplot_part_path(out).string()) + "\n";
   script += fmt::format("set xrange [{}:{}]\nset yrange [{}:{}]\nset size ratio -1\n", x0, x1, y0, y1);
   script += "unset key\nset xlabel 'x [m]'\nset ylabel 'y [m]'\nset grid\n";
   script += "set palette defined (0 '#313695', 1 '#4575b4', 2 '#74add1', 3 '#abd9e9', 4 '#fee090', 5 '#fdae61', "
             "6 '#f46d43', 7 '#d73027', 8 '#a50026')\n";
   script += fmt::format("set cbrange [{}:{}]\nset cblabel 'p [Pa]'\n", lo, hi);
   const std::string when = std::isnan(s.t) ? std::string() : fmt::format(", t = {:.4f} s", s.t);
-  script += "set title " + gq(fmt::format("{}{}  ({} particles; walls grey, baffles black)", file.filename().string(),
+  script += "set title " + gnuplot_string(fmt::format("{}{}  ({} particles; walls grey, baffles black)", file.filename().string(),
                                           when, s.x.size())) + "\n";
   script += fmt::format(
       "plot $solid using 1:2:($3 == 1 ? 0x9e9e9e : 0x202020) with points pt 7 ps {0} lc rgb variable, \\\n"
       "     $fluid using 1:2:3 with points pt 7 ps {0} lc palette\nunset output\n",
       ps);
-  render(script, part_of(out), out);
+  studies::run_gnuplot(script, out);
   std::printf("%s: %s (%zu particles%s)\n", file.c_str(), out.c_str(), s.x.size(), when.c_str());
   return 0;
 }

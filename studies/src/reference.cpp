@@ -2,44 +2,45 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <fmt/format.h>
+#include "sph/csv.hpp"
 
 namespace studies {
 
 namespace {
 
-bool parse_row(const std::string& line, double& a, double& b) {
-  std::string s = line;
-  std::replace(s.begin(), s.end(), ',', ' ');
-  std::istringstream in(s);
-  if (!(in >> a >> b)) return false;
-  return std::isfinite(a) && std::isfinite(b);
+sph::io::CsvTable read_table(const std::filesystem::path& csv) {
+  try {
+    return sph::io::CsvTable::read(csv, sph::io::CsvHeader::optional);
+  } catch (const sph::io::CsvError& e) {
+    if (e.line() == 0) throw std::runtime_error(fmt::format("reference series {}: cannot be read", csv.string()));
+    throw std::runtime_error(fmt::format("reference series {}", e.what()));
+  }
 }
 
 }  // namespace
 
 ReferenceSeries read_reference_series(const std::filesystem::path& csv) {
-  std::ifstream in(csv);
-  if (!in) throw std::runtime_error(fmt::format("reference series {}: cannot be read", csv.string()));
+  const sph::io::CsvTable table = read_table(csv);
+  auto not_two_numbers = [&](std::size_t r) {
+    return std::runtime_error(fmt::format("reference series {}: line {}: expected two numbers 't, value', got '{}'",
+                                          csv.string(), table.line(r), table.text(r)));
+  };
+  if (table.rows() > 0 && table.width() < 2) throw not_two_numbers(0);
   ReferenceSeries s;
-  std::string line;
-  int lineno = 0;
-  while (std::getline(in, line)) {
-    ++lineno;
-    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+  for (std::size_t r = 0; r < table.rows(); ++r) {
     double t = 0, v = 0;
-    if (!parse_row(line, t, v)) {
-      if (lineno == 1) continue;  // header
-      throw std::runtime_error(
-          fmt::format("reference series {}: line {}: expected two numbers 't, value', got '{}'", csv.string(), lineno, line));
+    try {
+      t = table.number(r, 0);
+      v = table.number(r, 1);
+    } catch (const sph::io::CsvError&) {
+      throw not_two_numbers(r);
     }
     if (!s.t.empty() && t <= s.t.back())
       throw std::runtime_error(fmt::format("reference series {}: line {}: t = {} does not increase (previous {})",
-                                           csv.string(), lineno, t, s.t.back()));
+                                           csv.string(), table.line(r), t, s.t.back()));
     s.t.push_back(t);
     s.v.push_back(v);
   }

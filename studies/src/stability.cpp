@@ -2,9 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
+#include <system_error>
 #include <fmt/format.h>
 #include "geometry/scene.hpp"
+#include "sph/csv.hpp"
 #include "sph/io.hpp"
 #include "studies/convergence.hpp"
 #include "studies/run.hpp"
@@ -16,15 +17,12 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 bool csv_has_nonfinite(const fs::path& csv) {
-  std::ifstream in(csv);
-  std::string line;
-  bool header = true;
-  while (std::getline(in, line)) {
-    if (header) { header = false; continue; }
-    std::string lower = line;
-    std::transform(lower.begin(), lower.end(), lower.begin(), [](unsigned char c) { return std::tolower(c); });
-    if (lower.find("nan") != std::string::npos || lower.find("inf") != std::string::npos) return true;
-  }
+  std::error_code ec;
+  if (!fs::exists(csv, ec)) return false;
+  const sph::io::CsvTable table = sph::io::CsvTable::read(csv);
+  for (std::size_t col = 0; col < table.width(); ++col)
+    for (const double v : table.numbers(col, sph::io::NonFinite::allowed))
+      if (!std::isfinite(v)) return true;
   return false;
 }
 
@@ -83,7 +81,7 @@ json run_stability(const StabilityOptions& opt) {
         row["problem"] = "expected to be refused or caught, but completed";
         passed = false;
       }
-    } catch (const geometry::SceneError& e) {
+    } catch (const geometry::InputError& e) {
       row["status"] = "refused";
       row["diagnosis"] = e.what();
       if (!expected_stopped(name)) passed = false;  // a suite scene that does not load is a broken suite
@@ -120,7 +118,7 @@ std::string stability_markdown(const json& t) {
         h["max_courant"].get<double>(), h["max_wall_penetration_dx"].get<double>(), h.value("guarded", 0),
         h["fluid_mass_initial"].get<double>() == h["fluid_mass_final"].get<double>() ? "exactly" : "NO",
         r["nonfinite_in_output"].get<bool>() ? "YES" : "no", r["wall_seconds"].get<double>(),
-        diag + (r.contains("problem") ? " " + r["problem"].get<std::string>() : ""));
+        r.contains("problem") ? diag + " " + r["problem"].get<std::string>() : diag);
   }
   md += fmt::format("\nSuite {}.\n", t["passed"].get<bool>() ? "passed" : "FAILED");
   return md;

@@ -16,12 +16,12 @@
 #include <fstream>
 #include <mutex>
 #include <set>
-#include <sstream>
 #include <stdexcept>
 #include <thread>
 #include <fmt/format.h>
 #include "geometry/build.hpp"
 #include "geometry/layout.hpp"
+#include "sph/csv.hpp"
 #include "sph/io.hpp"
 #include "studies/scene_record.hpp"
 
@@ -197,43 +197,14 @@ std::vector<int> processes_writing(const fs::path& dir) {
 }
 
 History read_history(const fs::path& csv) {
-  std::ifstream f(csv);
-  if (!f) throw std::runtime_error(fmt::format("{}: cannot open", csv.string()));
+  const sph::io::CsvTable table = sph::io::CsvTable::read(csv);
+  if (table.header().empty()) throw std::runtime_error(fmt::format("{}: empty", csv.string()));
+  if (table.header()[0] != "t")
+    table.fail(table.header_line(), fmt::format("first column is '{}', expected t", table.header()[0]));
   History h;
-  std::string line;
-  if (!std::getline(f, line)) throw std::runtime_error(fmt::format("{}: empty", csv.string()));
-  {
-    std::stringstream ss(line);
-    std::string col;
-    bool first = true;
-    while (std::getline(ss, col, ',')) {
-      if (first) {
-        if (col != "t") throw std::runtime_error(fmt::format("{}:1: first column is '{}', expected t", csv.string(), col));
-        first = false;
-        continue;
-      }
-      h.names.push_back(col);
-    }
-  }
-  h.values.resize(h.names.size());
-  long lineno = 1;
-  while (std::getline(f, line)) {
-    ++lineno;
-    if (line.empty()) continue;
-    const char* p = line.c_str();
-    for (std::size_t k = 0; k <= h.names.size(); ++k) {
-      char* end = nullptr;
-      errno = 0;
-      const double x = std::strtod(p, &end);
-      if (end == p || (*end != ',' && *end != '\0') || (k < h.names.size()) != (*end == ','))
-        throw std::runtime_error(fmt::format("{}:{}: expected {} numbers", csv.string(), lineno, h.names.size() + 1));
-      if (k == 0)
-        h.t.push_back(x);
-      else
-        h.values[k - 1].push_back(x);
-      p = end + (*end == ',' ? 1 : 0);
-    }
-  }
+  h.names.assign(table.header().begin() + 1, table.header().end());
+  h.t = table.numbers(0);
+  for (std::size_t k = 1; k < table.width(); ++k) h.values.push_back(table.numbers(k));
   return h;
 }
 

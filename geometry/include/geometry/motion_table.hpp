@@ -10,7 +10,8 @@ namespace geometry {
 // every following line holds one sample: t in s (strictly increasing), roll in
 // degrees (returned in radians), sway and heave in m. At least two samples.
 // Blank lines and lines starting with '#' are skipped. Any problem throws
-// SceneError with one line "<file>:<line>: <column> = <value>: <what is wrong>".
+// SceneError with one line "<file>:<line>: <column> = <value>: <what is wrong>"
+// (the CSV reader's style, sph/csv.hpp).
 sph::MotionTable load_motion_table(const std::filesystem::path& file);
 
 }  // namespace geometry

@@ -2,12 +2,11 @@
 #include <filesystem>
 #include <string>
 #include <vector>
+#include "studies/gnuplot.hpp"
 
-// Figures for reports, drawn by gnuplot (Debian package gnuplot-nox, which has
-// the pngcairo and svg terminals). The plot is described by a PlotSpec, turned
-// into a gnuplot script in a temporary file and run with gnuplot; the image is
-// rendered under a temporary name ("<stem>.part<ext>") and renamed into place
-// only when gnuplot succeeded.
+// Figures for reports, drawn by gnuplot: the plot is described by a PlotSpec,
+// turned into a gnuplot script and run by run_gnuplot (studies/gnuplot.hpp),
+// which puts the image into place only when gnuplot succeeded.
 namespace studies {
 
 // One curve: columns xcol:ycol (1-based, as gnuplot counts) of a CSV file
@@ -34,9 +33,6 @@ struct PlotSpec {
 // Labels and titles are drawn literally (gnuplot's "noenhanced"), so "rho_max"
 // shows an underscore, not a subscript; add "set termoption enhanced" to
 // extra to get gnuplot's markup back.
-
-// Whether a gnuplot executable can be run.
-bool gnuplot_available();
 
 // The gnuplot script that draws spec into output with the given terminal line
 // (e.g. "set terminal pngcairo size 1000,500"). Exposed for tests and debugging.

@@ -14,7 +14,8 @@ struct ReferenceSeries {
 };
 
 // A CSV of (t, value) rows, t strictly increasing; a first row that is not
-// numeric is a header. Throws std::runtime_error naming the file and line.
+// numeric is a header, blank lines and '#' lines are skipped (sph/csv.hpp).
+// Throws std::runtime_error naming the file and line.
 ReferenceSeries read_reference_series(const std::filesystem::path& csv);
 
 // Error of a sampled history (t, v) against a reference series, over the

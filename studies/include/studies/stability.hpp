@@ -25,7 +25,7 @@ struct StabilityOptions {
 nlohmann::json run_stability(const StabilityOptions& opt);
 
 // Whether a CSV file holds a non-finite number (nan, inf), the thing a run
-// must never write.
+// must never write. Missing: false (a run refused at load wrote none).
 bool csv_has_nonfinite(const std::filesystem::path& csv);
 
 std::string stability_markdown(const nlohmann::json& table);

@@ -72,7 +72,8 @@ struct StudyRunResult {
 // std::runtime_error when another slosh study holds DIR.
 StudyRunResult run_study(const Study& study, const StudyRunOptions& opt);
 
-// A time series CSV as written by run_scene (header "t,NAME,...", 17 digits).
+// A time series CSV as written by run_scene (header "t,NAME,...", 17 digits);
+// a bad file throws sph::io::CsvError naming the file, line and column.
 History read_history(const std::filesystem::path& csv);
 
 // The summary row of one case (docs/studies.md lists the columns): the
