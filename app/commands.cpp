@@ -66,10 +66,10 @@ int cmd_run(const RunArgs& a) {
   opt.progress = !a.no_progress;
   const studies::RunResult r = studies::run_scene(scene, opt);
   std::printf("%s: %s, %zu particles, %ld steps to t = %.4g s in %.1f s (%.3g particle-steps/s, %d threads)\n",
-              scene.name.c_str(), r.status.c_str(), r.particles, r.steps, r.t_end, r.wall_seconds,
+              scene.name.c_str(), studies::to_string(r.status), r.particles, r.steps, r.t_end, r.wall_seconds,
               r.particle_steps_per_second, r.threads);
   print_peaks(r);
-  if (r.status != "completed") {
+  if (r.status != studies::RunStatus::completed) {
     std::fprintf(stderr, "slosh: run stopped: %s\n", r.diagnosis.c_str());
     return 3;
   }

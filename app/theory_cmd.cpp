@@ -23,8 +23,9 @@ void add_theory_options(CLI::App& sub, TheoryArgs& a) {
 
 int cmd_theory(const TheoryArgs& a) {
   const geometry::Scene s = load_scene_or_case(a.scene, a.case_name, a.overrides);
-  if (s.motion.type != "roll")
-    throw std::invalid_argument(fmt::format("motion.type = {}: linear roll theory needs 'roll'", s.motion.type));
+  if (s.motion.type != geometry::MotionKind::roll)
+    throw std::invalid_argument(
+        fmt::format("motion.type = {}: linear roll theory needs 'roll'", geometry::to_string(s.motion.type)));
   if (!s.fluid.depth)
     throw std::invalid_argument("fluid.depth: linear roll theory needs a filling depth, not fluid blocks");
   if (!s.baffles.empty())

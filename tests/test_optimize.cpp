@@ -292,8 +292,10 @@ motion: {type: roll, amplitude_deg: 8, omega: 3.357}
     return studies::RunResult{};
   });
   const YAML::Node baffles = YAML::Load("[{type: vertical, x: 0.6, height: 0.18, thickness: 0.024}]");
-  const geometry::Scene fine = geometry::parse_scene(
-      studies::merge_documents(plan.document(baffles, Fidelity::search, 0), YAML::Load("{resolution: {dx: 0.006}}")), ".");
+  const geometry::Scene fine = geometry::with_baffles(
+      geometry::parse_scene(
+          studies::merge_documents(plan.document(Fidelity::search, 0), YAML::Load("{resolution: {dx: 0.006}}")), "."),
+      geometry::read_baffles(baffles));
   const Layout l = given_layout("vertical", baffles, fine);
   test_support::TempDir dir;
   Journal j(dir / "journal.jsonl", false);
@@ -327,8 +329,8 @@ studies::RunResult pulse_run(const geometry::Scene& s) {
       for (auto& col : h->values) col.push_back(pulse + 200.0 * std::sin(2 * M_PI * 40 * t));
     }
   const studies::PeakSettings ps = studies::peak_settings(s);
-  for (const auto& n : r.probes.names) r.summary["probes"][n] = studies::peak_summary(r.probes, n, T, ps);
-  for (const auto& n : r.loads.names) r.summary["loads"][n] = studies::peak_summary(r.loads, n, T, ps);
+  for (const auto& n : r.probes.names) r.probe_peaks[n] = studies::summarise_peaks(r.probes, n, T, ps);
+  for (const auto& n : r.loads.names) r.load_peaks[n] = studies::summarise_peaks(r.loads, n, T, ps);
   r.wall_seconds = 1.0;
   return r;
 }
@@ -362,7 +364,7 @@ probes: [{name: P1, x: 1.17, y: 0.0}]
   CHECK(sph.resolve(a, Fidelity::search) != sph.resolve(b, Fidelity::search));
   CHECK(sph.resolve(a, Fidelity::search) == sph.resolve(layout(sp, {0.5, 0.6}, ctx), Fidelity::search));
   const Outcome oa = sph.evaluate(a, Fidelity::search);
-  REQUIRE(oa.status == "ok");
+  REQUIRE(oa.status == Status::ok);
   CHECK(seen.size() == 2);
   CHECK(oa.seconds == 2.0);
   // Filtered mean peaks: the 40 Hz ripple is gone, the pulse height stays.
@@ -379,7 +381,7 @@ probes: [{name: P1, x: 1.17, y: 0.0}]
   CHECK(sa.baffles[0].plates[0].y1 == Approx(ha));
 }
 
-TEST_CASE("optimize: every family's layout is the geometry layer's, and a feasible design is a valid scene",
+TEST_CASE("optimize: a feasible design is a valid scene, and its journal text gives that scene back bit for bit",
           "[optimize]") {
   const YAML::Node base = YAML::Load(R"(
 tank: {length: 1.2, height: 0.6}
@@ -387,6 +389,7 @@ fluid: {depth: 0.18}
 resolution: {dx: 0.006}
 probes: [{name: P1, x: 1.17, y: 0.0}, {name: P3, x: 1.2, y: 0.15}]
 )");
+  const geometry::Scene bare = geometry::parse_scene(base, ".");
   const Context ctx = tank();
   ConstraintSpec cs;
   cs.material_area = 0.016;
@@ -420,13 +423,11 @@ probes: [{name: P1, x: 1.17, y: 0.0}, {name: P3, x: 1.2, y: 0.15}]
       for (double& v : u) v = rnd();
       const Layout l = layout(sp, sp.to_params(u), ctx);
       const bool ok = !worst_violation(constraints(l, cs, ctx), cs.tolerance);
-      YAML::Node doc = YAML::Clone(base);
-      doc["baffles"] = l.baffles;
       geometry::Scene sc;
       bool valid = true;
       std::string why;
       try {
-        sc = geometry::parse_scene(doc, ".");
+        sc = geometry::with_baffles(bare, l.baffles);
       } catch (const geometry::SceneError& e) {
         valid = false;
         why = e.what();
@@ -438,6 +439,7 @@ probes: [{name: P1, x: 1.17, y: 0.0}, {name: P3, x: 1.2, y: 0.15}]
       }
       if (!valid) continue;
       ++parsed;
+      // The constraints measure the scene's plates.
       REQUIRE(sc.baffles.size() == l.bodies.size());
       for (std::size_t b = 0; b < l.bodies.size(); ++b) {
         REQUIRE(sc.baffles[b].plates.size() == l.bodies[b].size());
@@ -449,6 +451,10 @@ probes: [{name: P1, x: 1.17, y: 0.0}, {name: P3, x: 1.2, y: 0.15}]
           CHECK(x.y1 == y.y1);
         }
       }
+      // The journal's YAML (and best.yaml's) read back is the same scene.
+      YAML::Node doc = YAML::Clone(base);
+      doc["baffles"] = YAML::Load(baffles_text(l));
+      CHECK(studies::scene_hash(geometry::parse_scene(doc, ".")) == studies::scene_hash(sc));
       CHECK(geometry::material(sc).area == Approx(material_of(l).area).epsilon(1e-12));
     }
     INFO(sp.family);
@@ -707,7 +713,7 @@ TEST_CASE("optimize: the shipped studies load and every family's start point is 
     }
     for (const auto& c : st.compare) {
       INFO(c.name);
-      CHECK_NOTHROW(st.plan.scene(c.baffles, Fidelity::search, 0));
+      CHECK_NOTHROW(st.plan.scene(c.layout.baffles, Fidelity::search, 0));
     }
   }
   const OptimizationStudy sv =
@@ -785,7 +791,7 @@ probes: [{name: P1, x: 1.17, y: 0.0}]
   const Layout design = layout(vertical_space(), {1.0, 0.6}, ctx);
   const auto a = ev.evaluate(design, constraints(design, {}, ctx), Fidelity::search, "design");
   const YAML::Node baffles = YAML::Load("[{type: vertical, x: 0.6, height: 0.18, thickness: 0.024}]");
-  const Layout paper = given_layout("vertical", baffles, plan.scene(baffles, Fidelity::search, 0));
+  const Layout paper = given_layout("vertical", baffles, plan.scene(geometry::read_baffles(baffles), Fidelity::search, 0));
   REQUIRE(paper.text() != design.text());
   const auto b = ev.evaluate(paper, {}, Fidelity::search, "compare", {{"label", "case10"}});
   CHECK(calls == 2);  // the bare tank and the design

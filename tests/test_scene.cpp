@@ -106,7 +106,7 @@ baffles: [{type: vertical, x: 0.5, height: 0.2, thickness: 0.02}]
   CHECK(sc.physics.h_factor == 1.3);
   CHECK_FALSE(sc.physics.clamp_wall_pressure);
   CHECK(sc.physics.wall_pressure_min == -100);
-  CHECK(sc.motion.type == "table");
+  CHECK(sc.motion.type == geometry::MotionKind::table);
   CHECK(sc.motion.file.is_absolute());
   CHECK(fs::equivalent(sc.motion.file, dir.path / "motion.csv"));
   REQUIRE(sc.motion.centre);
@@ -157,7 +157,7 @@ TEST_CASE("scene: omitted keys take the paper's defaults", "[scene]") {
   CHECK(sc.physics.h_factor == 1.23);
   CHECK(sc.physics.shepard_every == 20);
   CHECK(sc.physics.clamp_wall_pressure);
-  CHECK(sc.motion.type == "none");
+  CHECK(sc.motion.type == geometry::MotionKind::none);
   CHECK_FALSE(sc.motion.centre);
   REQUIRE(sc.probes.size() == 2);
   CHECK(sc.probes[0].name == "P1");
@@ -180,7 +180,7 @@ TEST_CASE("scene: omitted keys take the paper's defaults", "[scene]") {
   SECTION("probes: [] means no probes") { CHECK(parse("fluid: {depth: 0.12}\nprobes: []\n").probes.empty()); }
   SECTION("a roll and a sway motion") {
     const auto roll = parse("fluid: {depth: 0.12}\nmotion: {type: roll, amplitude_deg: 10, omega: 2.79}\n");
-    CHECK(roll.motion.type == "roll");
+    CHECK(roll.motion.type == geometry::MotionKind::roll);
     CHECK(roll.motion.amplitude_deg == 10);
     CHECK(roll.motion.omega == 2.79);
     const auto sway = parse("fluid: {depth: 0.12}\nmotion: {type: sway, amplitude: 0.02, omega: 5}\n");
@@ -203,7 +203,7 @@ TEST_CASE("scene: overrides set, create and remove keys", "[scene]") {
                                    "output.formats=[csv]"});
   const auto sc = geometry::parse_scene(root, fs::temp_directory_path());
   CHECK(sc.time.end == 2.0);
-  CHECK(sc.motion.type == "none");
+  CHECK(sc.motion.type == geometry::MotionKind::none);
   CHECK(sc.probes.empty());
   CHECK_FALSE(sc.fluid.depth);
   REQUIRE(sc.fluid.blocks.size() == 1);
@@ -334,7 +334,7 @@ TEST_CASE("scene: motion", "[scene]") {
                {"motion.file = 'no_such_motion.csv'", "not found"});
   expect_error("fluid: {depth: 0.12}\nmotion: {type: roll, omega: 1, centre: [0.6]}\n", {"motion.centre = [0.6]"});
   // Type none ignores the other motion keys, so `--set motion.type=none` works on any scene.
-  CHECK(parse("fluid: {depth: 0.12}\nmotion: {type: none, amplitude_deg: 10, omega: 0}\n").motion.type == "none");
+  CHECK(parse("fluid: {depth: 0.12}\nmotion: {type: none, amplitude_deg: 10, omega: 0}\n").motion.type == geometry::MotionKind::none);
 }
 
 TEST_CASE("scene: a broken motion table is reported through motion.file", "[scene]") {

@@ -24,7 +24,7 @@ geometry::Scene coarse_scene(double depth, double dx) {
 
 geometry::Scene rolling_scene() {
   geometry::Scene s = coarse_scene(0.18, 0.02);
-  s.motion.type = "roll";
+  s.motion.type = geometry::MotionKind::roll;
   s.motion.amplitude_deg = 8;
   s.motion.omega = 3.357;
   return s;
@@ -193,11 +193,11 @@ TEST_CASE("solver: a motion table reproduces the analytic roll it samples", "[so
   const auto table = dir.write("roll.csv", csv);
   geometry::Scene roll = rolling_scene();
   geometry::Scene tab = roll;
-  tab.motion.type = "table";
+  tab.motion.type = geometry::MotionKind::table;
   tab.motion.file = table;
   auto run = [](const geometry::Scene& s) {
     sph::Solver solver(geometry::build_problem(s));
-    CHECK(solver.problem().motion->describe().rfind(s.motion.type, 0) == 0);  // the table really drives it
+    CHECK(solver.problem().motion->describe().rfind(geometry::to_string(s.motion.type), 0) == 0);  // the table really drives it
     std::vector<double> p3;
     while (solver.time() < 1.2) {
       solver.step();

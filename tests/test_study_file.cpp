@@ -57,7 +57,7 @@ TEST_CASE("study: a case is deep-merged onto the base", "[study]") {
   // maps merge key by key: omega changes, amplitude and type stay
   const geometry::Scene slow = studies::load_study_case(f, "slow");
   CHECK(slow.name == "slow");
-  CHECK(slow.motion.type == "roll");
+  CHECK(slow.motion.type == geometry::MotionKind::roll);
   CHECK(slow.motion.amplitude_deg == 8);
   CHECK(slow.motion.omega == 2.0);
   CHECK(slow.time.end == 2.0);
@@ -73,7 +73,7 @@ TEST_CASE("study: a case is deep-merged onto the base", "[study]") {
 
   // ~ removes a key
   const geometry::Scene still = studies::load_study_case(f, "still");
-  CHECK(still.motion.type == "none");
+  CHECK(still.motion.type == geometry::MotionKind::none);
   CHECK(still.gauges.empty());
 
   // {} is the base as it is, named after the case

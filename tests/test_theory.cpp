@@ -76,7 +76,7 @@ TEST_CASE("theory: off resonance the solver's P3 follows linear potential flow",
     s.dx = 0.02;
     s.time.dt = 1.6e-4;
     s.time.end = c.periods * T + 0.01;
-    s.motion.type = "roll";
+    s.motion.type = geometry::MotionKind::roll;
     s.motion.amplitude_deg = c.theta;
     s.motion.omega = c.omega;
     s.probes = {{"P3", 1.2, 0.15}};
@@ -84,7 +84,7 @@ TEST_CASE("theory: off resonance the solver's P3 follows linear potential flow",
     studies::RunOptions opt;
     opt.progress = false;
     const auto run = studies::run_scene(s, opt);
-    REQUIRE(run.status == "completed");
+    REQUIRE(run.status == studies::RunStatus::completed);
     const auto* p = run.probes.column("P3");
     REQUIRE(p != nullptr);
     const double dt = run.probes.t[1] - run.probes.t[0];

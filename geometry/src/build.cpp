@@ -124,12 +124,13 @@ std::shared_ptr<const sph::Motion> make_motion(const Scene& s) {
   const sph::Vec2 c = s.motion.centre ? sph::Vec2{(*s.motion.centre)[0], (*s.motion.centre)[1]}
                                       : sph::Vec2{0.5 * s.tank.length, 0.5 * s.tank.height};
   const double deg = M_PI / 180.0;
-  const std::string& t = s.motion.type;
-  if (t == "none") return sph::make_no_motion(c);
-  if (t == "roll") return sph::make_roll(s.motion.amplitude_deg * deg, s.motion.omega, s.motion.phase_deg * deg, c);
-  if (t == "sway") return sph::make_sway(s.motion.amplitude, s.motion.omega, s.motion.phase_deg * deg, c);
-  if (t == "table") return sph::make_table_motion(load_motion_table(s.motion.file), c);
-  throw SceneError(fmt::format("scene: motion.type = {}: unknown", t));
+  switch (s.motion.type) {
+    case MotionKind::none: return sph::make_no_motion(c);
+    case MotionKind::roll: return sph::make_roll(s.motion.amplitude_deg * deg, s.motion.omega, s.motion.phase_deg * deg, c);
+    case MotionKind::sway: return sph::make_sway(s.motion.amplitude, s.motion.omega, s.motion.phase_deg * deg, c);
+    case MotionKind::table: return sph::make_table_motion(load_motion_table(s.motion.file), c);
+  }
+  throw SceneError("scene: motion.type: unknown");
 }
 
 }  // namespace

@@ -17,6 +17,7 @@
 #include <string_view>
 #include <system_error>
 
+#include "geometry/baffle.hpp"
 #include "geometry/layout.hpp"
 #include "geometry/motion_table.hpp"
 
@@ -295,7 +296,8 @@ void parse_physics(const YAML::Node& n, sph::Physics& ph) {
 // works on a rolling scene); only the keys the type uses are range-checked.
 void parse_motion(const YAML::Node& n, const fs::path& base_dir, MotionSpec& m) {
   Section s(n, "motion", {"type", "amplitude_deg", "amplitude", "omega", "phase_deg", "centre", "file"});
-  s.read("type", m.type);
+  std::string type = to_string(m.type);
+  s.read("type", type);
   s.read("amplitude_deg", m.amplitude_deg);
   s.read("amplitude", m.amplitude);
   s.read("omega", m.omega);
@@ -313,14 +315,17 @@ void parse_motion(const YAML::Node& n, const fs::path& base_dir, MotionSpec& m) 
     m.file = resolve(base_dir, file);
   }
 
-  if (m.type == "none") return;
-  if (m.type == "roll") {
+  const auto kind = parse_motion_kind(type);
+  if (!kind) fail(fmt::format("motion.type = '{}': unknown (none, roll, sway or table)", type));
+  m.type = *kind;
+  if (m.type == MotionKind::none) return;
+  if (m.type == MotionKind::roll) {
     if (m.omega <= 0) bad_value(s.path("omega"), m.omega, "must be > 0 for motion type 'roll'");
     if (m.amplitude_deg <= -90 || m.amplitude_deg >= 90)
       bad_value(s.path("amplitude_deg"), m.amplitude_deg, "must be in (-90, 90)");
-  } else if (m.type == "sway") {
+  } else if (m.type == MotionKind::sway) {
     if (m.omega <= 0) bad_value(s.path("omega"), m.omega, "must be > 0 for motion type 'sway'");
-  } else if (m.type == "table") {
+  } else {
     if (!s.has("file")) fail("motion.file: required for motion type 'table'");
     require_file(m.file, s.path("file"), file);
     try {
@@ -328,8 +333,6 @@ void parse_motion(const YAML::Node& n, const fs::path& base_dir, MotionSpec& m) 
     } catch (const SceneError& e) {
       fail(fmt::format("motion.file: {}", e.what()));
     }
-  } else {
-    fail(fmt::format("motion.type = '{}': unknown (none, roll, sway or table)", m.type));
   }
 }
 
@@ -456,332 +459,118 @@ void parse_health(const YAML::Node& n, Scene& sc) {
 
 // ---- baffles -------------------------------------------------------------------
 //
-// Each baffle is a map with a 'type' and that type's parameters, every one with
-// a default (docs/geometry.md). The plates are laid out here, in tank
-// coordinates; check_layout() (layout.cpp) then checks the whole layout.
+// Each baffle is a map with a 'type' and that type's parameters. Here its keys
+// and value types are read into a BaffleSpec; lay_out (baffle.cpp) fills in
+// the defaults, checks the values and lays out the plates, and check_layout
+// (layout.cpp) then checks the whole layout.
 
-constexpr double kThickness = 0.024;        // the paper's d (Table 4)
-constexpr double kTopWidth = 0.2;           // T top plate width: unspecified in the paper
-constexpr double kHorizontalLength = 0.15;  // horizontal plate length: unspecified in the paper
-constexpr double kTol = 1e-9;
-
-std::string g6(double v) { return fmt::format("{:.6g}", v); }
-
-// The keys of one baffle, read with their defaults; every value used is
-// recorded in Baffle::params.
-class BaffleArgs {
- public:
-  BaffleArgs(const YAML::Node& n, const std::string& label, std::initializer_list<const char*> keys, const Scene& sc,
-             Baffle& b)
-      : s_(n, label, keys), label_(label), sc_(sc), b_(b) {}
-
-  const Section& section() const { return s_; }
-  const Scene& scene() const { return sc_; }
-  Baffle& baffle() { return b_; }
-  std::string key(const std::string& k) const { return label_ + "." + k; }
-  bool has(const char* k) const { return s_.has(k); }
-
-  double num(const char* k, double def) {
-    double v = def;
-    s_.read(k, v);
-    b_.params.emplace_back(k, v);
-    return v;
-  }
-  double positive(const char* k, double def) {
-    const double v = num(k, def);
-    if (!(v > 0)) bad_value(key(k), v, "must be > 0");
-    return v;
-  }
-  // A plate thickness: a length, or 'thinnest' for the thinnest plate the
-  // scene's resolution can represent (3h - dx, docs/geometry.md), so a study
-  // can ask for it at any dx.
-  double thickness(const char* k, double def) {
-    if (has(k)) {
-      const YAML::Node v = s_.get(k);
-      if (v.IsScalar() && v.Scalar() == "thinnest") {
-        // a hair above the limit, so the layout check's >= holds after rounding
-        const double t = min_plate_thickness(sc_.dx, sc_.physics.h_factor) * (1.0 + 1e-9);
-        b_.params.emplace_back(k, t);
-        return t;
-      }
-    }
-    return positive(k, def);
-  }
-  // A length whose default is the fluid depth (the paper's H_b = D).
-  double depth_default(const char* k, const char* what) {
-    if (!has(k) && !sc_.fluid.depth)
-      fail(fmt::format("{}: missing (its default, {}, needs fluid.depth)", key(k), what));
-    return positive(k, sc_.fluid.depth.value_or(0.0));
-  }
-  std::string word(const char* k, const std::string& def, std::initializer_list<const char*> allowed) {
-    std::string v = def;
-    s_.read(k, v);
-    if (std::none_of(allowed.begin(), allowed.end(), [&](const char* a) { return v == a; }))
-      fail(fmt::format("{} = '{}': expected one of {}", key(k), v, fmt::join(allowed, ", ")));
-    return v;
-  }
-  std::array<double, 2> point(const YAML::Node& n, const std::string& path) const {
-    if (!n.IsSequence() || n.size() != 2) bad_type(path, n, "a list of 2 numbers [x, y]");
-    return {as_double(n[0], item(path, 0)), as_double(n[1], item(path, 1))};
-  }
-
-  // Positions of count plates: 'x' as a list, or 'spacing' about 'centre'.
-  // keys[k] names the parameter that places plate k, for messages.
-  std::vector<double> positions(std::size_t count, double default_spacing, std::vector<std::string>& keys) {
-    std::vector<double> xs;
-    keys.clear();
-    if (has("x")) {
-      if (has("spacing") || has("centre"))
-        fail(fmt::format("{}: give either 'x' (a list of {} positions) or 'spacing'/'centre', not both", label_, count));
-      const YAML::Node list = s_.get("x");
-      if (!list.IsSequence() || list.size() != count)
-        bad_type(key("x"), list, fmt::format("a list of {} numbers", count).c_str());
-      for (std::size_t k = 0; k < count; ++k) {
-        xs.push_back(as_double(list[k], item(key("x"), k)));
-        keys.push_back(item(key("x"), k));
-        b_.params.emplace_back(fmt::format("x[{}]", k), xs.back());
-      }
-      return xs;
-    }
-    const double spacing = positive("spacing", default_spacing);
-    const double centre = num("centre", 0.5 * sc_.tank.length);
-    for (std::size_t k = 0; k < count; ++k) {
-      xs.push_back(centre + (static_cast<double>(k) - 0.5 * static_cast<double>(count - 1)) * spacing);
-      keys.push_back(key("spacing"));
-    }
-    return xs;
-  }
-
- private:
-  Section s_;
-  std::string label_;
-  const Scene& sc_;
-  Baffle& b_;
-};
-
-// The top of a plate standing on the bottom must be under the roof.
-void check_top(const std::string& key, double value, double top, double H) {
-  if (top > H + kTol) bad_value(key, value, fmt::format("top at {} m is above the tank roof ({} m)", g6(top), g6(H)));
+Point read_point(const YAML::Node& n, const std::string& path) {
+  if (!n.IsSequence() || n.size() != 2) bad_type(path, n, "a list of 2 numbers [x, y]");
+  return {as_double(n[0], item(path, 0)), as_double(n[1], item(path, 1))};
 }
 
-// A plate spanning x lo .. hi must be inside the tank.
-void check_span(const std::string& key, double value, double lo, double hi, double L) {
-  if (lo < -kTol || hi > L + kTol)
-    bad_value(key, value, fmt::format("the plate spans x {} .. {} m, outside the tank (0 .. {} m)", g6(lo), g6(hi), g6(L)));
+std::optional<double> read_number(const Section& s, const char* k) {
+  if (!s.has(k)) return std::nullopt;
+  return as_double(s.get(k), s.path(k));
 }
 
-std::string suffix(std::size_t k, std::size_t count) { return count > 1 ? fmt::format(" {}", k + 1) : ""; }
-
-void add_vertical(BaffleArgs& a, const std::string& xkey, double x, double height, double t, const std::string& tag) {
-  check_span(xkey, x, x - 0.5 * t, x + 0.5 * t, a.scene().tank.length);
-  a.baffle().plates.push_back({x - 0.5 * t, 0.0, x + 0.5 * t, height, true, "vertical" + tag, "thickness", "height"});
+std::optional<Point> read_point(const Section& s, const char* k) {
+  if (!s.has(k)) return std::nullopt;
+  return read_point(s.get(k), s.path(k));
 }
 
-void add_T(BaffleArgs& a, const std::string& xkey, double x, double height, double w, double t, double tt,
-           const std::string& tag) {
-  if (w < t - kTol)
-    bad_value(a.key("top_width"), w, fmt::format("narrower than the vertical plate (thickness {} m)", g6(t)));
-  if (height <= tt + kTol)
-    bad_value(a.key("height"), height,
-              fmt::format("no room for the vertical plate under the top plate (top_thickness {} m)", g6(tt)));
-  check_span(xkey, x, x - 0.5 * w, x + 0.5 * w, a.scene().tank.length);
-  a.baffle().plates.push_back({x - 0.5 * t, 0.0, x + 0.5 * t, height - tt, true, "vertical" + tag, "thickness", "height"});
-  a.baffle().plates.push_back({x - 0.5 * w, height - tt, x + 0.5 * w, height, false, "top" + tag, "top_thickness", "top_width"});
+// A length, or 'thinnest' (the thinnest plate the scene's dx represents).
+std::optional<Thickness> read_thickness(const Section& s, const char* k) {
+  if (!s.has(k)) return std::nullopt;
+  const YAML::Node v = s.get(k);
+  if (v.IsScalar() && v.Scalar() == "thinnest") return Thickness{0.0, true};
+  return Thickness{as_double(v, s.path(k)), false};
 }
 
-// Horizontal plates with their top surface at y, attached to a wall (left,
-// right, both) or free-standing over x - length/2 .. x + length/2 (none).
-void add_horizontal(BaffleArgs& a, const std::string& ykey, double y, double length, double t, const std::string& wall,
-                    const std::string& lkey, std::optional<double> x, const std::string& xkey) {
-  const double L = a.scene().tank.length, H = a.scene().tank.height, dx = a.scene().dx;
-  if (y > H + kTol) bad_value(ykey, y, fmt::format("top at {} m is above the tank roof ({} m)", g6(y), g6(H)));
-  if (y - t < -kTol)
-    bad_value(ykey, y, fmt::format("the plate (thickness {} m, top at y) would reach below the tank bottom", g6(t)));
-  if (length > L + kTol) bad_value(lkey, length, fmt::format("longer than the tank ({} m)", g6(L)));
-  if (wall == "both" && 2.0 * length > L - dx + kTol)
-    bad_value(lkey, length,
-              fmt::format("the plates from both walls would meet or leave less than dx between them (2 x length > "
-                          "{} m); use one plate (wall: none) or shorter ones",
-                          g6(L - dx)));
-  Baffle& b = a.baffle();
-  if (wall == "left" || wall == "both")
-    b.plates.push_back({0.0, y - t, length, y, false, "horizontal left", "thickness", lkey.substr(lkey.rfind('.') + 1)});
-  if (wall == "right" || wall == "both")
-    b.plates.push_back({L - length, y - t, L, y, false, "horizontal right", "thickness", lkey.substr(lkey.rfind('.') + 1)});
-  if (wall == "none") {
-    const double xc = x.value_or(0.5 * L);
-    check_span(xkey, xc, xc - 0.5 * length, xc + 0.5 * length, L);
-    b.plates.push_back({xc - 0.5 * length, y - t, xc + 0.5 * length, y, false, "horizontal", "thickness",
-                        lkey.substr(lkey.rfind('.') + 1)});
+std::optional<Wall> read_wall(const Section& s, BaffleType type) {
+  if (!s.has("wall")) return std::nullopt;
+  const std::string text = as_string(s.get("wall"), s.path("wall"));
+  const auto allowed = allowed_walls(type, s.has("span"));
+  const auto wall = parse_wall(text);
+  if (!wall || std::find(allowed.begin(), allowed.end(), *wall) == allowed.end()) {
+    std::vector<const char*> names;
+    for (Wall w : allowed) names.push_back(to_string(w));
+    fail(fmt::format("{} = '{}': expected one of {}", s.path("wall"), text, fmt::join(names, ", ")));
+  }
+  return wall;
+}
+
+// 'x' of a type with several vertical plates: a list of their positions.
+std::optional<std::vector<double>> read_positions(const Section& s, std::size_t count) {
+  if (!s.has("x")) return std::nullopt;
+  const YAML::Node list = s.get("x");
+  if (!list.IsSequence() || list.size() != count)
+    bad_type(s.path("x"), list, fmt::format("a list of {} numbers", count).c_str());
+  std::vector<double> xs;
+  for (std::size_t k = 0; k < count; ++k) xs.push_back(as_double(list[k], item(s.path("x"), k)));
+  return xs;
+}
+
+std::optional<std::vector<LinePlate>> read_line_plates(const Section& s) {
+  if (!s.has("plates")) return std::nullopt;
+  const YAML::Node list = sequence(s.get("plates"), s.path("plates"));
+  std::vector<LinePlate> plates;
+  for (std::size_t k = 0; k < list.size(); ++k) {
+    const std::string path = item(s.path("plates"), k);
+    Section ps(list[k], path, {"from", "to", "thickness"});
+    for (const char* key : {"from", "to"})
+      if (!ps.has(key)) fail(fmt::format("{}: missing '{}'", path, key));
+    plates.push_back({read_point(ps.get("from"), ps.path("from")), read_point(ps.get("to"), ps.path("to")),
+                      read_number(ps, "thickness")});
+  }
+  return plates;
+}
+
+std::size_t position_count(BaffleType type) {
+  switch (type) {
+    case BaffleType::double_T:
+    case BaffleType::double_vertical_horizontal: return 2;
+    case BaffleType::triple_vertical: return 3;
+    default: return 0;
   }
 }
 
-// A plate given by its centre line from .. to (axis-aligned) and thickness.
-Plate line_plate(const std::array<double, 2>& from, const std::array<double, 2>& to, double t, const std::string& path,
-                 const std::string& tkey) {
-  const auto show = [](const std::array<double, 2>& p) { return fmt::format("[{}, {}]", num(p[0]), num(p[1])); };
-  const bool same_x = std::abs(from[0] - to[0]) < kTol, same_y = std::abs(from[1] - to[1]) < kTol;
-  if (same_x && same_y) fail(fmt::format("{}.to = {}: the same point as 'from'; a plate needs a length", path, show(to)));
-  if (!same_x && !same_y)
-    fail(fmt::format("{}.to = {}: the plate from {} to {} is not axis-aligned; only horizontal or vertical plates are "
-                     "supported (give 'from' and 'to' the same x or the same y)",
-                     path, show(to), show(from), show(to)));
-  const std::string prefix = tkey.substr(0, tkey.size() - std::string("thickness").size());
-  if (same_x)
-    return {from[0] - 0.5 * t, std::min(from[1], to[1]), from[0] + 0.5 * t, std::max(from[1], to[1]), true, "plate",
-            tkey, prefix + "to"};
-  return {std::min(from[0], to[0]), from[1] - 0.5 * t, std::max(from[0], to[0]), from[1] + 0.5 * t, false, "plate", tkey,
-          prefix + "to"};
+// The name and type of baffle i; the label messages name it by.
+BaffleType read_type(const YAML::Node& n, std::size_t i, BaffleSpec& b, std::string& label) {
+  const std::string path = item("baffles", i);
+  if (!n.IsMap()) bad_type(path, n, "a map with a 'type' and its parameters");
+  if (n["name"]) b.name = as_name(n["name"], path + ".name");
+  label = fmt::format("{} ({})", path, b.name.empty() ? fmt::format("b{}", i) : b.name);
+  if (!n["type"]) fail(fmt::format("{}: missing 'type' ({})", label, baffle_type_list()));
+  const std::string text = as_string(n["type"], label + ".type");
+  const auto type = parse_baffle_type(text);
+  if (!type) fail(fmt::format("{}.type = '{}': unknown baffle type ({})", label, text, baffle_type_list()));
+  return *type;
 }
 
-void parse_baffle(const YAML::Node& n, const std::string& label, const std::string& type, const Scene& sc, Baffle& b) {
-  const double L = sc.tank.length, H = sc.tank.height;
-  std::vector<std::string> keys;
-  if (type == "vertical") {
-    BaffleArgs a(n, label, {"type", "name", "x", "height", "thickness"}, sc, b);
-    const double x = a.num("x", 0.5 * L);
-    const double height = a.depth_default("height", "the fluid depth");
-    const double t = a.thickness("thickness", kThickness);
-    check_top(a.key("height"), height, height, H);
-    add_vertical(a, a.key("x"), x, height, t, "");
-  } else if (type == "T") {
-    BaffleArgs a(n, label, {"type", "name", "x", "height", "top_width", "thickness", "top_thickness"}, sc, b);
-    const double x = a.num("x", 0.5 * L);
-    const double height = a.depth_default("height", "the fluid depth");
-    const double w = a.positive("top_width", kTopWidth);
-    const double t = a.thickness("thickness", kThickness);
-    const double tt = a.thickness("top_thickness", t);
-    check_top(a.key("height"), height, height, H);
-    add_T(a, a.key("x"), x, height, w, t, tt, "");
-  } else if (type == "horizontal") {
-    BaffleArgs a(n, label, {"type", "name", "y", "length", "wall", "x", "span", "thickness"}, sc, b);
-    const double y = a.depth_default("y", "the fluid depth");
-    const double t = a.thickness("thickness", kThickness);
-    if (a.has("span")) {
-      for (const char* k : {"length", "x"})
-        if (a.has(k)) fail(fmt::format("{}: give either 'span' or '{}', not both", label, k));
-      const std::string wall = a.word("wall", "none", {"none"});
-      const auto sp = a.point(a.section().get("span"), a.key("span"));
-      if (!(sp[1] > sp[0])) fail(fmt::format("{}.span = [{}, {}]: needs x1 > x0", label, num(sp[0]), num(sp[1])));
-      b.params.emplace_back("span[0]", sp[0]);
-      b.params.emplace_back("span[1]", sp[1]);
-      add_horizontal(a, a.key("y"), y, sp[1] - sp[0], t, wall, a.key("span"), 0.5 * (sp[0] + sp[1]), a.key("span"));
-    } else {
-      const std::string wall = a.word("wall", "both", {"left", "right", "both", "none"});
-      const double length = a.positive("length", kHorizontalLength);
-      std::optional<double> x;
-      if (a.has("x")) {
-        if (wall != "none") fail(fmt::format("{}.x: only for a free-standing plate (wall: none)", label));
-        x = a.num("x", 0.5 * L);
-      }
-      add_horizontal(a, a.key("y"), y, length, t, wall, a.key("length"), x, a.key("x"));
-    }
-  } else if (type == "hanging") {
-    BaffleArgs a(n, label, {"type", "name", "x", "length", "thickness"}, sc, b);
-    const double x = a.num("x", 0.5 * L);
-    if (!a.has("length") && !sc.fluid.depth)
-      fail(fmt::format("{}: missing (its default, down to the still-water level, needs fluid.depth)", a.key("length")));
-    const double length = a.positive("length", H - sc.fluid.depth.value_or(0.0));
-    const double t = a.thickness("thickness", kThickness);
-    if (length > H + kTol)
-      bad_value(a.key("length"), length,
-                fmt::format("the lower end at {} m is below the tank bottom", g6(H - length)));
-    check_span(a.key("x"), x, x - 0.5 * t, x + 0.5 * t, L);
-    b.plates.push_back({x - 0.5 * t, H - length, x + 0.5 * t, H, true, "hanging", "thickness", "length"});
-  } else if (type == "double_T") {
-    BaffleArgs a(n, label,
-                 {"type", "name", "x", "spacing", "centre", "height", "top_width", "thickness", "top_thickness"}, sc, b);
-    const auto xs = a.positions(2, L / 3.0, keys);
-    const double height = a.depth_default("height", "the fluid depth");
-    const double w = a.positive("top_width", kTopWidth);
-    const double t = a.thickness("thickness", kThickness);
-    const double tt = a.thickness("top_thickness", t);
-    check_top(a.key("height"), height, height, H);
-    for (std::size_t k = 0; k < xs.size(); ++k) add_T(a, keys[k], xs[k], height, w, t, tt, suffix(k, xs.size()));
-  } else if (type == "triple_vertical") {
-    BaffleArgs a(n, label, {"type", "name", "x", "spacing", "centre", "height", "thickness"}, sc, b);
-    const auto xs = a.positions(3, L / 4.0, keys);
-    const double height = a.depth_default("height", "the fluid depth");
-    const double t = a.thickness("thickness", kThickness);
-    check_top(a.key("height"), height, height, H);
-    for (std::size_t k = 0; k < xs.size(); ++k) add_vertical(a, keys[k], xs[k], height, t, suffix(k, xs.size()));
-  } else if (type == "vertical_horizontal" || type == "double_vertical_horizontal") {
-    const bool dbl = type == "double_vertical_horizontal";
-    std::vector<double> xs;
-    BaffleArgs a(n, label,
-                 dbl ? std::initializer_list<const char*>{"type", "name", "x", "spacing", "centre", "height", "thickness",
-                                                          "horizontal_y", "horizontal_length", "wall"}
-                     : std::initializer_list<const char*>{"type", "name", "x", "height", "thickness", "horizontal_y",
-                                                          "horizontal_length", "wall"},
-                 sc, b);
-    if (dbl) {
-      xs = a.positions(2, L / 3.0, keys);
-    } else {
-      xs = {a.num("x", 0.5 * L)};
-      keys = {a.key("x")};
-    }
-    const double height = a.depth_default("height", "the fluid depth");
-    const double t = a.thickness("thickness", kThickness);
-    const double hy = a.positive("horizontal_y", height);
-    const double hl = a.positive("horizontal_length", kHorizontalLength);
-    const std::string wall = a.word("wall", "both", {"left", "right", "both"});
-    check_top(a.key("height"), height, height, H);
-    for (std::size_t k = 0; k < xs.size(); ++k) add_vertical(a, keys[k], xs[k], height, t, suffix(k, xs.size()));
-    add_horizontal(a, a.key("horizontal_y"), hy, hl, t, wall, a.key("horizontal_length"), std::nullopt, "");
-  } else if (type == "plate") {
-    BaffleArgs a(n, label, {"type", "name", "from", "to", "thickness"}, sc, b);
-    for (const char* k : {"from", "to"})
-      if (!a.has(k)) fail(fmt::format("{}: missing '{}' (a plate is given by its centre line from [x, y] to [x, y])", label, k));
-    const auto from = a.point(a.section().get("from"), a.key("from"));
-    const auto to = a.point(a.section().get("to"), a.key("to"));
-    const double t = a.thickness("thickness", kThickness);
-    b.plates.push_back(line_plate(from, to, t, label, "thickness"));
-  } else if (type == "plates") {
-    BaffleArgs a(n, label, {"type", "name", "plates", "thickness"}, sc, b);
-    const double t_default = a.thickness("thickness", kThickness);
-    if (!a.has("plates")) fail(fmt::format("{}: missing 'plates' (a list of {{from, to, thickness}})", label));
-    const YAML::Node list = sequence(a.section().get("plates"), a.key("plates"));
-    if (list.size() == 0) fail(fmt::format("{}.plates = []: give at least one plate", label));
-    for (std::size_t k = 0; k < list.size(); ++k) {
-      const std::string path = item(a.key("plates"), k);
-      Section ps(list[k], path, {"from", "to", "thickness"});
-      for (const char* key : {"from", "to"})
-        if (!ps.has(key)) fail(fmt::format("{}: missing '{}'", path, key));
-      const auto from = a.point(ps.get("from"), ps.path("from"));
-      const auto to = a.point(ps.get("to"), ps.path("to"));
-      double t = t_default;
-      ps.read("thickness", t);
-      if (!(t > 0)) bad_value(ps.path("thickness"), t, "must be > 0");
-      Plate p = line_plate(from, to, t, path, fmt::format("plates[{}].thickness", k));
-      p.role = fmt::format("plate {}", k + 1);
-      b.plates.push_back(p);
-    }
-  } else {
-    fail(fmt::format("{}.type = '{}': unknown baffle type (vertical, T, horizontal, hanging, double_T, "
-                     "vertical_horizontal, double_vertical_horizontal, triple_vertical, plate or plates)",
-                     label, type));
-  }
-}
-
-void parse_baffles(const YAML::Node& n, Scene& sc) {
-  const YAML::Node list = sequence(n, "baffles");
-  sc.baffles.clear();
-  for (std::size_t i = 0; i < list.size(); ++i) {
-    const YAML::Node bn = list[i];
-    const std::string path = item("baffles", i);
-    if (!bn.IsMap()) bad_type(path, bn, "a map with a 'type' and its parameters");
-    Baffle b;
-    b.name = fmt::format("b{}", i);
-    if (bn["name"]) b.name = as_name(bn["name"], path + ".name");
-    const std::string label = fmt::format("{} ({})", path, b.name);
-    if (!bn["type"])
-      fail(fmt::format("{}: missing 'type' (vertical, T, horizontal, hanging, double_T, vertical_horizontal, "
-                       "double_vertical_horizontal, triple_vertical, plate or plates)",
-                       label));
-    b.type = as_string(bn["type"], label + ".type");
-    parse_baffle(bn, label, b.type, sc, b);
-    sc.baffles.push_back(std::move(b));
-  }
+BaffleSpec read_baffle(const YAML::Node& n, std::size_t i) {
+  BaffleSpec b;
+  std::string label;
+  b.type = read_type(n, i, b, label);
+  const Section s(n, label, baffle_keys(b.type));
+  if (const std::size_t count = position_count(b.type)) b.xs = read_positions(s, count);
+  else b.x = read_number(s, "x");
+  b.spacing = read_number(s, "spacing");
+  b.centre = read_number(s, "centre");
+  b.y = read_number(s, "y");
+  b.height = read_number(s, "height");
+  b.length = read_number(s, "length");
+  b.top_width = read_number(s, "top_width");
+  b.horizontal_y = read_number(s, "horizontal_y");
+  b.horizontal_length = read_number(s, "horizontal_length");
+  b.thickness = read_thickness(s, "thickness");
+  b.top_thickness = read_thickness(s, "top_thickness");
+  b.wall = read_wall(s, b.type);
+  b.span = read_point(s, "span");
+  b.from = read_point(s, "from");
+  b.to = read_point(s, "to");
+  b.plates = read_line_plates(s);
+  return b;
 }
 
 // ---- overrides ----------------------------------------------------------------
@@ -828,6 +617,22 @@ void set_path(YAML::Node node, const std::vector<std::string>& parts, std::size_
 
 }  // namespace
 
+const char* to_string(MotionKind kind) {
+  switch (kind) {
+    case MotionKind::none: return "none";
+    case MotionKind::roll: return "roll";
+    case MotionKind::sway: return "sway";
+    case MotionKind::table: return "table";
+  }
+  return "?";
+}
+
+std::optional<MotionKind> parse_motion_kind(const std::string& text) {
+  for (MotionKind k : {MotionKind::none, MotionKind::roll, MotionKind::sway, MotionKind::table})
+    if (text == to_string(k)) return k;
+  return std::nullopt;
+}
+
 Scene parse_scene(const YAML::Node& root, const std::filesystem::path& base_dir) {
   if (!root || root.IsNull()) fail("the document is empty; expected a map of scene keys (at least 'fluid')");
   Section top(root, "", {"name", "tank", "fluid", "resolution", "time", "physics", "motion", "probes", "gauges",
@@ -870,9 +675,14 @@ Scene parse_scene(const YAML::Node& root, const std::filesystem::path& base_dir)
   if (top.has("measurement")) parse_measurement(top.get("measurement"), sc);
   if (top.has("health")) parse_health(top.get("health"), sc);
   // Last: baffle defaults and checks use the tank, fluid, dx, h and probes.
-  if (top.has("baffles")) parse_baffles(top.get("baffles"), sc);
-  check_layout(sc);
-  return sc;
+  return with_baffles(std::move(sc), top.has("baffles") ? read_baffles(top.get("baffles")) : std::vector<BaffleSpec>{});
+}
+
+std::vector<BaffleSpec> read_baffles(const YAML::Node& n) {
+  const YAML::Node list = sequence(n, "baffles");
+  std::vector<BaffleSpec> specs;
+  for (std::size_t i = 0; i < list.size(); ++i) specs.push_back(read_baffle(list[i], i));
+  return specs;
 }
 
 void apply_overrides(YAML::Node& root, const std::vector<std::string>& overrides) {

@@ -3,14 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
+#include "geometry/baffle.hpp"
 #include "geometry/layout.hpp"
 
 namespace optimize {
 namespace {
 
-constexpr double kThickness = 0.024;  // the paper's d, as the geometry layer defaults it
-constexpr double kTopWidth = 0.2;
-constexpr double kShelf = 0.15;
 constexpr double kTouch = 1e-9;       // geometric tolerance, as in geometry/layout.cpp
 
 [[noreturn]] void fail(const std::string& msg) { throw StudyError(msg); }
@@ -20,16 +18,6 @@ constexpr double kTouch = 1e-9;       // geometric tolerance, as in geometry/lay
 double micro(double v) { return std::round(v * 1e6) / 1e6; }
 
 std::string num(double v) { return fmt::format("{}", v); }
-
-YAML::Node scalar(double v) { return YAML::Node(num(v)); }
-
-YAML::Node point(double x, double y) {
-  YAML::Node p(YAML::NodeType::Sequence);
-  p.SetStyle(YAML::EmitterStyle::Flow);
-  p.push_back(scalar(x));
-  p.push_back(scalar(y));
-  return p;
-}
 
 bool is_double(const std::string& f) { return f == "double_T" || f == "double_vertical_horizontal"; }
 
@@ -171,14 +159,14 @@ std::string Layout::text() const {
 Layout bare_layout() {
   Layout l;
   l.family = "bare";
-  l.baffles = YAML::Node(YAML::NodeType::Sequence);
   return l;
 }
 
 Layout given_layout(const std::string& family, const YAML::Node& baffles, const geometry::Scene& parsed) {
   Layout l;
   l.family = family;
-  l.baffles = YAML::Clone(baffles);
+  l.baffles = geometry::read_baffles(baffles);
+  l.written = YAML::Clone(baffles);
   for (const auto& b : parsed.baffles) {
     l.bodies.push_back(b.plates);
     for (const auto& [k, v] : b.params) l.dims.emplace_back(b.name + "." + k, v);
@@ -186,144 +174,111 @@ Layout given_layout(const std::string& family, const YAML::Node& baffles, const 
   return l;
 }
 
-Layout layout(const DesignSpace& s, const std::vector<double>& x, const Context& c) {
-  Layout out;
-  out.family = s.family;
-  std::map<std::string, double> val;  // own units
-  for (std::size_t i = 0; i < s.free.size(); ++i) {
-    val[s.free[i].name] = x[i];
-    out.params.emplace_back(s.free[i].name, x[i]);
-  }
+namespace {
+
+// The value of every parameter of the space at x, own units: the free ones,
+// the fixed ones, and the geometry layer's defaults for the rest.
+std::map<std::string, double> values(const DesignSpace& s, const std::vector<double>& x, const Context& c) {
+  std::map<std::string, double> val;
+  for (std::size_t i = 0; i < s.free.size(); ++i) val[s.free[i].name] = x[i];
   for (const auto& [k, v] : s.fixed) val[k] = v;
-  const bool dbl = is_double(s.family);
   auto get = [&](const std::string& name) -> double {
     if (auto it = val.find(name); it != val.end()) return it->second;
     if (name == "height") return 1.0;
     if (name == "x" || name == "centre") return 0.5 * c.L;
-    if (name == "thickness") return kThickness;
-    if (name == "top_width") return kTopWidth;
-    if (name == "length" || name == "horizontal_length") return kShelf;
-    if (name == "spacing") return dbl ? c.L / 3.0 : c.L / 4.0;
+    if (name == "thickness") return geometry::kPlateThickness;
+    if (name == "top_width") return geometry::kTopWidth;
+    if (name == "length" || name == "horizontal_length") return geometry::kShelfLength;
+    if (name == "spacing") return is_double(s.family) ? c.L / 3.0 : c.L / 4.0;
     if (name == "horizontal_height") return val.count("height") ? val.at("height") : 1.0;
     return 0.0;  // plate-list parameters are always given (make_space)
   };
+  std::map<std::string, double> all;
+  for (const auto& d : s.defs) all[d.name] = get(d.name);
+  return all;
+}
+
+// Each plate of the plate-list family is a baffle of its own (type 'plate'),
+// so no two may touch.
+std::vector<geometry::BaffleSpec> plate_list(const DesignSpace& s, std::map<std::string, double>& m) {
+  using geometry::BaffleSpec;
+  std::vector<BaffleSpec> out;
+  const geometry::Thickness t{m["thickness"]};
+  for (std::size_t k = 0; k < s.plates.size(); ++k) {
+    const double px = m[fmt::format("p{}_x", k)], py = m[fmt::format("p{}_y", k)];
+    const double len = m[fmt::format("p{}_length", k)];
+    BaffleSpec b;
+    b.type = geometry::BaffleType::plate;
+    b.thickness = t;
+    if (s.plates[k] == "vertical") {
+      b.from = geometry::Point{px, py};
+      b.to = geometry::Point{px, py + len};
+    } else {
+      const double yc = py - 0.5 * t.value;  // a plate is given by its centre line, p_y is its top surface
+      b.from = geometry::Point{px, yc};
+      b.to = geometry::Point{px + len, yc};
+    }
+    out.push_back(b);
+  }
+  return out;
+}
+
+// The scene's baffles of a family instance, every dimension in metres.
+std::vector<geometry::BaffleSpec> family_baffles(const DesignSpace& s, std::map<std::string, double>& m) {
+  using geometry::BaffleType;
+  if (s.family == "plates") return plate_list(s, m);
+  geometry::BaffleSpec b;
+  b.type = *geometry::parse_baffle_type(s.family);
+  b.thickness = geometry::Thickness{m["thickness"]};
+  const bool group = s.family == "double_T" || s.family == "triple_vertical" || s.family == "double_vertical_horizontal";
+  if (group) {
+    b.spacing = m["spacing"];
+    b.centre = m["centre"];
+  } else if (s.family != "horizontal") {
+    b.x = m["x"];
+  }
+  if (s.family == "horizontal") {
+    b.y = m["height"];
+    b.length = m["length"];
+  } else {
+    b.height = m["height"];
+  }
+  if (s.family == "T" || s.family == "double_T") b.top_width = m["top_width"];
+  if (s.family == "vertical_horizontal" || s.family == "double_vertical_horizontal") {
+    b.horizontal_y = m["horizontal_height"];
+    b.horizontal_length = m["horizontal_length"];
+  }
+  if (s.family == "horizontal" || s.family == "vertical_horizontal" || s.family == "double_vertical_horizontal")
+    b.wall = geometry::parse_wall(s.wall);
+  return {b};
+}
+
+geometry::BaffleSite site_of(const Context& c) {
+  return {c.L, c.H, c.D > 0 ? std::optional<double>(c.D) : std::nullopt, c.dx, c.h_factor};
+}
+
+}  // namespace
+
+Layout layout(const DesignSpace& s, const std::vector<double>& x, const Context& c) {
+  Layout out;
+  out.family = s.family;
+  for (std::size_t i = 0; i < s.free.size(); ++i) out.params.emplace_back(s.free[i].name, x[i]);
   // Metres, rounded: the layout's identity.
-  std::map<std::string, double> m;
+  std::map<std::string, double> m = values(s, x, c);
   for (const auto& d : s.defs) {
-    const double v = get(d.name);
-    m[d.name] = micro(d.depth_fraction ? v * c.D : v);
+    m[d.name] = micro(d.depth_fraction ? m[d.name] * c.D : m[d.name]);
     out.dims.emplace_back(d.name, m[d.name]);
   }
-  using geometry::Plate;
-  YAML::Node list(YAML::NodeType::Sequence);
-  auto add_baffle = [&](YAML::Node b, std::vector<Plate> plates) {
-    b.SetStyle(YAML::EmitterStyle::Flow);
-    list.push_back(b);
-    out.bodies.push_back(std::move(plates));
-  };
-  const double t = m["thickness"];
-  // The same arithmetic as the scene parser (geometry/src/scene.cpp), so that
-  // these plates are the ones the scene will hold, bit for bit.
-  auto vertical = [&](double xc, double h) { return Plate{xc - 0.5 * t, 0.0, xc + 0.5 * t, h, true, "vertical"}; };
-  auto tee = [&](double xc, double h, double w, std::vector<Plate>& ps) {
-    ps.push_back({xc - 0.5 * t, 0.0, xc + 0.5 * t, h - t, true, "vertical"});
-    ps.push_back({xc - 0.5 * w, h - t, xc + 0.5 * w, h, false, "top"});
-  };
-  auto shelves = [&](double y, double len, std::vector<Plate>& ps) {
-    if (s.wall == "left" || s.wall == "both") ps.push_back({0.0, y - t, len, y, false, "horizontal left"});
-    if (s.wall == "right" || s.wall == "both") ps.push_back({c.L - len, y - t, c.L, y, false, "horizontal right"});
-  };
-  auto positions = [&](std::size_t n) {
-    std::vector<double> xs;
-    for (std::size_t k = 0; k < n; ++k)
-      xs.push_back(m["centre"] + (static_cast<double>(k) - 0.5 * static_cast<double>(n - 1)) * m["spacing"]);
-    return xs;
-  };
-  YAML::Node b;
-  std::vector<Plate> ps;
-  const std::string& f = s.family;
-  if (f == "vertical") {
-    b["type"] = "vertical";
-    b["x"] = scalar(m["x"]);
-    b["height"] = scalar(m["height"]);
-    b["thickness"] = scalar(t);
-    ps.push_back(vertical(m["x"], m["height"]));
-    add_baffle(b, ps);
-  } else if (f == "T") {
-    b["type"] = "T";
-    b["x"] = scalar(m["x"]);
-    b["height"] = scalar(m["height"]);
-    b["top_width"] = scalar(m["top_width"]);
-    b["thickness"] = scalar(t);
-    tee(m["x"], m["height"], m["top_width"], ps);
-    out.joined.push_back({{0, 0}, {0, 1}});
-    add_baffle(b, ps);
-  } else if (f == "horizontal") {
-    b["type"] = "horizontal";
-    b["y"] = scalar(m["height"]);
-    b["length"] = scalar(m["length"]);
-    b["wall"] = s.wall;
-    b["thickness"] = scalar(t);
-    shelves(m["height"], m["length"], ps);
-    add_baffle(b, ps);
-  } else if (f == "double_T") {
-    b["type"] = "double_T";
-    b["spacing"] = scalar(m["spacing"]);
-    b["centre"] = scalar(m["centre"]);
-    b["height"] = scalar(m["height"]);
-    b["top_width"] = scalar(m["top_width"]);
-    b["thickness"] = scalar(t);
-    for (double xc : positions(2)) tee(xc, m["height"], m["top_width"], ps);
+  out.baffles = family_baffles(s, m);
+  // The plates as the geometry layer lays them out; a design outside the
+  // geometry's limits is still laid out, and the constraints measure by how much.
+  const geometry::BaffleSite site = site_of(c);
+  for (std::size_t i = 0; i < out.baffles.size(); ++i) out.bodies.push_back(geometry::lay_out(out.baffles[i], i, site).baffle.plates);
+  if (s.family == "T") out.joined.push_back({{0, 0}, {0, 1}});
+  if (s.family == "double_T") {
     out.joined.push_back({{0, 0}, {0, 1}});
     out.joined.push_back({{0, 2}, {0, 3}});
-    add_baffle(b, ps);
-  } else if (f == "triple_vertical") {
-    b["type"] = "triple_vertical";
-    b["spacing"] = scalar(m["spacing"]);
-    b["centre"] = scalar(m["centre"]);
-    b["height"] = scalar(m["height"]);
-    b["thickness"] = scalar(t);
-    for (double xc : positions(3)) ps.push_back(vertical(xc, m["height"]));
-    add_baffle(b, ps);
-  } else if (f == "vertical_horizontal" || f == "double_vertical_horizontal") {
-    b["type"] = f;
-    if (f == "vertical_horizontal") {
-      b["x"] = scalar(m["x"]);
-    } else {
-      b["spacing"] = scalar(m["spacing"]);
-      b["centre"] = scalar(m["centre"]);
-    }
-    b["height"] = scalar(m["height"]);
-    b["thickness"] = scalar(t);
-    b["horizontal_y"] = scalar(m["horizontal_height"]);
-    b["horizontal_length"] = scalar(m["horizontal_length"]);
-    b["wall"] = s.wall;
-    const std::vector<double> xs = f == "vertical_horizontal" ? std::vector<double>{m["x"]} : positions(2);
-    for (double xc : xs) ps.push_back(vertical(xc, m["height"]));
-    shelves(m["horizontal_height"], m["horizontal_length"], ps);
-    add_baffle(b, ps);
-  } else if (f == "plates") {
-    // Separate bodies: each plate is a baffle of type 'plate', so no two may touch.
-    for (std::size_t k = 0; k < s.plates.size(); ++k) {
-      const double px = m[fmt::format("p{}_x", k)], py = m[fmt::format("p{}_y", k)];
-      const double len = m[fmt::format("p{}_length", k)];
-      YAML::Node pb;
-      pb["type"] = "plate";
-      if (s.plates[k] == "vertical") {
-        pb["from"] = point(px, py);
-        pb["to"] = point(px, py + len);
-        pb["thickness"] = scalar(t);
-        add_baffle(pb, {Plate{px - 0.5 * t, std::min(py, py + len), px + 0.5 * t, std::max(py, py + len), true, "plate"}});
-      } else {
-        const double yc = py - 0.5 * t;  // the scene gives a plate by its centre line
-        pb["from"] = point(px, yc);
-        pb["to"] = point(px + len, yc);
-        pb["thickness"] = scalar(t);
-        add_baffle(pb, {Plate{std::min(px, px + len), yc - 0.5 * t, std::max(px, px + len), yc + 0.5 * t, false, "plate"}});
-      }
-    }
   }
-  out.baffles = list;
   return out;
 }
 
@@ -410,7 +365,7 @@ std::vector<ConstraintValue> constraints(const Layout& l, const ConstraintSpec& 
     if (p.y0 > kTouch) bottom.item((bottom_c - p.y0) / D, fmt::format("{} is {} m above the bottom", name(r), g(p.y0)));
     thick.item((tmin - p.thickness()) / D, fmt::format("{} is {} m thick, least {}", name(r), g(p.thickness()), g(tmin)));
     len.item((lmin - p.length()) / D, fmt::format("{} is {} m long, least {}", name(r), g(p.length()), g(lmin)));
-    if (p.role == "top") {
+    if (p.role.rfind("top", 0) == 0) {
       // A T's top plate must be at least as wide as the vertical under it.
       const geometry::Plate& v = l.bodies[r.body][r.plate - 1];
       shape.item((v.width() - p.width()) / D, fmt::format("{}: top {} m narrower than the vertical {} m", name(r),

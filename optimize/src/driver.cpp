@@ -123,40 +123,21 @@ std::string csv_cell(const std::string& s) {
   return q + "\"";
 }
 
-}  // namespace
+// DIR/study.yaml: the study as run. Returns the text it replaced when that
+// differed (a resumed journal of another version of the study), else "".
+std::string write_study_copy(const OptimizationStudy& st, const fs::path& out) {
+  YAML::Emitter e;
+  e << st.document;
+  const std::string text = fmt::format("# {} as run (overrides applied)\n{}\n", st.file.string(), e.c_str());
+  std::ifstream old(out / "study.yaml");
+  std::stringstream was;
+  was << old.rdbuf();
+  sph::io::write_text_atomic(out / "study.yaml", text);
+  return old && was.str() != text ? was.str() : std::string();
+}
 
-json run_study(const OptimizationStudy& st, const StudyRunOptions& opt) {
-  studies::prepare_output_dir(opt.out);
-  std::string resumed_other;
-  {
-    YAML::Emitter e;
-    e << st.document;
-    const std::string text = fmt::format("# {} as run (overrides applied)\n{}\n", st.file.string(), e.c_str());
-    std::ifstream old(opt.out / "study.yaml");
-    std::stringstream was;
-    was << old.rdbuf();
-    if (old && was.str() != text) resumed_other = was.str();
-    sph::io::write_text_atomic(opt.out / "study.yaml", text);
-  }
-  std::unique_ptr<SphEvaluator> sph;
-  Evaluator* evaluator = opt.evaluator;
-  if (!evaluator) {
-    sph = std::make_unique<SphEvaluator>(st.plan, st.peaks == "filtered", opt.out / "runs", st.keep_runs);
-    evaluator = sph.get();
-  }
-  Journal journal(opt.out / "journal.jsonl", opt.sync);
-  Evaluations ev(*evaluator, journal, st.objective, st.penalty, st.constraints.tolerance);
-  Tracker tr;
-  tr.st = &st;
-  tr.opt = &opt;
-  tr.ev = &ev;
-  tr.budget = st.optimizer.max_evals;
-  tr.fine_cost = evaluator->relative_cost(Fidelity::fine);
-  const int nfine_compare = static_cast<int>(std::count_if(st.compare.begin(), st.compare.end(), [](const CompareCase& c) { return c.fine; }));
-  const double fine_runs = st.rerun_best > 0 ? 1 + st.rerun_best + nfine_compare : 0;
-  tr.after_planned = static_cast<double>(st.compare.size()) + fine_runs * tr.fine_cost;
-  ev.on_result = [&](const Evaluations::Result& r) { tr.record(r); };
-  if (journal.loaded() > 0 && !resumed_other.empty())
+void log_start(const OptimizationStudy& st, const Journal& journal, bool other_version, const Tracker& tr) {
+  if (journal.loaded() > 0 && other_version)
     tr.log("note: this folder's journal is of another version of the study (study.yaml differed); its runs are "
            "reused where a scene is the same, the rest is run");
   if (journal.loaded() > 0)
@@ -174,85 +155,154 @@ json run_study(const OptimizationStudy& st, const StudyRunOptions& opt) {
       tr.log(fmt::format("note: the start point of {} is infeasible ({} = {:.3g}: {})", st.spaces[i].family, w->name,
                          w->value, w->detail));
   }
+}
 
-  // 1. The bare tank: every objective part is divided by its value.
-  const json& ref = ev.reference(Fidelity::search);
+// The search's progress line for one evaluation.
+void log_progress(Tracker& tr, const Evaluations& ev, const SearchProgress& p) {
+  tr.runs = p.runs;
+  tr.best = p.best;
+  const json& rec = *p.result->record;
+  std::string what;
+  if (rec["status"] == "ok")
+    what = fmt::format("{:.4f}", ev.objective_of(rec));
+  else
+    what = fmt::format("{} ({})", rec["status"].get<std::string>(), rec.value("reason", ""));
+  const std::string how = !p.result->ran ? "" : p.result->fresh ? fmt::format(", {}", hms(rec.value("seconds", 0.0))) : ", journal";
+  const std::string b = p.best ? fmt::format("{:.4f}", ev.objective_of(*p.best)) : "-";
+  tr.log(fmt::format("[{}/{}] {} {}: {}{}   best {}", p.runs, p.budget, p.family, params_text(rec), what, how, b));
+  tr.status();
+}
 
-  // 2. The search.
-  auto progress = [&](const SearchProgress& p) {
-    tr.runs = p.runs;
-    tr.best = p.best;
-    const json& rec = *p.result->record;
-    std::string what;
-    if (rec["status"] == "ok")
-      what = fmt::format("{:.4f}", ev.objective_of(rec));
-    else
-      what = fmt::format("{} ({})", rec["status"].get<std::string>(), rec.value("reason", ""));
-    const std::string how = !p.result->ran ? "" : p.result->fresh ? fmt::format(", {}", hms(rec.value("seconds", 0.0))) : ", journal";
-    const std::string b = p.best ? fmt::format("{:.4f}", ev.objective_of(*p.best)) : "-";
-    tr.log(fmt::format("[{}/{}] {} {}: {}{}   best {}", p.runs, p.budget, p.family, params_text(rec), what, how, b));
-    tr.status();
-  };
-  const SearchOutcome so = search(st.spaces, st.context, st.constraints, ev, st.optimizer, progress);
-  for (const auto& s : so.stops) tr.log("search: " + s);
-  tr.budget = tr.runs;  // a search that converged early leaves no runs to wait for
-
-  // 3. The paper's designs at the search dx (not held to the study's
-  // constraints: they are what the optimum is measured against).
-  std::vector<const json*> cmp_search(st.compare.size(), nullptr), cmp_fine(st.compare.size(), nullptr);
-  for (std::size_t k = 0; k < st.compare.size(); ++k) {
-    const CompareCase& cc = st.compare[k];
+// The paper's designs at the search dx (not held to the study's
+// constraints: they are what the optimum is measured against).
+std::vector<const json*> compare_at_search(const OptimizationStudy& st, Evaluations& ev) {
+  std::vector<const json*> out;
+  for (const CompareCase& cc : st.compare) {
     json cons = json::object();
     for (const auto& c : constraints(cc.layout, st.constraints, st.context)) cons[c.name] = c.value;
-    const auto r = ev.evaluate(cc.layout, {}, Fidelity::search, "compare", {{"label", cc.name}, {"constraints", cons}});
-    cmp_search[k] = r.record;
+    out.push_back(ev.evaluate(cc.layout, {}, Fidelity::search, "compare", {{"label", cc.name}, {"constraints", cons}}).record);
   }
+  return out;
+}
 
-  // 4. Multi-fidelity: the best few again at the fine dx, with their own reference.
-  json fine = nullptr;
+// Multi-fidelity: the best few again at the fine dx, with their own
+// reference, and the compared designs marked for it.
+struct FineStage {
+  json summary = nullptr;                                  // summary.json's "fine"
   std::vector<std::pair<const json*, const json*>> reruns;  // search record, fine record
-  if (st.rerun_best > 0 && !so.ranked.empty()) {
-    const json& fref = ev.reference(Fidelity::fine);
-    const std::size_t K = std::min<std::size_t>(static_cast<std::size_t>(st.rerun_best), so.ranked.size());
-    for (std::size_t i = 0; i < K; ++i) {
-      const json& sr = *so.ranked[i];
-      Layout l;
-      l.family = sr["family"];
-      for (const auto& [k2, v] : sr["params"].items()) l.params.emplace_back(k2, v.get<double>());
-      for (const auto& [k2, v] : sr["dims"].items()) l.dims.emplace_back(k2, v.get<double>());
-      l.baffles = YAML::Load(sr["baffles"].get<std::string>());
-      // Material and clearances do not change with dx; plates come back from the scene.
-      const auto r = ev.evaluate(l, {}, Fidelity::fine, "fine",
-                                 {{"label", fmt::format("search rank {}", i + 1)}, {"search_n", sr["n"]}, {"material", sr["material"]}});
-      reruns.emplace_back(&sr, r.record);
-    }
-    for (std::size_t k = 0; k < st.compare.size(); ++k)
-      if (st.compare[k].fine)
-        cmp_fine[k] = ev.evaluate(st.compare[k].layout, {}, Fidelity::fine, "compare", {{"label", st.compare[k].name}}).record;
-    json rows = json::array();
-    std::vector<std::pair<double, std::size_t>> by_fine;
-    for (std::size_t i = 0; i < reruns.size(); ++i) {
-      json row = {{"search_rank", i + 1},
-                  {"search", brief(ev, *reruns[i].first)},
-                  {"fine", brief(ev, *reruns[i].second)}};
-      rows.push_back(row);
-      if ((*reruns[i].second)["status"] == "ok") by_fine.emplace_back(ev.objective_of(*reruns[i].second), i);
-    }
-    std::stable_sort(by_fine.begin(), by_fine.end());
-    json order = json::array();
-    bool holds = by_fine.size() == reruns.size();
-    for (std::size_t j = 0; j < by_fine.size(); ++j) {
-      order.push_back(by_fine[j].second + 1);
-      if (by_fine[j].second != j) holds = false;
-    }
-    fine = {{"dx", st.plan.fine_dx},
-            {"reference", brief(ev, fref)},
-            {"reruns", rows},
-            {"fine_order_of_search_ranks", order},
-            {"order_holds", by_fine.size() >= 2 ? json(holds) : json(nullptr)}};
-  }
+  std::vector<const json*> compare;                        // per compared case; nullptr when not re-run
+};
 
-  // 5. Outputs.
+// Whether the fine runs keep the search's order: summary.json's "fine".
+json fine_summary(const OptimizationStudy& st, const Evaluations& ev, const json& fref, const FineStage& fs_) {
+  json rows = json::array();
+  std::vector<std::pair<double, std::size_t>> by_fine;
+  for (std::size_t i = 0; i < fs_.reruns.size(); ++i) {
+    rows.push_back({{"search_rank", i + 1}, {"search", brief(ev, *fs_.reruns[i].first)}, {"fine", brief(ev, *fs_.reruns[i].second)}});
+    if ((*fs_.reruns[i].second)["status"] == "ok") by_fine.emplace_back(ev.objective_of(*fs_.reruns[i].second), i);
+  }
+  std::stable_sort(by_fine.begin(), by_fine.end());
+  json order = json::array();
+  bool holds = by_fine.size() == fs_.reruns.size();
+  for (std::size_t j = 0; j < by_fine.size(); ++j) {
+    order.push_back(by_fine[j].second + 1);
+    if (by_fine[j].second != j) holds = false;
+  }
+  return {{"dx", st.plan.fine_dx},
+          {"reference", brief(ev, fref)},
+          {"reruns", rows},
+          {"fine_order_of_search_ranks", order},
+          {"order_holds", by_fine.size() >= 2 ? json(holds) : json(nullptr)}};
+}
+
+FineStage rerun_fine(const OptimizationStudy& st, const SearchOutcome& so, Evaluations& ev) {
+  FineStage out;
+  out.compare.assign(st.compare.size(), nullptr);
+  if (st.rerun_best <= 0 || so.ranked.empty()) return out;
+  const json& fref = ev.reference(Fidelity::fine);
+  const std::size_t K = std::min<std::size_t>(static_cast<std::size_t>(st.rerun_best), so.ranked.size());
+  for (std::size_t i = 0; i < K; ++i) {
+    const json& sr = *so.ranked[i];
+    // Material and clearances do not change with dx; plates come back from the scene.
+    const Layout l = layout_of(sr);
+    const auto r = ev.evaluate(l, {}, Fidelity::fine, "fine",
+                               {{"label", fmt::format("search rank {}", i + 1)}, {"search_n", sr["n"]}, {"material", sr["material"]}});
+    out.reruns.emplace_back(&sr, r.record);
+  }
+  for (std::size_t k = 0; k < st.compare.size(); ++k)
+    if (st.compare[k].fine)
+      out.compare[k] = ev.evaluate(st.compare[k].layout, {}, Fidelity::fine, "compare", {{"label", st.compare[k].name}}).record;
+  out.summary = fine_summary(st, ev, fref, out);
+  return out;
+}
+
+// Solver runs and time over the whole journal (every session).
+struct Spent {
+  int runs = 0, invalid = 0, failed = 0;
+  double solver_seconds = 0.0;
+};
+
+Spent spent_of(const Journal& journal) {
+  Spent sp;
+  for (const auto& e : journal.entries()) {
+    const std::string s = e.value("status", "");
+    if (s == "invalid") {
+      ++sp.invalid;
+    } else if (!e.contains("same_run_as")) {  // a second description of a scene ran nothing
+      ++sp.runs;
+      sp.solver_seconds += e.value("seconds", 0.0);
+      if (s != "ok") ++sp.failed;
+    }
+  }
+  return sp;
+}
+
+// What the study ran and what it found, before the best design's entry.
+struct Stages {
+  const json* reference = nullptr;
+  SearchOutcome search;
+  std::vector<const json*> compare;
+  FineStage fine;
+};
+
+json evaluations_json(const Journal& journal, const Evaluations& ev, const Spent& sp) {
+  return {{"journal_entries", journal.entries().size()}, {"resumed_with", journal.loaded()},
+          {"solver_runs_this_session", ev.fresh_runs}, {"cache_hits_this_session", ev.cache_hits},
+          {"solver_runs", sp.runs}, {"invalid_points", sp.invalid}, {"failed_or_unstable", sp.failed}};
+}
+
+// The best of each family, in rank order.
+json best_per_family(const Evaluations& ev, const SearchOutcome& so) {
+  json per_family = json::object();
+  for (const json* r : so.ranked) {
+    const std::string fam = (*r)["family"];
+    if (!per_family.contains(fam)) per_family[fam] = brief(ev, *r);
+  }
+  return per_family;
+}
+
+// The best design against the paper's designs of its family.
+json against_paper(const OptimizationStudy& st, const Evaluations& ev, const Stages& sg) {
+  const json& best = *sg.search.best;
+  const double bv = ev.objective_of(best);
+  const auto& reruns = sg.fine.reruns;
+  json vs = json::array();
+  for (std::size_t k = 0; k < st.compare.size(); ++k) {
+    if (st.compare[k].family != best["family"] || (*sg.compare[k])["status"] != "ok") continue;
+    const double cv = ev.objective_of(*sg.compare[k]);
+    json row = {{"case", st.compare[k].name}, {"case_objective", cv}, {"best_minus_case", bv - cv}};
+    const json* cf = sg.fine.compare[k];
+    if (cf && (*cf)["status"] == "ok" && !reruns.empty() && (*reruns[0].second)["status"] == "ok") {
+      const double cfv = ev.objective_of(*cf), bf = ev.objective_of(*reruns[0].second);
+      row["fine"] = {{"case_objective", cfv}, {"best_objective", bf}, {"best_minus_case", bf - cfv}};
+    }
+    vs.push_back(row);
+  }
+  return vs;
+}
+
+json summary_json(const OptimizationStudy& st, const Journal& journal, const Evaluations& ev, const Tracker& tr,
+                  const Stages& sg, const Spent& sp) {
   json summary;
   summary["study"] = st.name;
   summary["description"] = st.description;
@@ -261,93 +311,63 @@ json run_study(const OptimizationStudy& st, const StudyRunOptions& opt) {
   summary["families"] = json::array();
   for (const auto& s : st.spaces) summary["families"].push_back(s.family);
   summary["search"] = {{"dx", st.plan.search_dx},
-                       {"runs", so.runs},
+                       {"runs", sg.search.runs},
                        {"budget", st.optimizer.max_evals},
-                       {"objective_calls", so.calls},
-                       {"stops", so.stops}};
-  json spent = {{"journal_entries", journal.entries().size()}, {"resumed_with", journal.loaded()},
-                {"solver_runs_this_session", ev.fresh_runs}, {"cache_hits_this_session", ev.cache_hits}};
-  int runs_total = 0, invalid_total = 0, failed_total = 0;
-  double solver_total = 0.0;
-  for (const auto& e : journal.entries()) {
-    const std::string s = e.value("status", "");
-    if (s == "invalid") {
-      ++invalid_total;
-    } else if (!e.contains("same_run_as")) {  // a second description of a scene ran nothing
-      ++runs_total;
-      solver_total += e.value("seconds", 0.0);
-      if (s != "ok") ++failed_total;
-    }
-  }
-  spent["solver_runs"] = runs_total;
-  spent["invalid_points"] = invalid_total;
-  spent["failed_or_unstable"] = failed_total;
-  summary["evaluations"] = spent;
-  summary["time"] = {{"solver_seconds", solver_total},
+                       {"objective_calls", sg.search.calls},
+                       {"stops", sg.search.stops}};
+  summary["evaluations"] = evaluations_json(journal, ev, sp);
+  summary["time"] = {{"solver_seconds", sp.solver_seconds},
                      {"solver_seconds_this_session", ev.fresh_seconds},
                      {"wall_seconds_this_session", tr.elapsed()}};
-  summary["bare"] = brief(ev, ref);
+  summary["bare"] = brief(ev, *sg.reference);
   summary["budget"] = {{"material_area", st.constraints.material_area},
                        {"material_length", st.constraints.material_length}};
   json cmp = json::array();
   for (std::size_t k = 0; k < st.compare.size(); ++k) {
-    json c = {{"case", st.compare[k].name}, {"family", st.compare[k].family}, {"search", brief(ev, *cmp_search[k])}};
-    if (cmp_fine[k]) c["fine"] = brief(ev, *cmp_fine[k]);
+    json c = {{"case", st.compare[k].name}, {"family", st.compare[k].family}, {"search", brief(ev, *sg.compare[k])}};
+    if (sg.fine.compare[k]) c["fine"] = brief(ev, *sg.fine.compare[k]);
     cmp.push_back(c);
   }
   summary["compare"] = cmp;
   summary["ranked"] = json::array();
-  for (std::size_t i = 0; i < so.ranked.size() && i < 10; ++i) summary["ranked"].push_back(brief(ev, *so.ranked[i]));
-  summary["fine"] = fine;
-  // Which family wins, and by how much: the best of each.
-  json per_family = json::object();
-  for (const json* r : so.ranked) {
-    const std::string fam = (*r)["family"];
-    if (!per_family.contains(fam)) per_family[fam] = brief(ev, *r);
-  }
-  summary["best_per_family"] = per_family;
-  if (so.best) {
-    json b = brief(ev, *so.best);
-    const double bv = ev.objective_of(*so.best);
-    json vs = json::array();
-    for (std::size_t k = 0; k < st.compare.size(); ++k) {
-      if (st.compare[k].family != (*so.best)["family"] || (*cmp_search[k])["status"] != "ok") continue;
-      const double cv = ev.objective_of(*cmp_search[k]);
-      json row = {{"case", st.compare[k].name}, {"case_objective", cv}, {"best_minus_case", bv - cv}};
-      if (cmp_fine[k] && (*cmp_fine[k])["status"] == "ok" && !reruns.empty() && (*reruns[0].second)["status"] == "ok") {
-        const double cf = ev.objective_of(*cmp_fine[k]), bf = ev.objective_of(*reruns[0].second);
-        row["fine"] = {{"case_objective", cf}, {"best_objective", bf}, {"best_minus_case", bf - cf}};
-      }
-      vs.push_back(row);
-    }
-    b["against_paper_same_family"] = vs;
+  for (std::size_t i = 0; i < sg.search.ranked.size() && i < 10; ++i) summary["ranked"].push_back(brief(ev, *sg.search.ranked[i]));
+  summary["fine"] = sg.fine.summary;
+  summary["best_per_family"] = best_per_family(ev, sg.search);
+  if (sg.search.best) {
+    json b = brief(ev, *sg.search.best);
+    b["against_paper_same_family"] = against_paper(st, ev, sg);
     summary["best"] = b;
-    // best.yaml: the best design as a scene, at the fine dx when it was re-run there.
-    const bool at_fine = !reruns.empty() && (*reruns[0].second)["status"] == "ok";
-    YAML::Node doc = st.plan.document(YAML::Load((*so.best)["baffles"].get<std::string>()),
-                                      at_fine ? Fidelity::fine : Fidelity::search, 0);
-    if (st.run_output) doc["output"] = YAML::Clone(st.run_output);
-    else doc.remove("output");
-    doc["name"] = st.name + "-best";
-    absolutise(doc, st.plan.base_dir);
-    YAML::Emitter e;
-    e << doc;
-    std::string head = fmt::format("# Best design of optimization study {} ({}), journal entry {}\n", st.name,
-                                   st.file.string(), (*so.best)["n"].get<int>());
-    head += fmt::format("# family {}: {}\n", (*so.best)["family"].get<std::string>(), params_text(*so.best));
-    head += fmt::format("# objective {:.4f} at the search dx {} (the bare tank scores 1)", bv, st.plan.search_dx);
-    if (at_fine) head += fmt::format("; {:.4f} at the fine dx {}", ev.objective_of(*reruns[0].second), st.plan.fine_dx);
-    head += fmt::format("\n# material {:.5g} m^2/m, {:.4g} m of plate\n", (*so.best)["material"]["area"].get<double>(),
-                        (*so.best)["material"]["length"].get<double>());
-    head += "# slosh run best.yaml --out DIR\n";
-    sph::io::write_text_atomic(opt.out / "best.yaml", head + e.c_str() + "\n");
-    summary["best_scene"] = (opt.out / "best.yaml").string();
   } else {
     summary["best"] = nullptr;
   }
-  sph::io::write_text_atomic(opt.out / "summary.json", summary.dump(2) + "\n");
+  return summary;
+}
 
-  // summary.csv: one row per scored design, ratios against the bare tank.
+// best.yaml: the best design as a scene, at the fine dx when it was re-run there.
+void write_best_yaml(const OptimizationStudy& st, const Evaluations& ev, const Stages& sg, const fs::path& file) {
+  const json& best = *sg.search.best;
+  const auto& reruns = sg.fine.reruns;
+  const bool at_fine = !reruns.empty() && (*reruns[0].second)["status"] == "ok";
+  YAML::Node doc = st.plan.scene_document(layout_of(best).baffles, at_fine ? Fidelity::fine : Fidelity::search, 0);
+  if (st.run_output) doc["output"] = YAML::Clone(st.run_output);
+  else doc.remove("output");
+  doc["name"] = st.name + "-best";
+  absolutise(doc, st.plan.base_dir);
+  YAML::Emitter e;
+  e << doc;
+  std::string head = fmt::format("# Best design of optimization study {} ({}), journal entry {}\n", st.name,
+                                 st.file.string(), best["n"].get<int>());
+  head += fmt::format("# family {}: {}\n", best["family"].get<std::string>(), params_text(best));
+  head += fmt::format("# objective {:.4f} at the search dx {} (the bare tank scores 1)", ev.objective_of(best), st.plan.search_dx);
+  if (at_fine) head += fmt::format("; {:.4f} at the fine dx {}", ev.objective_of(*reruns[0].second), st.plan.fine_dx);
+  head += fmt::format("\n# material {:.5g} m^2/m, {:.4g} m of plate\n", best["material"]["area"].get<double>(),
+                      best["material"]["length"].get<double>());
+  head += "# slosh run best.yaml --out DIR\n";
+  sph::io::write_text_atomic(file, head + e.c_str() + "\n");
+}
+
+// summary.csv: one row per scored design, ratios against the bare tank.
+std::string summary_csv(const OptimizationStudy& st, const Journal& journal, const Evaluations& ev, const Stages& sg) {
   const std::vector<std::string> cols = design_parts(st.objective);
   std::ostringstream csv;
   csv << "label,kind,fidelity,family,status,objective";
@@ -366,38 +386,98 @@ json run_study(const OptimizationStudy& st, const StudyRunOptions& opt) {
         << fmt::format("{:.6g}", rec["material"]["length"].get<double>()) << "," << csv_cell(params_text(rec)) << ","
         << rec["n"].get<int>() << "\n";
   };
-  row("bare", ref);
+  const SearchOutcome& so = sg.search;
+  row("bare", *sg.reference);
   if (so.best) row("best", *so.best);
   for (std::size_t i = 1; i < so.ranked.size() && i < 10; ++i) row(fmt::format("rank {}", i + 1), *so.ranked[i]);
-  for (std::size_t k = 0; k < st.compare.size(); ++k) row(st.compare[k].name, *cmp_search[k]);
-  if (!fine.is_null()) {
+  for (std::size_t k = 0; k < st.compare.size(); ++k) row(st.compare[k].name, *sg.compare[k]);
+  if (!sg.fine.summary.is_null()) {
     for (const auto& e : journal.entries())
       if (e["kind"] == "reference" && e["fidelity"] == "fine") {
         row("bare", e);
         break;
       }
-    for (std::size_t i = 0; i < reruns.size(); ++i) row(fmt::format("rank {}", i + 1), *reruns[i].second);
+    for (std::size_t i = 0; i < sg.fine.reruns.size(); ++i) row(fmt::format("rank {}", i + 1), *sg.fine.reruns[i].second);
     for (std::size_t k = 0; k < st.compare.size(); ++k)
-      if (cmp_fine[k]) row(st.compare[k].name, *cmp_fine[k]);
+      if (sg.fine.compare[k]) row(st.compare[k].name, *sg.fine.compare[k]);
   }
-  sph::io::write_text_atomic(opt.out / "summary.csv", csv.str());
+  return csv.str();
+}
 
-  if (so.best) {
-    tr.log(fmt::format("best: {} {}: objective {:.4f} (journal entry {}), {} solver runs, {} solver time in all",
-                       (*so.best)["family"].get<std::string>(), params_text(*so.best), ev.objective_of(*so.best),
-                       (*so.best)["n"].get<int>(), runs_total, hms(solver_total)));
-    if (st.spaces.size() > 1)
-      for (const auto& [fam, r] : per_family.items())
-        tr.log(fmt::format("  best {}: {} objective {:.4f}", fam, params_text(r), r["objective"].get<double>()));
-    for (const auto& v : summary["best"]["against_paper_same_family"])
-      tr.log(fmt::format("  against {}: {:.4f} ({:+.4f})", v["case"].get<std::string>(), v["case_objective"].get<double>(),
-                         v["best_minus_case"].get<double>()));
-    if (!fine.is_null() && !fine["order_holds"].is_null())
-      tr.log(fmt::format("  fine dx {}: the order of the best {} {}", st.plan.fine_dx, reruns.size(),
-                         fine["order_holds"].get<bool>() ? "holds" : "does not hold"));
-  } else {
+void log_end(const OptimizationStudy& st, const Evaluations& ev, const Tracker& tr, const json& summary, const Spent& sp,
+             const Stages& sg) {
+  const SearchOutcome& so = sg.search;
+  if (!so.best) {
     tr.log("no feasible design completed");
+    return;
   }
+  tr.log(fmt::format("best: {} {}: objective {:.4f} (journal entry {}), {} solver runs, {} solver time in all",
+                     (*so.best)["family"].get<std::string>(), params_text(*so.best), ev.objective_of(*so.best),
+                     (*so.best)["n"].get<int>(), sp.runs, hms(sp.solver_seconds)));
+  if (st.spaces.size() > 1)
+    for (const auto& [fam, r] : summary["best_per_family"].items())
+      tr.log(fmt::format("  best {}: {} objective {:.4f}", fam, params_text(r), r["objective"].get<double>()));
+  for (const auto& v : summary["best"]["against_paper_same_family"])
+    tr.log(fmt::format("  against {}: {:.4f} ({:+.4f})", v["case"].get<std::string>(), v["case_objective"].get<double>(),
+                       v["best_minus_case"].get<double>()));
+  const json& fine = sg.fine.summary;
+  if (!fine.is_null() && !fine["order_holds"].is_null())
+    tr.log(fmt::format("  fine dx {}: the order of the best {} {}", st.plan.fine_dx, sg.fine.reruns.size(),
+                       fine["order_holds"].get<bool>() ? "holds" : "does not hold"));
+}
+
+// The time-left estimate's plan: runs after the search, in search-run units.
+double planned_after_search(const OptimizationStudy& st, double fine_cost) {
+  const int nfine_compare = static_cast<int>(std::count_if(st.compare.begin(), st.compare.end(), [](const CompareCase& c) { return c.fine; }));
+  const double fine_runs = st.rerun_best > 0 ? 1 + st.rerun_best + nfine_compare : 0;
+  return static_cast<double>(st.compare.size()) + fine_runs * fine_cost;
+}
+
+}  // namespace
+
+json run_study(const OptimizationStudy& st, const StudyRunOptions& opt) {
+  studies::prepare_output_dir(opt.out);
+  const std::string resumed_other = write_study_copy(st, opt.out);
+  std::unique_ptr<SphEvaluator> sph;
+  Evaluator* evaluator = opt.evaluator;
+  if (!evaluator) {
+    sph = std::make_unique<SphEvaluator>(st.plan, st.peaks == "filtered", opt.out / "runs", st.keep_runs);
+    evaluator = sph.get();
+  }
+  Journal journal(opt.out / "journal.jsonl", opt.sync);
+  Evaluations ev(*evaluator, journal, st.objective, st.penalty, st.constraints.tolerance);
+  Tracker tr;
+  tr.st = &st;
+  tr.opt = &opt;
+  tr.ev = &ev;
+  tr.budget = st.optimizer.max_evals;
+  tr.fine_cost = evaluator->relative_cost(Fidelity::fine);
+  tr.after_planned = planned_after_search(st, tr.fine_cost);
+  ev.on_result = [&](const Evaluations::Result& r) { tr.record(r); };
+  log_start(st, journal, !resumed_other.empty(), tr);
+
+  Stages sg;
+  // 1. The bare tank: every objective part is divided by its value.
+  sg.reference = &ev.reference(Fidelity::search);
+  // 2. The search.
+  sg.search = search(st.spaces, st.context, st.constraints, ev, st.optimizer,
+                     [&](const SearchProgress& p) { log_progress(tr, ev, p); });
+  for (const auto& s : sg.search.stops) tr.log("search: " + s);
+  tr.budget = tr.runs;  // a search that converged early leaves no runs to wait for
+  // 3. The paper's designs; 4. the fine re-runs.
+  sg.compare = compare_at_search(st, ev);
+  sg.fine = rerun_fine(st, sg.search, ev);
+
+  // 5. Outputs.
+  const Spent sp = spent_of(journal);
+  json summary = summary_json(st, journal, ev, tr, sg, sp);
+  if (sg.search.best) {
+    write_best_yaml(st, ev, sg, opt.out / "best.yaml");
+    summary["best_scene"] = (opt.out / "best.yaml").string();
+  }
+  sph::io::write_text_atomic(opt.out / "summary.json", summary.dump(2) + "\n");
+  sph::io::write_text_atomic(opt.out / "summary.csv", summary_csv(st, journal, ev, sg));
+  log_end(st, ev, tr, summary, sp, sg);
   return summary;
 }
 

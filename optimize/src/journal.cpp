@@ -9,6 +9,8 @@
 #include <sstream>
 #include <stdexcept>
 #include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
+#include "geometry/baffle.hpp"
 
 namespace optimize {
 
@@ -82,6 +84,22 @@ const nlohmann::json& Journal::append(nlohmann::json entry) {
   entries_.push_back(nlohmann::json::parse(line));
   index_.emplace(entries_.back()["key"].get<std::string>(), entries_.size() - 1);
   return entries_.back();
+}
+
+std::string baffles_text(const Layout& layout) {
+  YAML::Emitter e;
+  e << YAML::Flow << (layout.written.IsSequence() ? layout.written : geometry::baffles_yaml(layout.baffles));
+  return e.c_str();
+}
+
+Layout layout_of(const nlohmann::json& record) {
+  Layout l;
+  l.family = record["family"];
+  for (const auto& [k, v] : record["params"].items()) l.params.emplace_back(k, v.get<double>());
+  for (const auto& [k, v] : record["dims"].items()) l.dims.emplace_back(k, v.get<double>());
+  l.written = YAML::Load(record["baffles"].get<std::string>());
+  l.baffles = geometry::read_baffles(l.written);
+  return l;
 }
 
 }  // namespace optimize

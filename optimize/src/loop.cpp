@@ -16,6 +16,22 @@ namespace optimize {
 
 const char* to_string(Fidelity f) { return f == Fidelity::search ? "search" : "fine"; }
 
+const char* to_string(Status s) {
+  switch (s) {
+    case Status::ok: return "ok";
+    case Status::unstable: return "unstable";
+    case Status::failed: return "failed";
+    case Status::invalid: return "invalid";
+  }
+  return "?";
+}
+
+Status parse_status(const std::string& text) {
+  for (Status s : {Status::ok, Status::unstable, Status::failed, Status::invalid})
+    if (text == to_string(s)) return s;
+  throw std::invalid_argument(fmt::format("unknown evaluation status '{}'", text));
+}
+
 namespace {
 
 using nlohmann::json;
@@ -83,115 +99,134 @@ const json& Evaluations::reference(Fidelity f) {
   return rec;
 }
 
-Evaluations::Result Evaluations::evaluate(const Layout& layout, const std::vector<ConstraintValue>& cs, Fidelity f,
-                                          const std::string& kind, const json& extra) {
+namespace {
+
+// A record's description of what is evaluated: the layout, its material and
+// constraint values, and the caller's extra fields.
+json describe(const Layout& layout, const std::vector<ConstraintValue>& cs, Fidelity f, const std::string& kind,
+              const json& extra) {
   json rec = json::object();
   rec["kind"] = kind;
   rec["fidelity"] = to_string(f);
   rec["family"] = layout.family;
   rec["params"] = pairs_json(layout.params);
   rec["dims"] = pairs_json(layout.dims);
-  {
-    // The scene's baffles as YAML text: a record is enough to rebuild its scene (best.yaml).
-    YAML::Emitter e;
-    e << YAML::Flow << layout.baffles;
-    rec["baffles"] = e.c_str();
-  }
-  {
-    const MaterialUse m = material_of(layout);
-    rec["material"] = {{"area", m.area}, {"length", m.length}};
-  }
+  rec["baffles"] = baffles_text(layout);
+  const MaterialUse m = material_of(layout);
+  rec["material"] = {{"area", m.area}, {"length", m.length}};
   json cj = json::object();
-  double violation = 0.0;
-  for (const auto& c : cs) {
-    cj[c.name] = c.value;
-    violation += std::max(0.0, c.value);
-  }
+  for (const auto& c : cs) cj[c.name] = c.value;
   rec["constraints"] = cj;
   for (const auto& [k, v] : extra.items()) rec[k] = v;
-  const std::string fid = to_string(f);
+  return rec;
+}
 
+// An outcome as a journalled run of the same scene recorded it.
+Outcome outcome_of_record(const json& same) {
+  Outcome o;
+  o.status = parse_status(same["status"].get<std::string>());
+  o.reason = same.value("reason", "");
+  o.parts = parts_of(same);
+  o.scene_hashes = same["scene_hashes"].get<std::vector<std::string>>();
+  if (same.contains("notes")) o.notes = same["notes"].get<std::vector<std::string>>();
+  return o;
+}
+
+}  // namespace
+
+Evaluations::Result Evaluations::finish_invalid(json rec, const Layout& layout, const std::string& reason, double value) {
+  // Invalid points are rechecked every time (it is cheap, and a changed dx
+  // or clearance must not be served an old verdict); the key carries the
+  // verdict so the journal holds each once.
+  const std::string key = fmt::format("{}|{}|invalid:{}", rec["fidelity"].get<std::string>(), layout.text(),
+                                      studies::fnv1a_hex(reason + rec["constraints"].dump()));
+  rec["key"] = key;
+  rec["status"] = to_string(Status::invalid);
+  rec["reason"] = reason;
+  rec["objective"] = nullptr;
+  rec["value"] = value;
+  rec["seconds"] = 0.0;
   Result res;
-  auto finish_invalid = [&](const std::string& reason, double value) {
-    // Invalid points are rechecked every time (it is cheap, and a changed dx
-    // or clearance must not be served an old verdict); the key carries the
-    // verdict so the journal holds each once.
-    const std::string key = fmt::format("{}|{}|invalid:{}", fid, layout.text(), studies::fnv1a_hex(reason + cj.dump()));
-    rec["key"] = key;
-    rec["status"] = "invalid";
-    rec["reason"] = reason;
-    rec["objective"] = nullptr;
-    rec["value"] = value;
-    rec["seconds"] = 0.0;
-    const json* have = journal_.find(key);
-    res.fresh = have == nullptr;
-    res.record = have ? have : &journal_.append(rec);
-    res.value = value;
-    ++invalid;
-    if (on_result) on_result(res);
-    return res;
-  };
-  if (const ConstraintValue* w = worst_violation(cs, tol_))
-    return finish_invalid(fmt::format("constraint {} = {:.4g} > 0: {}", w->name, w->value, w->detail),
+  const json* have = journal_.find(key);
+  res.fresh = have == nullptr;
+  res.record = have ? have : &journal_.append(rec);
+  res.value = value;
+  ++invalid;
+  if (on_result) on_result(res);
+  return res;
+}
+
+Outcome Evaluations::run(const Layout& layout, Fidelity f) {
+  Outcome o;
+  try {
+    o = ev_.evaluate(layout, f);
+  } catch (const std::exception& e) {
+    // A run that throws is one bad point, not the end of the study.
+    o.status = Status::failed;
+    o.reason = e.what();
+  }
+  for (const auto& [q, v] : o.parts)
+    if (o.status == Status::ok && !std::isfinite(v)) {
+      o.status = Status::failed;
+      o.reason = fmt::format("quantity {} is not finite", q);
+    }
+  if (o.status != Status::ok) o.parts.clear();
+  return o;
+}
+
+void Evaluations::record_outcome(json& rec, const Outcome& o, bool reused) const {
+  const std::string fid = rec["fidelity"];
+  rec["scene_hashes"] = o.scene_hashes;
+  rec["status"] = to_string(o.status);
+  if (!o.reason.empty()) rec["reason"] = o.reason;
+  rec["parts"] = o.parts;
+  if (!o.notes.empty()) rec["notes"] = o.notes;
+  rec["seconds"] = reused ? 0.0 : o.seconds;
+  rec["finished"] = now_utc();
+  rec["objective"] = nullptr;
+  if (o.status == Status::ok) {
+    if (rec["kind"] == "reference") {
+      rec["objective"] = 1.0;
+    } else if (reference_parts_.count(fid)) {
+      const Score s = score(objective_, o.parts, reference_parts_.at(fid));
+      rec["objective"] = s.value;
+      rec["ratios"] = s.ratios;
+      if (s.per_excitation.size() > 1) rec["per_excitation"] = s.per_excitation;
+    }
+  }
+  rec["value"] = o.status == Status::ok ? rec["objective"] : json(penalty_.failed);
+}
+
+Evaluations::Result Evaluations::evaluate(const Layout& layout, const std::vector<ConstraintValue>& cs, Fidelity f,
+                                          const std::string& kind, const json& extra) {
+  json rec = describe(layout, cs, f, kind, extra);
+  const std::string fid = to_string(f);
+  if (const ConstraintValue* w = worst_violation(cs, tol_)) {
+    double violation = 0.0;
+    for (const auto& c : cs) violation += std::max(0.0, c.value);
+    return finish_invalid(std::move(rec), layout, fmt::format("constraint {} = {:.4g} > 0: {}", w->name, w->value, w->detail),
                           penalty_.infeasible + penalty_.slope * violation);
+  }
   std::string evkey;
   try {
     evkey = ev_.resolve(layout, f);
   } catch (const InvalidDesign& e) {
-    return finish_invalid(e.what(), penalty_.infeasible);
+    return finish_invalid(std::move(rec), layout, e.what(), penalty_.infeasible);
   }
   const std::string key = fmt::format("{}|{}|{}", fid, layout.text(), evkey);
   // The run itself is named by the evaluator's key alone: the paper's case 10
   // and the design (1.0 D, 0.6 m) are one scene, run once.
   const std::string run_key = fmt::format("{}|{}", fid, evkey);
+  Result res;
   const json* have = journal_.find(key);
   if (!have) {
-    Outcome o;
-    const json* same = nullptr;
-    if (const auto it = runs_.find(run_key); it != runs_.end()) same = it->second;
-    if (same) {
-      o.status = (*same)["status"];
-      o.reason = same->value("reason", "");
-      o.parts = parts_of(*same);
-      o.scene_hashes = (*same)["scene_hashes"].get<std::vector<std::string>>();
-      if (same->contains("notes")) o.notes = (*same)["notes"].get<std::vector<std::string>>();
-      rec["same_run_as"] = (*same)["n"];
-    } else {
-      try {
-        o = ev_.evaluate(layout, f);
-      } catch (const std::exception& e) {
-        // A run that throws is one bad point, not the end of the study.
-        o.status = "failed";
-        o.reason = e.what();
-      }
-      for (const auto& [q, v] : o.parts)
-        if (o.status == "ok" && !std::isfinite(v)) {
-          o.status = "failed";
-          o.reason = fmt::format("quantity {} is not finite", q);
-        }
-      if (o.status != "ok") o.parts.clear();
-    }
+    const auto it = runs_.find(run_key);
+    const json* same = it != runs_.end() ? it->second : nullptr;
+    const Outcome o = same ? outcome_of_record(*same) : run(layout, f);
+    if (same) rec["same_run_as"] = (*same)["n"];
     rec["key"] = key;
     rec["run_key"] = run_key;
-    rec["scene_hashes"] = o.scene_hashes;
-    rec["status"] = o.status;
-    if (!o.reason.empty()) rec["reason"] = o.reason;
-    rec["parts"] = o.parts;
-    if (!o.notes.empty()) rec["notes"] = o.notes;
-    rec["seconds"] = same ? 0.0 : o.seconds;
-    rec["finished"] = now_utc();
-    rec["objective"] = nullptr;
-    if (o.status == "ok") {
-      if (kind == "reference") {
-        rec["objective"] = 1.0;
-      } else if (reference_parts_.count(fid)) {
-        const Score s = score(objective_, o.parts, reference_parts_.at(fid));
-        rec["objective"] = s.value;
-        rec["ratios"] = s.ratios;
-        if (s.per_excitation.size() > 1) rec["per_excitation"] = s.per_excitation;
-      }
-    }
-    rec["value"] = o.status == "ok" ? rec["objective"] : json(penalty_.failed);
+    record_outcome(rec, o, same != nullptr);
     have = &journal_.append(rec);
     index_run(*have);
     if (same) {
@@ -209,12 +244,8 @@ Evaluations::Result Evaluations::evaluate(const Layout& layout, const std::vecto
   res.record = have;
   res.ran = true;
   res.ok = (*have)["status"] == "ok";
-  if (res.ok) {
-    res.value = kind == "reference" ? 1.0 : objective_of(*have);
-  } else {
-    res.value = penalty_.failed;
-    ++failed;
-  }
+  res.value = res.ok ? (kind == "reference" ? 1.0 : objective_of(*have)) : penalty_.failed;
+  if (!res.ok) ++failed;
   if (on_result) on_result(res);
   return res;
 }

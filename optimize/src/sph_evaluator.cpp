@@ -10,15 +10,29 @@ namespace optimize {
 
 namespace {
 
-using nlohmann::json;
-
 // The mean impact peak; for a history with none, its largest value after T/4
-// (peak_summary's "largest", never below 0), with `none` set.
-double mean_peak(const json& pj, bool filtered, bool& none) {
-  const json& src = filtered && pj.contains("filtered") ? pj["filtered"] : pj;
-  none = !src.contains("peaks") || src["peaks"].empty();
-  if (!none) return src["mean_peak"].get<double>();
-  return std::max(0.0, src.value("largest", 0.0));
+// (never below 0), with `none` set.
+double mean_peak(const studies::PeakSummary* summary, bool filtered, bool& none) {
+  const studies::PeakStats* st = summary ? summary->stats(filtered) : nullptr;
+  none = !st || st->peaks.empty();
+  if (!none) return st->mean_peak;
+  return std::max(0.0, st ? st->largest : 0.0);
+}
+
+const studies::PeakSummary* find(const std::map<std::string, studies::PeakSummary>& m, const std::string& name) {
+  const auto it = m.find(name);
+  return it == m.end() ? nullptr : &it->second;
+}
+
+// A baffle is pushed one way and then the other each period: the peaks of
+// |f| come every half period.
+studies::PeakSummary baffle_load_peaks(const studies::History& loads, const std::string& col, double T,
+                                       const studies::PeakSettings& ps) {
+  const auto* v = loads.column(col);
+  if (!v) return {};
+  std::vector<double> magnitude(v->size());
+  std::transform(v->begin(), v->end(), magnitude.begin(), [](double x) { return std::abs(x); });
+  return studies::summarise_peaks(loads.t, magnitude, 0.5 * T, ps);
 }
 
 }  // namespace
@@ -28,31 +42,23 @@ Parts measure_run(const studies::RunResult& r, const geometry::Scene& scene, con
   Parts parts;
   const double T = studies::excitation_period(scene);
   const studies::PeakSettings ps = studies::peak_settings(scene);
-  auto take = [&](const std::string& name, const json& pj) {
+  auto take = [&](const std::string& name, const studies::PeakSummary* summary) {
     bool none = false;
-    double v = mean_peak(pj, filtered, none);
+    double v = mean_peak(summary, filtered, none);
     if (none)
       notes.push_back(fmt::format("{}/{}: no impact peak; its largest value after T/4 ({:.4g}) stands in", exc, name, v));
     parts[exc + "/" + name] = v;
   };
-  for (const auto& p : scene.probes) take(p.name, r.summary["probes"][p.name]);
-  for (const char* w : {"left", "right", "bottom", "top"}) take(w, r.summary["loads"][w]);
+  for (const auto& p : scene.probes) take(p.name, find(r.probe_peaks, p.name));
+  for (const char* w : {"left", "right", "bottom", "top"}) take(w, find(r.load_peaks, w));
   for (const char* comp : {"fx", "fy"}) {
     double total = 0.0;
     for (const auto& b : scene.baffles) {
       const std::string col = b.name + "_" + comp;
-      const auto* v = r.loads.column(col);
-      if (!v) continue;
-      // A baffle is pushed one way and then the other each period: the peaks
-      // of |f| come every half period.
-      studies::History h;
-      h.t = r.loads.t;
-      h.names = {col};
-      h.values = {std::vector<double>(v->size())};
-      std::transform(v->begin(), v->end(), h.values[0].begin(), [](double x) { return std::abs(x); });
-      const json pj = studies::peak_summary(h, col, 0.5 * T, ps);
+      if (!r.loads.column(col)) continue;
+      const studies::PeakSummary pk = baffle_load_peaks(r.loads, col, T, ps);
       bool none = false;
-      double m = mean_peak(pj, filtered, none);
+      double m = mean_peak(&pk, filtered, none);
       if (none) notes.push_back(fmt::format("{}/{}: no impact peak; its largest value ({:.4g}) stands in", exc, col, m));
       total += m;
     }
@@ -71,8 +77,7 @@ SphEvaluator::SphEvaluator(const ScenePlan& plan, bool filtered, std::filesystem
       const double dt = s.time.dt > 0 ? s.time.dt : s.time.cfl * s.physics.h_factor * s.dx / s.physics.c0;
       return s.time.end / dt / (s.dx * s.dx);
     };
-    const YAML::Node none(YAML::NodeType::Sequence);
-    fine_cost_ = work(plan_.scene(none, Fidelity::fine, 0)) / work(plan_.scene(none, Fidelity::search, 0));
+    fine_cost_ = work(plan_.scene({}, Fidelity::fine, 0)) / work(plan_.scene({}, Fidelity::search, 0));
   }
 }
 
@@ -119,8 +124,8 @@ Outcome SphEvaluator::evaluate(const Layout& layout, Fidelity f) {
     ++solver_calls_;
     const studies::RunResult r = runner_(sc[e], ro);
     o.seconds += r.wall_seconds;
-    if (r.status != "completed") {
-      o.status = "unstable";
+    if (r.status != studies::RunStatus::completed) {
+      o.status = Status::unstable;
       o.reason = fmt::format("excitation {}: {}", plan_.excitation_names[e], r.diagnosis);
       o.parts.clear();
       return o;

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <set>
 #include <fmt/format.h>
+#include "geometry/baffle.hpp"
 #include "geometry/layout.hpp"
 #include "studies/run.hpp"
 #include "studies/study_file.hpp"
@@ -16,48 +17,48 @@ namespace optimize {
 
 namespace fs = std::filesystem;
 
-YAML::Node ScenePlan::document(const YAML::Node& baffles, Fidelity f, std::size_t e) const {
+YAML::Node ScenePlan::document(Fidelity f, std::size_t e) const {
   const YAML::Node& level = f == Fidelity::search ? search_scene : fine_scene;
   YAML::Node over = level && level.IsMap() ? YAML::Clone(level) : YAML::Node(YAML::NodeType::Map);
   over["name"] = name + "-" + excitation_names.at(e);
-  over["resolution"]["dx"] = fmt::format("{}", f == Fidelity::search ? search_dx : fine_dx);
+  over["resolution"]["dx"] = fmt::format("{}", dx(f));
   const YAML::Node& t = f == Fidelity::search ? search_time : fine_time;
   if (t && t.IsMap() && t.size() > 0) over["time"] = YAML::Clone(t);
   const YAML::Node& m = excitation_motion.at(e);
   if (m && m.IsMap() && m.size() > 0) over["motion"] = YAML::Clone(m);
-  YAML::Node doc = studies::merge_documents(base, over);
-  if (baffles && baffles.IsSequence() && baffles.size() > 0) {
-    YAML::Node list = YAML::Clone(baffles);
-    if (min_layers > 0) {
-      const double t_run = min_layers * (f == Fidelity::search ? search_dx : fine_dx);
-      // Unreadable numbers are left for the scene parser to report.
-      auto thicken = [&](YAML::Node n, const char* key, double given_default) {
-        double t = given_default;
-        if (n[key]) {
-          try {
-            t = n[key].as<double>();
-          } catch (const YAML::Exception&) {
-            return;
-          }
-        }
-        if (t < t_run) n[key] = fmt::format("{}", t_run);
-      };
-      for (YAML::Node b : list) {
-        if (!b.IsMap()) continue;
-        thicken(b, "thickness", 0.024);  // the geometry layer's default plate
-        if (b["top_thickness"]) thicken(b, "top_thickness", 0.024);
-        if (b["plates"] && b["plates"].IsSequence())
-          for (YAML::Node p : b["plates"])
-            if (p.IsMap() && p["thickness"]) thicken(p, "thickness", 0.024);
-      }
-    }
+  return studies::merge_documents(base, over);
+}
+
+std::vector<geometry::BaffleSpec> ScenePlan::as_run(std::vector<geometry::BaffleSpec> baffles, Fidelity f) const {
+  if (min_layers <= 0) return baffles;
+  const double t_run = min_layers * dx(f);
+  // 'thinnest' is thin by request: it stays.
+  auto thicken = [&](std::optional<geometry::Thickness>& t, double given_default) {
+    if (t && t->thinnest) return;
+    if ((t ? t->value : given_default) < t_run) t = geometry::Thickness{t_run};
+  };
+  for (geometry::BaffleSpec& b : baffles) {
+    thicken(b.thickness, geometry::kPlateThickness);
+    if (b.top_thickness) thicken(b.top_thickness, geometry::kPlateThickness);
+    if (b.plates)
+      for (geometry::LinePlate& p : *b.plates)
+        if (p.thickness && *p.thickness < t_run) p.thickness = t_run;
+  }
+  return baffles;
+}
+
+geometry::Scene ScenePlan::scene(const std::vector<geometry::BaffleSpec>& baffles, Fidelity f, std::size_t e) const {
+  return geometry::with_baffles(geometry::parse_scene(document(f, e), base_dir), as_run(baffles, f));
+}
+
+YAML::Node ScenePlan::scene_document(const std::vector<geometry::BaffleSpec>& baffles, Fidelity f, std::size_t e) const {
+  YAML::Node doc = document(f, e);
+  if (!baffles.empty()) {
+    YAML::Node list = geometry::baffles_yaml(as_run(baffles, f));
+    list.SetStyle(YAML::EmitterStyle::Flow);
     doc["baffles"] = list;
   }
   return doc;
-}
-
-geometry::Scene ScenePlan::scene(const YAML::Node& baffles, Fidelity f, std::size_t e) const {
-  return geometry::parse_scene(document(baffles, f, e), base_dir);
 }
 
 bool is_optimization_file(const fs::path& file) {
@@ -197,8 +198,10 @@ void read_space(const Reader& rd, const YAML::Node& n, const std::string& where,
 
 }  // namespace
 
-OptimizationStudy load_optimization_study(const fs::path& file, const std::vector<std::string>& overrides) {
-  const Reader rd(file.string());
+namespace {
+
+// The study file with its overrides applied, its top-level keys checked.
+YAML::Node load_root(const Reader& rd, const fs::path& file, const std::vector<std::string>& overrides) {
   YAML::Node root;
   try {
     root = YAML::LoadFile(file.string());
@@ -218,16 +221,19 @@ OptimizationStudy load_optimization_study(const fs::path& file, const std::vecto
   rd.keys(root, "", {"optimization", "description", "base", "resolution", "time", "fine_time", "search_scene",
                      "fine_scene", "excitations",
                      "objective", "design", "constraints", "optimizer", "penalty", "compare", "output"});
-  OptimizationStudy st;
-  st.file = file;
-  st.document = YAML::Clone(root);
+  return root;
+}
+
+void read_name(const Reader& rd, const YAML::Node& root, OptimizationStudy& st) {
   if (!root["optimization"]) rd.fail("missing 'optimization' (the study's name)");
   st.name = rd.text(root["optimization"], "optimization");
   if (!plain_name(st.name)) rd.fail(fmt::format("optimization = '{}': use letters, digits, '_', '-' or '.'", st.name));
   if (root["description"]) st.description = rd.text(root["description"], "description");
+}
 
-  // ---- base scene
-  const fs::path dir = fs::absolute(file).parent_path();
+// The base scene: the scene every design is put into.
+void read_base(const Reader& rd, const YAML::Node& root, OptimizationStudy& st) {
+  const fs::path dir = fs::absolute(st.file).parent_path();
   ScenePlan& plan = st.plan;
   plan.name = st.name;
   plan.base_dir = dir;
@@ -266,8 +272,10 @@ OptimizationStudy load_optimization_study(const fs::path& file, const std::vecto
   st.run_output = base["output"] ? YAML::Clone(base["output"]) : YAML::Node();
   base["output"]["snapshot_every"] = 0;
   plan.base = base;
+}
 
-  // ---- resolution and time
+void read_resolution(const Reader& rd, const YAML::Node& root, OptimizationStudy& st) {
+  ScenePlan& plan = st.plan;
   if (root["resolution"]) {
     const YAML::Node r = root["resolution"];
     rd.keys(r, "resolution", {"dx", "fine_dx", "rerun_best", "min_layers"});
@@ -277,7 +285,7 @@ OptimizationStudy load_optimization_study(const fs::path& file, const std::vecto
     if (r["rerun_best"]) st.rerun_best = rd.integer(r["rerun_best"], "resolution.rerun_best");
   }
   if (plan.search_dx == 0.0) {
-    const YAML::Node bd = base["resolution"]["dx"];
+    const YAML::Node bd = plan.base["resolution"]["dx"];
     plan.search_dx = bd ? rd.number(bd, "base.resolution.dx") : geometry::Scene{}.dx;
   }
   rd.positive(plan.search_dx, "resolution.dx");
@@ -290,6 +298,10 @@ OptimizationStudy load_optimization_study(const fs::path& file, const std::vecto
     rd.fail(fmt::format("resolution.min_layers = {}: must be in 0 .. 20", plan.min_layers));
   if (st.rerun_best < 0) rd.fail(fmt::format("resolution.rerun_best = {}: must be >= 0", st.rerun_best));
   if (plan.fine_dx == 0.0) st.rerun_best = 0;
+}
+
+// The time and scene keys of each fidelity.
+void read_levels(const Reader& rd, const YAML::Node& root, ScenePlan& plan) {
   for (const char* k : {"time", "fine_time"})
     if (root[k] && !root[k].IsMap()) rd.fail(fmt::format("{} = {}: expected a map of scene time keys", k, Reader::show(root[k])));
   for (const char* k : {"search_scene", "fine_scene"}) {
@@ -305,8 +317,10 @@ OptimizationStudy load_optimization_study(const fs::path& file, const std::vecto
   plan.fine_scene = root["fine_scene"] ? YAML::Clone(root["fine_scene"]) : YAML::Node(YAML::NodeType::Map);
   plan.search_time = root["time"] ? YAML::Clone(root["time"]) : YAML::Node(YAML::NodeType::Map);
   plan.fine_time = root["fine_time"] ? YAML::Clone(root["fine_time"]) : YAML::Clone(plan.search_time);
+}
 
-  // ---- excitations
+void read_excitations(const Reader& rd, const YAML::Node& root, OptimizationStudy& st) {
+  ScenePlan& plan = st.plan;
   if (root["excitations"]) {
     const YAML::Node ex = root["excitations"];
     if (!ex.IsSequence() || ex.size() == 0) rd.fail(fmt::format("excitations = {}: expected a non-empty list", Reader::show(ex)));
@@ -332,16 +346,19 @@ OptimizationStudy load_optimization_study(const fs::path& file, const std::vecto
     plan.excitation_motion = {YAML::Node(YAML::NodeType::Map)};
     st.objective.excitations = {{"base", 1.0}};
   }
+}
 
-  // ---- the bare tank at both resolutions: the base scene must hold
-  const YAML::Node none(YAML::NodeType::Sequence);
+// The bare tank at both resolutions: the base scene must hold. Returns the
+// search scene of the first excitation, and sets the contexts from it.
+geometry::Scene check_bare_tank(const Reader& rd, OptimizationStudy& st) {
+  const ScenePlan& plan = st.plan;
   geometry::Scene bare;
   for (Fidelity f : {Fidelity::search, Fidelity::fine}) {
     if (f == Fidelity::fine && plan.fine_dx == 0.0) continue;
     for (std::size_t e = 0; e < plan.excitation_names.size(); ++e) {
       geometry::Scene s;
       try {
-        s = plan.scene(none, f, e);
+        s = plan.scene({}, f, e);
       } catch (const geometry::SceneError& err) {
         rd.fail(fmt::format("the base scene at the {} dx ({}), excitation {}: {}", to_string(f),
                             f == Fidelity::search ? plan.search_dx : plan.fine_dx, plan.excitation_names[e], err.what()));
@@ -349,7 +366,7 @@ OptimizationStudy load_optimization_study(const fs::path& file, const std::vecto
       if (studies::excitation_period(s) <= 0)
         rd.fail(fmt::format("excitation {}: motion type '{}' has no period; impact peaks are counted per excitation "
                             "period (roll or sway with omega > 0)",
-                            plan.excitation_names[e], s.motion.type));
+                            plan.excitation_names[e], geometry::to_string(s.motion.type)));
       if (!s.fluid.depth) rd.fail("base: fluid.depth is needed (design heights are fractions of the filling depth)");
       if (f == Fidelity::search && e == 0) {
         bare = s;
@@ -368,7 +385,10 @@ OptimizationStudy load_optimization_study(const fs::path& file, const std::vecto
     }
   }
 
-  // ---- objective
+  return bare;
+}
+
+void read_objective(const Reader& rd, const YAML::Node& root, const geometry::Scene& bare, OptimizationStudy& st) {
   {
     if (!root["objective"]) rd.fail("missing 'objective' (terms: {QUANTITY: weight, ...})");
     const YAML::Node o = root["objective"];
@@ -396,8 +416,9 @@ OptimizationStudy load_optimization_study(const fs::path& file, const std::vecto
     }
     if (!(wsum > 0)) rd.fail("objective.terms: the weights of the terms the bare tank has (all but baffle_fx, baffle_fy) sum to 0");
   }
+}
 
-  // ---- design spaces
+void read_design(const Reader& rd, const YAML::Node& root, OptimizationStudy& st) {
   if (!root["design"]) rd.fail("missing 'design' (family, params, fixed)");
   if (root["design"].IsSequence()) {
     if (root["design"].size() == 0) rd.fail("design = []: give at least one family");
@@ -405,8 +426,12 @@ OptimizationStudy load_optimization_study(const fs::path& file, const std::vecto
   } else {
     read_space(rd, root["design"], "design", st);
   }
+}
 
-  // ---- designs to compare with (before constraints: a budget may name one)
+// The designs to compare with (before constraints: a budget may name one).
+void read_compare(const Reader& rd, const YAML::Node& root, OptimizationStudy& st) {
+  const ScenePlan& plan = st.plan;
+  const fs::path dir = fs::absolute(st.file).parent_path();
   if (root["compare"]) {
     const YAML::Node c = root["compare"];
     rd.keys(c, "compare", {"study", "cases", "fine_cases"});
@@ -447,18 +472,17 @@ OptimizationStudy load_optimization_study(const fs::path& file, const std::vecto
       // Plates (for the material) from a parse at a dx fine enough for any
       // plate: a design too thin for the search dx is still a layout, and its
       // evaluation records that it cannot be represented there.
-      geometry::Scene parsed;
       try {
-        ScenePlan nominal = plan;  // the plates as designed, not their stand-ins
-        nominal.min_layers = 0;
-        YAML::Node doc = nominal.document(cc.baffles, Fidelity::search, 0);
+        // The plates as designed, not their stand-ins.
+        YAML::Node doc = plan.document(Fidelity::search, 0);
         doc["resolution"]["dx"] = 0.001;
         doc["time"]["dt"] = "adaptive";
-        parsed = geometry::parse_scene(doc, plan.base_dir);
+        const geometry::Scene parsed =
+            geometry::with_baffles(geometry::parse_scene(doc, plan.base_dir), geometry::read_baffles(cc.baffles));
+        cc.layout = given_layout(cc.family, cc.baffles, parsed);
       } catch (const geometry::SceneError& e) {
         rd.fail(fmt::format("{} = '{}': its baffles do not fit this study's scene: {}", key, cc.name, e.what()));
       }
-      cc.layout = given_layout(cc.family, cc.baffles, parsed);
       cc.layout.family = cc.family;
       st.compare.push_back(std::move(cc));
     }
@@ -466,8 +490,9 @@ OptimizationStudy load_optimization_study(const fs::path& file, const std::vecto
       if (std::none_of(st.compare.begin(), st.compare.end(), [&](const CompareCase& x) { return x.name == n; }))
         rd.fail(fmt::format("compare.fine_cases: '{}' is not in compare.cases", n));
   }
+}
 
-  // ---- constraints
+void read_constraints(const Reader& rd, const YAML::Node& root, OptimizationStudy& st) {
   if (root["constraints"]) {
     const YAML::Node c = root["constraints"];
     rd.keys(c, "constraints", {"material_area", "material_length", "wall_clearance", "roof_clearance",
@@ -507,8 +532,9 @@ OptimizationStudy load_optimization_study(const fs::path& file, const std::vecto
     length("min_length", st.constraints.min_length);
     length("tolerance", st.constraints.tolerance);
   }
+}
 
-  // ---- optimizer and penalties
+void read_optimizer(const Reader& rd, const YAML::Node& root, OptimizationStudy& st) {
   if (root["optimizer"]) {
     const YAML::Node o = root["optimizer"];
     rd.keys(o, "optimizer", {"algorithm", "max_evals", "max_calls", "starts", "seed", "xtol", "ftol", "initial_step",
@@ -551,6 +577,9 @@ OptimizationStudy load_optimization_study(const fs::path& file, const std::vecto
         rd.fail(fmt::format("optimizer.algorithm = 'bobyqa': needs at least 2 free parameters (family {} has {}); use "
                             "cobyla or sbplx",
                             st.spaces[i].family, st.spaces[i].size()));
+}
+
+void read_penalty(const Reader& rd, const YAML::Node& root, OptimizationStudy& st) {
   if (root["penalty"]) {
     const YAML::Node p = root["penalty"];
     rd.keys(p, "penalty", {"infeasible", "slope", "failed"});
@@ -561,6 +590,9 @@ OptimizationStudy load_optimization_study(const fs::path& file, const std::vecto
     rd.positive(st.penalty.slope, "penalty.slope", true);
     rd.positive(st.penalty.failed, "penalty.failed");
   }
+}
+
+void check_feasible(const Reader& rd, const OptimizationStudy& st) {
   // A design space with no feasible point is a study that cannot work (a
   // fixed thickness below what the search dx represents, bounds that put every
   // plate through the roof): refuse it before the bare tank costs a run.
@@ -579,11 +611,38 @@ OptimizationStudy load_optimization_study(const fs::path& file, const std::vecto
                           where, sp.family, st.context.dx, w0->name, w0->value, w0->detail));
     }
   }
+}
+
+void read_output(const Reader& rd, const YAML::Node& root, OptimizationStudy& st) {
   if (root["output"]) {
     rd.keys(root["output"], "output", {"keep_runs"});
     if (root["output"]["keep_runs"])
       st.keep_runs = rd.word(root["output"]["keep_runs"], "output.keep_runs", {"none", "fine", "all"});
   }
+}
+
+}  // namespace
+
+OptimizationStudy load_optimization_study(const fs::path& file, const std::vector<std::string>& overrides) {
+  const Reader rd(file.string());
+  const YAML::Node root = load_root(rd, file, overrides);
+  OptimizationStudy st;
+  st.file = file;
+  st.document = YAML::Clone(root);
+  read_name(rd, root, st);
+  read_base(rd, root, st);
+  read_resolution(rd, root, st);
+  read_levels(rd, root, st.plan);
+  read_excitations(rd, root, st);
+  const geometry::Scene bare = check_bare_tank(rd, st);
+  read_objective(rd, root, bare, st);
+  read_design(rd, root, st);
+  read_compare(rd, root, st);
+  read_constraints(rd, root, st);
+  read_optimizer(rd, root, st);
+  read_penalty(rd, root, st);
+  check_feasible(rd, st);
+  read_output(rd, root, st);
   return st;
 }
 

@@ -29,7 +29,8 @@ const std::vector<double>* History::column(const std::string& name) const {
 }
 
 double excitation_period(const geometry::Scene& s) {
-  if ((s.motion.type == "roll" || s.motion.type == "sway") && s.motion.omega > 0) return 2.0 * M_PI / s.motion.omega;
+  const bool periodic = s.motion.type == geometry::MotionKind::roll || s.motion.type == geometry::MotionKind::sway;
+  if (periodic && s.motion.omega > 0) return 2.0 * M_PI / s.motion.omega;
   return 0.0;
 }
 
@@ -49,62 +50,103 @@ PeakSettings peak_settings(const geometry::Scene& scene) {
   return {scene.peak_filter_hz, scene.peak_min_rise};
 }
 
-nlohmann::json peak_summary(const std::vector<double>& t, const std::vector<double>& v, double period,
+const PeakStats* PeakSummary::stats(bool want_filtered) const {
+  if (!measured) return nullptr;
+  return want_filtered && filtered ? &*filtered : &raw;
+}
+
+namespace {
+
+PeakStats peak_stats(const std::vector<double>& t, const std::vector<double>& series, const PeakOptions& opt,
+                     const StructureOptions& so) {
+  PeakStats st;
+  st.peaks = impact_peaks(t, series, opt);
+  st.mean_peak = mean_of(st.peaks);
+  st.max_peak = max_of(st.peaks);
+  double largest = -std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < t.size(); ++k)
+    if (t[k] >= opt.t_min) largest = std::max(largest, series[k]);
+  st.largest = std::isfinite(largest) ? largest : 0.0;
+  st.impacts = impact_structure(t, series, st.peaks, opt, so);
+  double secondary_sum = 0.0;
+  for (const Impact& im : st.impacts)
+    if (im.is_double) {
+      ++st.double_peaks;
+      secondary_sum += im.secondary.value;
+    }
+  st.mean_secondary = st.double_peaks > 0 ? secondary_sum / st.double_peaks : 0.0;
+  return st;
+}
+
+void put(nlohmann::json& dst, const PeakStats& st) {
+  dst["peaks"] = nlohmann::json::array();
+  for (const auto& p : st.peaks) dst["peaks"].push_back({{"t", p.t}, {"value", p.value}});
+  dst["mean_peak"] = st.mean_peak;
+  dst["max_peak"] = st.max_peak;
+  dst["largest"] = st.largest;
+  nlohmann::json impacts = nlohmann::json::array();
+  for (const Impact& im : st.impacts) {
+    nlohmann::json e = {{"t", im.peak.t}, {"value", im.peak.value}, {"t_start", im.t_start},
+                        {"t_end", im.t_end}, {"double", im.is_double}};
+    e["secondary"] = im.is_double ? nlohmann::json{{"t", im.secondary.t}, {"value", im.secondary.value}}
+                                  : nlohmann::json(nullptr);
+    e["dip"] = im.is_double ? nlohmann::json(im.dip) : nlohmann::json(nullptr);
+    impacts.push_back(e);
+  }
+  dst["impacts"] = impacts;
+  dst["double_peaks"] = st.double_peaks;
+  dst["mean_secondary"] = st.mean_secondary;
+}
+
+}  // namespace
+
+PeakSummary summarise_peaks(const std::vector<double>& t, const std::vector<double>& v, double period,
                             const PeakSettings& ps) {
-  nlohmann::json j;
-  if (period <= 0 || t.size() != v.size()) return j;
+  PeakSummary s;
+  if (period <= 0 || t.size() != v.size()) return s;
   PeakOptions opt;
   opt.period = period;
   opt.t_min = 0.25 * period;
   opt.min_rise = ps.min_rise;
-  auto put = [&](nlohmann::json& dst, const std::vector<double>& series) {
-    const auto peaks = impact_peaks(t, series, opt);
-    dst["peaks"] = nlohmann::json::array();
-    for (const auto& p : peaks) dst["peaks"].push_back({{"t", p.t}, {"value", p.value}});
-    dst["mean_peak"] = mean_of(peaks);
-    dst["max_peak"] = max_of(peaks);
-    // The largest value after T/4: what stands in for the mean peak of a
-    // history with no impact peak (a bottom force that barely moves), as the
-    // optimizer does; docs/peaks.md.
-    double largest = -std::numeric_limits<double>::infinity();
-    for (std::size_t k = 0; k < t.size(); ++k)
-      if (t[k] >= opt.t_min) largest = std::max(largest, series[k]);
-    dst["largest"] = std::isfinite(largest) ? largest : 0.0;
-    nlohmann::json impacts = nlohmann::json::array();
-    int doubles = 0;
-    double secondary_sum = 0.0;
-    for (const Impact& im : impact_structure(t, series, peaks, opt, ps.structure)) {
-      nlohmann::json e = {{"t", im.peak.t}, {"value", im.peak.value}, {"t_start", im.t_start},
-                          {"t_end", im.t_end}, {"double", im.is_double}};
-      e["secondary"] = im.is_double ? nlohmann::json{{"t", im.secondary.t}, {"value", im.secondary.value}}
-                                    : nlohmann::json(nullptr);
-      e["dip"] = im.is_double ? nlohmann::json(im.dip) : nlohmann::json(nullptr);
-      if (im.is_double) {
-        ++doubles;
-        secondary_sum += im.secondary.value;
-      }
-      impacts.push_back(e);
-    }
-    dst["impacts"] = impacts;
-    dst["double_peaks"] = doubles;
-    dst["mean_secondary"] = doubles > 0 ? secondary_sum / doubles : 0.0;
-  };
-  put(j, v);
+  s.measured = true;
+  s.raw = peak_stats(t, v, opt, ps.structure);
   if (ps.filter_hz > 0 && t.size() > 2) {
     const double dt = (t.back() - t.front()) / static_cast<double>(t.size() - 1);
+    s.filter_hz = ps.filter_hz;
+    s.filtered = peak_stats(t, lowpass(v, dt, ps.filter_hz), opt, ps.structure);
+  }
+  return s;
+}
+
+PeakSummary summarise_peaks(const History& h, const std::string& column, double period, const PeakSettings& ps) {
+  const auto* v = h.column(column);
+  if (!v) return {};
+  return summarise_peaks(h.t, *v, period, ps);
+}
+
+nlohmann::json to_json(const PeakSummary& s) {
+  nlohmann::json j;
+  if (!s.measured) return j;
+  put(j, s.raw);
+  if (s.filtered) {
     nlohmann::json f;
-    f["filter_hz"] = ps.filter_hz;
-    put(f, lowpass(v, dt, ps.filter_hz));
+    f["filter_hz"] = s.filter_hz;
+    put(f, *s.filtered);
     j["filtered"] = f;
   }
   return j;
 }
 
-nlohmann::json peak_summary(const History& h, const std::string& column, double period, const PeakSettings& ps) {
-  const auto* v = h.column(column);
-  if (!v) return nlohmann::json();
-  return peak_summary(h.t, *v, period, ps);
+nlohmann::json peak_summary(const std::vector<double>& t, const std::vector<double>& v, double period,
+                            const PeakSettings& ps) {
+  return to_json(summarise_peaks(t, v, period, ps));
 }
+
+nlohmann::json peak_summary(const History& h, const std::string& column, double period, const PeakSettings& ps) {
+  return to_json(summarise_peaks(h, column, period, ps));
+}
+
+const char* to_string(RunStatus status) { return status == RunStatus::completed ? "completed" : "unstable"; }
 
 namespace {
 
@@ -253,7 +295,7 @@ RunResult run_scene(const geometry::Scene& scene, const RunOptions& opt) {
   r.t_end = solver.time();
   r.particle_steps_per_second = r.wall_seconds > 0 ? static_cast<double>(r.steps) * static_cast<double>(r.particles) / r.wall_seconds : 0.0;
   if (issue) {
-    r.status = "unstable";
+    r.status = RunStatus::unstable;
     r.diagnosis = issue->message();
   }
 
@@ -262,7 +304,7 @@ RunResult run_scene(const geometry::Scene& scene, const RunOptions& opt) {
   s["scene"] = scene.name;
   s["scene_hash"] = scene_hash(scene);
   s["resolved_scene"] = scene_record(scene);
-  s["status"] = r.status;
+  s["status"] = to_string(r.status);
   if (issue) s["diagnosis"] = r.diagnosis;
   s["particles"] = r.particles;
   s["fluid_particles"] = r.fluid_particles;
@@ -303,7 +345,8 @@ RunResult run_scene(const geometry::Scene& scene, const RunOptions& opt) {
   nlohmann::json probes = nlohmann::json::object();
   const PeakSettings ps = peak_settings(scene);
   for (const auto& name : r.probes.names) {
-    nlohmann::json pj = peak_summary(r.probes, name, period, ps);
+    r.probe_peaks[name] = summarise_peaks(r.probes, name, period, ps);
+    nlohmann::json pj = to_json(r.probe_peaks[name]);
     auto ref = scene.reference.find(name);
     if (ref != scene.reference.end()) {
       // Error against data, one definition for every command (studies/reference.hpp).
@@ -321,7 +364,10 @@ RunResult run_scene(const geometry::Scene& scene, const RunOptions& opt) {
   }
   s["probes"] = probes;
   nlohmann::json loads = nlohmann::json::object();
-  for (const auto& name : r.loads.names) loads[name] = peak_summary(r.loads, name, period, ps);
+  for (const auto& name : r.loads.names) {
+    r.load_peaks[name] = summarise_peaks(r.loads, name, period, ps);
+    loads[name] = to_json(r.load_peaks[name]);
+  }
   s["loads"] = loads;
 
   if (write) {

@@ -55,13 +55,13 @@ nlohmann::json scene_record(const geometry::Scene& s) {
                   {"delta", p.delta},
                   {"clamp_wall_pressure", p.clamp_wall_pressure},
                   {"wall_pressure_min", p.wall_pressure_min}};
-  json m = {{"type", s.motion.type},
+  json m = {{"type", geometry::to_string(s.motion.type)},
             {"amplitude_deg", s.motion.amplitude_deg},
             {"amplitude", s.motion.amplitude},
             {"omega", s.motion.omega},
             {"phase_deg", s.motion.phase_deg}};
   m["centre"] = s.motion.centre ? json(*s.motion.centre) : json(nullptr);
-  if (s.motion.type == "table") m["table_hash"] = file_hash(s.motion.file);
+  if (s.motion.type == geometry::MotionKind::table) m["table_hash"] = file_hash(s.motion.file);
   r["motion"] = m;
   json probes = json::array();
   for (const auto& q : s.probes) probes.push_back({{"name", q.name}, {"x", q.x}, {"y", q.y}});

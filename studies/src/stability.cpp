@@ -61,7 +61,7 @@ json run_stability(const StabilityOptions& opt) {
       std::fprintf(stderr, "stability: %s ...\n", name.c_str());
       const RunResult r = run_scene(scene, ro);
       const json& s = r.summary;
-      row["status"] = r.status == "completed" ? "completed" : "caught";
+      row["status"] = r.status == RunStatus::completed ? "completed" : "caught";
       if (!r.diagnosis.empty()) row["diagnosis"] = r.diagnosis;
       row["t_reached"] = r.t_end;
       row["steps"] = r.steps;
@@ -78,8 +78,8 @@ json run_stability(const StabilityOptions& opt) {
       const bool leak_ok = h["max_wall_penetration_dx"].get<double>() <= h["leak_tolerance_dx"].get<double>();
       row["invariants_held"] = mass_ok && band_ok && leak_ok;
       if (nonfinite) passed = false;
-      if (r.status == "completed" && !(mass_ok && band_ok && leak_ok)) passed = false;
-      if (r.status == "completed" && expected_stopped(name)) {
+      if (r.status == RunStatus::completed && !(mass_ok && band_ok && leak_ok)) passed = false;
+      if (r.status == RunStatus::completed && expected_stopped(name)) {
         row["problem"] = "expected to be refused or caught, but completed";
         passed = false;
       }

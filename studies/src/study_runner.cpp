@@ -265,7 +265,7 @@ ojson case_row(const std::string& case_name, const geometry::Scene& scene, const
     row["guarded"] = ojson::parse(s["health"]["guarded"].dump());
   else
     row["guarded"] = status == "completed" ? ojson(0) : ojson(nullptr);
-  row["motion"] = scene.motion.type;
+  row["motion"] = geometry::to_string(scene.motion.type);
   row["amplitude_deg"] = scene.motion.amplitude_deg;
   row["omega"] = scene.motion.omega;
   row["depth"] = scene.fluid.depth ? ojson(*scene.fluid.depth) : ojson(nullptr);
@@ -505,13 +505,13 @@ StudyRunResult run_study(const Study& st, const StudyRunOptions& opt) {
         std::lock_guard<std::mutex> g(mu);
         CaseOutcome& o = outcome[i];
         o.action = "ran";
-        o.status = r.status;
+        o.status = to_string(r.status);
         o.diagnosis = r.diagnosis;
         o.seconds = r.wall_seconds;
-        rows[i] = case_row(name, scenes[i], dir, r.status);
+        rows[i] = case_row(name, scenes[i], dir, to_string(r.status));
         write_study_summary(opt.out, st, opt.overrides, rows);
-        log(fmt::format("{}: ran, {} in {}{}", tag(k), r.status, duration(r.wall_seconds),
-                        r.status == "completed" ? "" : ": " + r.diagnosis));
+        log(fmt::format("{}: ran, {} in {}{}", tag(k), to_string(r.status), duration(r.wall_seconds),
+                        r.status == RunStatus::completed ? "" : ": " + r.diagnosis));
       } catch (...) {
         std::lock_guard<std::mutex> g(mu);
         if (!failure) failure = std::current_exception();

@@ -31,8 +31,12 @@ struct FluidSpec {
   std::vector<std::array<double, 4>> blocks;
 };
 
+enum class MotionKind { none, roll, sway, table };
+const char* to_string(MotionKind kind);
+std::optional<MotionKind> parse_motion_kind(const std::string& text);
+
 struct MotionSpec {
-  std::string type = "none";             // none | roll | sway | table
+  MotionKind type = MotionKind::none;
   double amplitude_deg = 0.0;            // roll
   double amplitude = 0.0;                // sway, m
   double omega = 0.0;                    // rad/s

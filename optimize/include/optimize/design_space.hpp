@@ -5,6 +5,7 @@
 #include <utility>
 #include <vector>
 #include <yaml-cpp/yaml.h>
+#include "geometry/baffle.hpp"
 #include "geometry/scene.hpp"
 
 // Design spaces: for each baffle family a named, bounded parameter vector and
@@ -78,13 +79,17 @@ DesignSpace make_space(const std::string& family, std::vector<Param> free, std::
                        const std::string& wall, const std::vector<std::string>& plates, const std::string& where);
 
 // A layout: every dimension in metres (rounded to the micrometre, so a design
-// has one text and one key), the scene's baffles list, and the plates of each
-// baffle as the geometry layer lays them out.
+// has one text and one key), the scene's baffles, and the plates of each
+// baffle as the geometry layer lays them out (geometry::lay_out).
 struct Layout {
   std::string family;
   std::vector<std::pair<std::string, double>> params;  // the free parameters, own units
   std::vector<std::pair<std::string, double>> dims;    // every dimension used, metres
-  YAML::Node baffles;                                  // a YAML list for the scene
+  std::vector<geometry::BaffleSpec> baffles;           // the scene's baffles
+  // The baffles as a study file or the journal wrote them (a compared case,
+  // a journalled design read back): the journal keeps that text. Not a
+  // list: the text is written from `baffles`.
+  YAML::Node written;
   std::vector<std::vector<geometry::Plate>> bodies;    // plates per baffle
   // Pairs (baffle, plate) joined by construction (a T's vertical and top plate):
   // exempt from the clearance between plates.
@@ -98,7 +103,8 @@ Layout layout(const DesignSpace& space, const std::vector<double>& x, const Cont
 Layout bare_layout();
 
 // A layout given directly as a scene baffles list (the paper's designs), with
-// its plates taken from a parsed scene.
+// its plates taken from the scene that holds it. Throws geometry::SceneError
+// for a list that cannot be read.
 Layout given_layout(const std::string& family, const YAML::Node& baffles, const geometry::Scene& parsed);
 
 // Constraints, each c <= 0 when satisfied, in units that make them comparable:

@@ -21,8 +21,16 @@ class InvalidDesign : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// What became of an evaluation. invalid: refused before any run (a
+// constraint, or a scene the geometry layer refuses); unstable: the run
+// stopped; failed: it threw or measured a non-finite quantity.
+enum class Status { ok, unstable, failed, invalid };
+const char* to_string(Status status);
+// Throws std::invalid_argument for text that names no status.
+Status parse_status(const std::string& text);
+
 struct Outcome {
-  std::string status = "ok";        // ok | unstable | failed
+  Status status = Status::ok;
   std::string reason;               // one line when not ok
   Parts parts;                      // measured quantities, "EXCITATION/QUANTITY"
   double seconds = 0.0;             // solver wall time

@@ -4,6 +4,7 @@
 #include <map>
 #include <string>
 #include <nlohmann/json.hpp>
+#include "optimize/design_space.hpp"
 
 // The journal: one JSON object per line, one line per finished evaluation,
 // appended as it finishes (DIR/journal.jsonl). It is both the record of a
@@ -42,5 +43,14 @@ class Journal {
   std::size_t loaded_ = 0;
   bool dropped_ = false;
 };
+
+// The journal's text for a layout's baffles: the scene's baffles list as one
+// line of flow YAML (a record is enough to rebuild its scene: best.yaml).
+std::string baffles_text(const Layout& layout);
+
+// The layout a record describes (family, params, dims and baffles; not its
+// plates, which the scene lays out again): a journalled design run again at
+// another dx. Throws geometry::SceneError for baffles it cannot read.
+Layout layout_of(const nlohmann::json& record);
 
 }  // namespace optimize

@@ -72,6 +72,12 @@ class Evaluations {
   std::map<std::string, Parts> reference_parts_;  // by fidelity
   std::map<std::string, const nlohmann::json*> runs_;  // first record of each run ("fidelity|evaluator key")
   void index_run(const nlohmann::json& rec);
+  // An infeasible point's record (journalled once per verdict).
+  Result finish_invalid(nlohmann::json rec, const Layout& layout, const std::string& reason, double value);
+  // The evaluator's run; what it throws, and a non-finite part, is a failed outcome.
+  Outcome run(const Layout& layout, Fidelity f);
+  // The outcome's fields of a record, its objective scored when the reference is known.
+  void record_outcome(nlohmann::json& rec, const Outcome& o, bool reused) const;
 };
 
 // Algorithms offered (study key optimizer.algorithm).

@@ -36,9 +36,16 @@ struct ScenePlan {
   // Material and constraints are always those of the design.
   int min_layers = 0;
 
-  YAML::Node document(const YAML::Node& baffles, Fidelity f, std::size_t excitation) const;
-  // Throws geometry::SceneError.
-  geometry::Scene scene(const YAML::Node& baffles, Fidelity f, std::size_t excitation) const;
+  double dx(Fidelity f) const { return f == Fidelity::search ? search_dx : fine_dx; }
+  // The scene without baffles, as a document.
+  YAML::Node document(Fidelity f, std::size_t excitation) const;
+  // The baffles as run at f: stand-in thicknesses (min_layers).
+  std::vector<geometry::BaffleSpec> as_run(std::vector<geometry::BaffleSpec> baffles, Fidelity f) const;
+  // The scene of a design: document() parsed, the baffles as run laid out
+  // into it. Throws geometry::SceneError.
+  geometry::Scene scene(const std::vector<geometry::BaffleSpec>& baffles, Fidelity f, std::size_t excitation) const;
+  // The same scene as a document (best.yaml).
+  YAML::Node scene_document(const std::vector<geometry::BaffleSpec>& baffles, Fidelity f, std::size_t excitation) const;
 };
 
 // A design of the paper (or any fixed layout) to score beside the optimum.
@@ -64,8 +71,8 @@ struct OptimizationStudy {
   LoopOptions optimizer;
   PenaltySpec penalty;
   std::vector<CompareCase> compare;
-  std::string keep_runs = "fine";
-  YAML::Node run_output;           // the base scene's output keys (best.yaml keeps its snapshots)  // none | fine | all: which runs write their folders under DIR/runs
+  std::string keep_runs = "fine";  // none | fine | all: which runs write their folders under DIR/runs
+  YAML::Node run_output;           // the base scene's output keys (best.yaml keeps its snapshots)
 };
 
 // Read, override (--set key.path=value, as for scenes) and check a study,

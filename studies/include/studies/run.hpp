@@ -1,6 +1,7 @@
 #pragma once
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 #include <nlohmann/json.hpp>
@@ -23,25 +24,6 @@ struct History {
   const std::vector<double>* column(const std::string& name) const;
 };
 
-struct RunResult {
-  std::string status = "completed";   // completed | unstable
-  std::string diagnosis;              // one line when unstable
-  std::size_t particles = 0, fluid_particles = 0, wall_particles = 0;
-  long steps = 0;
-  double t_end = 0.0, wall_seconds = 0.0, particle_steps_per_second = 0.0;
-  int threads = 1;
-  History probes, gauges, loads;
-  nlohmann::json summary;             // what summary.json holds
-};
-
-// Period of the scene's excitation (2 pi / omega), 0 when it has none.
-double excitation_period(const geometry::Scene& scene);
-
-// Run a scene to its end time (or until it goes unstable) and, when opt.out is
-// set, write probes.csv, gauges.csv, loads.csv, summary.json and snapshots.
-// Throws std::runtime_error (one line) for an output folder that cannot be used.
-RunResult run_scene(const geometry::Scene& scene, const RunOptions& opt);
-
 // How peaks are measured (docs/peaks.md); from the scene's measurement keys.
 struct PeakSettings {
   double filter_hz = 10.0;
@@ -52,17 +34,69 @@ struct PeakSettings {
 };
 PeakSettings peak_settings(const geometry::Scene& scene);
 
-// Peak statistics of one history column, as stored in summary.json: raw
-// impact peaks, and the same on the zero-phase low-pass filtered history.
-// Each holds "peaks" [{t, value}], "mean_peak", "max_peak", and the
-// structure of each impact: "impacts" [{t, value, t_start, t_end, double,
+// The impact peaks of one history and their structure (docs/peaks.md).
+struct PeakStats {
+  std::vector<Peak> peaks;
+  double mean_peak = 0.0, max_peak = 0.0;
+  // The largest value after T/4 (0 when there is none): what stands in for
+  // the mean peak of a history with no impact peak (a bottom force that
+  // barely moves).
+  double largest = 0.0;
+  std::vector<Impact> impacts;   // parallel to peaks
+  int double_peaks = 0;          // impacts that are double
+  double mean_secondary = 0.0;   // mean of the secondary maxima, 0 when none
+};
+
+// Peak statistics of one history column: the raw impact peaks and the same
+// on the zero-phase low-pass filtered history. Not measured when the scene
+// has no excitation period or the column is not there.
+struct PeakSummary {
+  bool measured = false;
+  PeakStats raw;
+  std::optional<PeakStats> filtered;   // when the scene filters (measurement.peak_filter_hz > 0)
+  double filter_hz = 0.0;
+  // The filtered statistics when asked for and there, else the raw ones;
+  // nullptr when not measured.
+  const PeakStats* stats(bool want_filtered) const;
+};
+
+PeakSummary summarise_peaks(const std::vector<double>& t, const std::vector<double>& v, double period,
+                            const PeakSettings& ps);
+PeakSummary summarise_peaks(const History& h, const std::string& column, double period, const PeakSettings& ps);
+
+// A summary as summary.json holds it: "peaks" [{t, value}], "mean_peak",
+// "max_peak", "largest", "impacts" [{t, value, t_start, t_end, double,
 // secondary: {t, value} | null, dip | null}] parallel to "peaks",
-// "double_peaks" (how many impacts are double) and "mean_secondary" (mean of
-// the secondary maxima, 0 when none).
+// "double_peaks", "mean_secondary", and "filtered" {filter_hz, the same
+// keys}; null when not measured.
+nlohmann::json to_json(const PeakSummary& summary);
+// to_json(summarise_peaks(...)).
 nlohmann::json peak_summary(const History& h, const std::string& column, double period, const PeakSettings& ps);
-// The same for a series given directly (t and v of equal length).
 nlohmann::json peak_summary(const std::vector<double>& t, const std::vector<double>& v, double period,
                             const PeakSettings& ps);
+
+enum class RunStatus { completed, unstable };
+const char* to_string(RunStatus status);
+
+struct RunResult {
+  RunStatus status = RunStatus::completed;
+  std::string diagnosis;              // one line when unstable
+  std::size_t particles = 0, fluid_particles = 0, wall_particles = 0;
+  long steps = 0;
+  double t_end = 0.0, wall_seconds = 0.0, particle_steps_per_second = 0.0;
+  int threads = 1;
+  History probes, gauges, loads;
+  std::map<std::string, PeakSummary> probe_peaks, load_peaks;   // by column
+  nlohmann::json summary;             // what summary.json holds
+};
+
+// Period of the scene's excitation (2 pi / omega), 0 when it has none.
+double excitation_period(const geometry::Scene& scene);
+
+// Run a scene to its end time (or until it goes unstable) and, when opt.out is
+// set, write probes.csv, gauges.csv, loads.csv, summary.json and snapshots.
+// Throws std::runtime_error (one line) for an output folder that cannot be used.
+RunResult run_scene(const geometry::Scene& scene, const RunOptions& opt);
 
 // A duration for progress lines: "42s", "5m34s", "1h05m"; "?" when unknown.
 std::string hms(double seconds);
