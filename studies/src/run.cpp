@@ -166,146 +166,177 @@ std::string hms(double s) {
   return fmt::format("{}s", t);
 }
 
-RunResult run_scene(const geometry::Scene& scene, const RunOptions& opt) {
-  const bool write = !opt.out.empty();
-  // Everything that can reject the input happens before the output folder is
-  // touched, so bad input leaves nothing behind.
-  sph::Problem problem = geometry::build_problem(scene);
-  const auto kinds = geometry::body_kinds(problem);
-  sph::Solver solver(std::move(problem));
-  std::map<std::string, ReferenceSeries> reference_series;
-  for (const auto& [name, ref] : scene.reference)
-    if (!ref.series.empty()) reference_series.emplace(name, read_reference_series(ref.series));
-  if (write) prepare_output_dir(opt.out);
-  const sph::Problem& P = solver.problem();
+namespace {
 
-  RunResult r;
-  r.fluid_particles = solver.fluid().size();
-  r.wall_particles = solver.walls().size();
-  r.particles = solver.particle_count();
-  r.threads = omp_get_max_threads();
-
-  for (const auto& p : P.probes) r.probes.names.push_back(p.name);
-  for (const auto& g : P.gauges) r.gauges.names.push_back(g.name);
-  r.loads.names = solver.load_columns();
-  for (History* h : {&r.probes, &r.gauges, &r.loads}) h->values.resize(h->names.size());
-
-  std::unique_ptr<sph::io::SeriesWriter> wp, wg, wl;
+// The run's output files: histories as they are sampled, and snapshots.
+struct Outputs {
+  std::unique_ptr<sph::io::SeriesWriter> probes, gauges, loads;
   std::unique_ptr<sph::io::PvdWriter> pvd;
-  const bool snaps = write && opt.snapshots && scene.output.snapshot_every > 0;
-  if (write) {
-    wp = std::make_unique<sph::io::SeriesWriter>(opt.out / "probes.csv", r.probes.names);
-    wg = std::make_unique<sph::io::SeriesWriter>(opt.out / "gauges.csv", r.gauges.names);
-    wl = std::make_unique<sph::io::SeriesWriter>(opt.out / "loads.csv", r.loads.names);
-    if (snaps) {
-      fs::create_directories(opt.out / "snapshots");
-      pvd = std::make_unique<sph::io::PvdWriter>(opt.out / "snapshots" / "particles.pvd");
+};
+
+// One scene being run: the solver, the histories it fills, and where they go.
+class SceneRun {
+ public:
+  SceneRun(const geometry::Scene& scene, const RunOptions& opt, sph::Problem problem)
+      : scene_(scene), opt_(opt), kinds_(geometry::body_kinds(problem)), solver_(std::move(problem)) {
+    const auto& f = scene.output.formats;
+    want_vtp_ = std::find(f.begin(), f.end(), "vtp") != f.end();
+    want_csv_ = std::find(f.begin(), f.end(), "csv") != f.end();
+    snaps_ = !opt.out.empty() && opt.snapshots && scene.output.snapshot_every > 0;
+  }
+
+  sph::Solver& solver() { return solver_; }
+  RunResult& result() { return r_; }
+
+  void start_result() {
+    const sph::Problem& P = solver_.problem();
+    r_.fluid_particles = solver_.fluid().size();
+    r_.wall_particles = solver_.walls().size();
+    r_.particles = solver_.particle_count();
+    r_.threads = omp_get_max_threads();
+    for (const auto& p : P.probes) r_.probes.names.push_back(p.name);
+    for (const auto& g : P.gauges) r_.gauges.names.push_back(g.name);
+    r_.loads.names = solver_.load_columns();
+    for (History* h : {&r_.probes, &r_.gauges, &r_.loads}) h->values.resize(h->names.size());
+  }
+
+  void open_outputs() {
+    if (opt_.out.empty()) return;
+    out_.probes = std::make_unique<sph::io::SeriesWriter>(opt_.out / "probes.csv", r_.probes.names);
+    out_.gauges = std::make_unique<sph::io::SeriesWriter>(opt_.out / "gauges.csv", r_.gauges.names);
+    out_.loads = std::make_unique<sph::io::SeriesWriter>(opt_.out / "loads.csv", r_.loads.names);
+    if (snaps_) {
+      fs::create_directories(opt_.out / "snapshots");
+      out_.pvd = std::make_unique<sph::io::PvdWriter>(opt_.out / "snapshots" / "particles.pvd");
     }
   }
-  const bool want_vtp = std::find(scene.output.formats.begin(), scene.output.formats.end(), "vtp") != scene.output.formats.end();
-  const bool want_csv = std::find(scene.output.formats.begin(), scene.output.formats.end(), "csv") != scene.output.formats.end();
 
-  const bool has_probes = !P.probes.empty(), has_gauges = !P.gauges.empty();
-  int snap_index = 0;
-  auto snapshot = [&]() {
-    const std::string stem = fmt::format("snap_{:05d}", snap_index++);
-    if (want_vtp) {
-      sph::io::write_vtp(opt.out / "snapshots" / (stem + ".vtp"), solver.fluid(), solver.walls(), kinds, solver.time());
-      pvd->add(solver.time(), stem + ".vtp");
-    }
-    if (want_csv) sph::io::write_particles_csv(opt.out / "snapshots" / (stem + ".csv"), solver.fluid(), solver.walls(), kinds);
-  };
+  // Runs to the end time or the first health issue; returns that issue.
+  std::optional<sph::HealthIssue> march();
 
-  std::optional<sph::HealthIssue> issue;
-  // Sample the measurements; refuse to record a non-finite value: that is an
-  // instability, diagnosed by the health check.
-  auto sample = [&]() -> bool {
-    std::vector<double> pv = has_probes ? solver.probe_pressures() : std::vector<double>{};
-    std::vector<double> gv = has_gauges ? solver.gauge_levels() : std::vector<double>{};
-    std::vector<double> lv = solver.loads();
-    if (!all_finite(pv) || !all_finite(gv) || !all_finite(lv)) {
-      issue = solver.check_health();
-      if (!issue) {
-        issue = sph::HealthIssue{};
-        issue->what = "non-finite measurement";
-        issue->t = solver.time();
-        issue->step = solver.steps();
-      }
-      return false;
-    }
-    const double t = solver.time();
-    r.probes.t.push_back(t);
-    r.gauges.t.push_back(t);
-    r.loads.t.push_back(t);
-    for (std::size_t k = 0; k < pv.size(); ++k) r.probes.values[k].push_back(pv[k]);
-    for (std::size_t k = 0; k < gv.size(); ++k) r.gauges.values[k].push_back(gv[k]);
-    for (std::size_t k = 0; k < lv.size(); ++k) r.loads.values[k].push_back(lv[k]);
-    if (write) {
-      wp->row(t, pv);
-      wg->row(t, gv);
-      wl->row(t, lv);
-    }
-    return true;
-  };
+  void commit_outputs() {
+    if (!out_.probes) return;
+    out_.probes->commit();
+    out_.gauges->commit();
+    out_.loads->commit();
+  }
 
-  const double t_end = scene.time.end;
-  const double probe_every = scene.output.probe_every;
-  const double snap_every = scene.output.snapshot_every;
+ private:
+  void snapshot() {
+    const std::string stem = fmt::format("snap_{:05d}", snap_index_++);
+    const fs::path dir = opt_.out / "snapshots";
+    if (want_vtp_) {
+      sph::io::write_vtp(dir / (stem + ".vtp"), solver_.fluid(), solver_.walls(), kinds_, solver_.time());
+      out_.pvd->add(solver_.time(), stem + ".vtp");
+    }
+    if (want_csv_) sph::io::write_particles_csv(dir / (stem + ".csv"), solver_.fluid(), solver_.walls(), kinds_);
+  }
+
+  // Samples the measurements; a non-finite value is not recorded: it is an
+  // instability, diagnosed by the health check, and returned.
+  std::optional<sph::HealthIssue> sample();
+  void show_progress(double elapsed, double& next_progress) const;
+
+  const geometry::Scene& scene_;
+  const RunOptions& opt_;
+  std::vector<std::string> kinds_;
+  sph::Solver solver_;
+  RunResult r_;
+  Outputs out_;
+  bool want_vtp_ = false, want_csv_ = false, snaps_ = false;
+  int snap_index_ = 0;
+};
+
+std::optional<sph::HealthIssue> SceneRun::sample() {
+  const sph::Problem& P = solver_.problem();
+  std::vector<double> pv = !P.probes.empty() ? solver_.probe_pressures() : std::vector<double>{};
+  std::vector<double> gv = !P.gauges.empty() ? solver_.gauge_levels() : std::vector<double>{};
+  std::vector<double> lv = solver_.loads();
+  if (!all_finite(pv) || !all_finite(gv) || !all_finite(lv)) {
+    std::optional<sph::HealthIssue> issue = solver_.check_health();
+    if (!issue) {
+      issue = sph::HealthIssue{};
+      issue->what = "non-finite measurement";
+      issue->t = solver_.time();
+      issue->step = solver_.steps();
+    }
+    return issue;
+  }
+  const double t = solver_.time();
+  r_.probes.t.push_back(t);
+  r_.gauges.t.push_back(t);
+  r_.loads.t.push_back(t);
+  for (std::size_t k = 0; k < pv.size(); ++k) r_.probes.values[k].push_back(pv[k]);
+  for (std::size_t k = 0; k < gv.size(); ++k) r_.gauges.values[k].push_back(gv[k]);
+  for (std::size_t k = 0; k < lv.size(); ++k) r_.loads.values[k].push_back(lv[k]);
+  if (out_.probes) {
+    out_.probes->row(t, pv);
+    out_.gauges->row(t, gv);
+    out_.loads->row(t, lv);
+  }
+  return std::nullopt;
+}
+
+void SceneRun::show_progress(double el, double& next_progress) const {
+  const double tiny = 1e-12, t_end = scene_.time.end;
+  const double rate = static_cast<double>(solver_.steps()) * static_cast<double>(r_.particles) / el;
+  const double left = el * (t_end - solver_.time()) / std::max(solver_.time(), tiny);
+  std::fprintf(stderr, "\r  t = %.3f / %.3f s   %.3g particle-steps/s   %s left   ", solver_.time(), t_end, rate,
+               hms(left).c_str());
+  std::fflush(stderr);
+  next_progress = el + 1.0;
+}
+
+std::optional<sph::HealthIssue> SceneRun::march() {
+  const double t_end = scene_.time.end;
+  const double probe_every = scene_.output.probe_every;
+  const double snap_every = scene_.output.snapshot_every;
   double next_sample = 0.0, next_snap = 0.0;
-  const bool tty = opt.progress && isatty(fileno(stderr));
+  const bool tty = opt_.progress && isatty(fileno(stderr));
   const auto wall0 = std::chrono::steady_clock::now();
   auto elapsed = [&]() { return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count(); };
   double next_progress = 1.0;
   const double tiny = 1e-12;
-  const auto mass0 = solver.total_fluid_mass();
 
-  sample();
+  std::optional<sph::HealthIssue> issue = sample();
   next_sample += probe_every;
-  if (snaps) { snapshot(); next_snap += snap_every; }
-  const int health_every = std::max(1, P.health_every);
-  while (solver.time() < t_end - tiny) {
-    solver.step();
-    if (solver.steps() % health_every == 0) {
-      issue = solver.guard_and_check_health();
+  if (snaps_) { snapshot(); next_snap += snap_every; }
+  const int health_every = std::max(1, solver_.problem().health_every);
+  while (solver_.time() < t_end - tiny) {
+    solver_.step();
+    if (solver_.steps() % health_every == 0) {
+      issue = solver_.guard_and_check_health();
       if (issue) break;
     }
-    if (solver.time() >= next_sample - tiny) {
-      if (!sample()) break;
-      while (next_sample <= solver.time() + tiny) next_sample += probe_every;
+    if (solver_.time() >= next_sample - tiny) {
+      if (auto bad = sample()) {
+        issue = bad;
+        break;
+      }
+      while (next_sample <= solver_.time() + tiny) next_sample += probe_every;
     }
-    if (snaps && solver.time() >= next_snap - tiny) {
+    if (snaps_ && solver_.time() >= next_snap - tiny) {
       snapshot();
-      while (next_snap <= solver.time() + tiny) next_snap += snap_every;
+      while (next_snap <= solver_.time() + tiny) next_snap += snap_every;
     }
-    if (tty && elapsed() >= next_progress) {
-      const double el = elapsed();
-      const double rate = static_cast<double>(solver.steps()) * static_cast<double>(r.particles) / el;
-      const double left = el * (t_end - solver.time()) / std::max(solver.time(), tiny);
-      std::fprintf(stderr, "\r  t = %.3f / %.3f s   %.3g particle-steps/s   %s left   ", solver.time(), t_end, rate,
-                   hms(left).c_str());
-      std::fflush(stderr);
-      next_progress = el + 1.0;
-    }
+    if (tty && elapsed() >= next_progress) show_progress(elapsed(), next_progress);
   }
-  if (!issue) issue = solver.guard_and_check_health();
+  if (!issue) issue = solver_.guard_and_check_health();
   if (tty) std::fprintf(stderr, "\r%80s\r", "");
+  r_.wall_seconds = elapsed();
+  return issue;
+}
 
-  r.wall_seconds = elapsed();
-  r.steps = solver.steps();
-  r.t_end = solver.time();
-  r.particle_steps_per_second = r.wall_seconds > 0 ? static_cast<double>(r.steps) * static_cast<double>(r.particles) / r.wall_seconds : 0.0;
-  if (issue) {
-    r.status = RunStatus::unstable;
-    r.diagnosis = issue->message();
-  }
-
-  const double period = excitation_period(scene);
-  nlohmann::json& s = r.summary;
+// summary.json's account of the run itself: scene, counts, steps, health, time.
+nlohmann::json run_record(const geometry::Scene& scene, const sph::Solver& solver, const RunResult& r, double mass0,
+                          double period) {
+  const sph::Problem& P = solver.problem();
+  nlohmann::json s;
   s["scene"] = scene.name;
   s["scene_hash"] = scene_hash(scene);
   s["resolved_scene"] = scene_record(scene);
   s["status"] = to_string(r.status);
-  if (issue) s["diagnosis"] = r.diagnosis;
+  if (r.status != RunStatus::completed) s["diagnosis"] = r.diagnosis;
   s["particles"] = r.particles;
   s["fluid_particles"] = r.fluid_particles;
   s["wall_particles"] = r.wall_particles;
@@ -314,12 +345,10 @@ RunResult run_scene(const geometry::Scene& scene, const RunOptions& opt) {
   s["dx"] = scene.dx;
   s["h"] = solver.h();
   s["dt"] = scene.time.dt > 0 ? nlohmann::json(scene.time.dt) : nlohmann::json("adaptive");
-  {
-    const auto& st = solver.step_stats();
-    s["dt_range"] = {st.dt_min, st.dt_max};
-    if (scene.time.dt <= 0)
-      s["dt_limited_by"] = {{"cfl", st.limited_by[0]}, {"force", st.limited_by[1]}, {"viscous", st.limited_by[2]}};
-  }
+  const auto& st = solver.step_stats();
+  s["dt_range"] = {st.dt_min, st.dt_max};
+  if (scene.time.dt <= 0)
+    s["dt_limited_by"] = {{"cfl", st.limited_by[0]}, {"force", st.limited_by[1]}, {"viscous", st.limited_by[2]}};
   s["wall_seconds"] = r.wall_seconds;
   s["particle_steps_per_second"] = r.particle_steps_per_second;
   s["threads"] = r.threads;
@@ -342,25 +371,36 @@ RunResult run_scene(const geometry::Scene& scene, const RunOptions& opt) {
                         {"wall_pressure", pt.wall_pressure}, {"fluid_forces", pt.fluid_forces},
                         {"integration", pt.integration}, {"shepard", pt.shepard},
                         {"health", pt.health}};
+  return s;
+}
+
+// A probe's peaks in summary.json, with the error against its reference data
+// (one definition for every command: studies/reference.hpp).
+nlohmann::json probe_json(const PeakSummary& peaks, const std::vector<double>* v, const std::vector<double>& t,
+                          const geometry::ReferenceSpec* ref, const ReferenceSeries* series) {
+  nlohmann::json pj = to_json(peaks);
+  if (!ref) return pj;
+  if (!ref->peaks.empty()) {
+    if (pj.contains("peaks")) pj["reference_peaks"] = compare_peaks(pj["peaks"], ref->peaks);
+    if (pj.contains("filtered")) pj["filtered"]["reference_peaks"] = compare_peaks(pj["filtered"]["peaks"], ref->peaks);
+  }
+  if (series) pj["reference_series"] = compare_series(t, *v, *series).to_json();
+  return pj;
+}
+
+// The peak statistics of every probe and load: kept typed in the result,
+// and as summary.json's "probes" and "loads".
+void measure_peaks(const geometry::Scene& scene, const std::map<std::string, ReferenceSeries>& reference_series,
+                   double period, RunResult& r) {
+  nlohmann::json& s = r.summary;
   nlohmann::json probes = nlohmann::json::object();
   const PeakSettings ps = peak_settings(scene);
   for (const auto& name : r.probes.names) {
     r.probe_peaks[name] = summarise_peaks(r.probes, name, period, ps);
-    nlohmann::json pj = to_json(r.probe_peaks[name]);
-    auto ref = scene.reference.find(name);
-    if (ref != scene.reference.end()) {
-      // Error against data, one definition for every command (studies/reference.hpp).
-      if (!ref->second.peaks.empty()) {
-        if (pj.contains("peaks")) pj["reference_peaks"] = compare_peaks(pj["peaks"], ref->second.peaks);
-        if (pj.contains("filtered"))
-          pj["filtered"]["reference_peaks"] = compare_peaks(pj["filtered"]["peaks"], ref->second.peaks);
-      }
-      if (!ref->second.series.empty()) {
-        const auto* v = r.probes.column(name);
-        pj["reference_series"] = compare_series(r.probes.t, *v, reference_series.at(name)).to_json();
-      }
-    }
-    probes[name] = pj;
+    const auto ref = scene.reference.find(name);
+    const geometry::ReferenceSpec* rs = ref != scene.reference.end() ? &ref->second : nullptr;
+    const ReferenceSeries* series = rs && !rs->series.empty() ? &reference_series.at(name) : nullptr;
+    probes[name] = probe_json(r.probe_peaks[name], r.probes.column(name), r.probes.t, rs, series);
   }
   s["probes"] = probes;
   nlohmann::json loads = nlohmann::json::object();
@@ -369,14 +409,41 @@ RunResult run_scene(const geometry::Scene& scene, const RunOptions& opt) {
     loads[name] = to_json(r.load_peaks[name]);
   }
   s["loads"] = loads;
+}
 
-  if (write) {
-    wp->commit();
-    wg->commit();
-    wl->commit();
-    sph::io::write_text_atomic(opt.out / "summary.json", s.dump(2) + "\n");
+}  // namespace
+
+RunResult run_scene(const geometry::Scene& scene, const RunOptions& opt) {
+  // Everything that can reject the input happens before the output folder is
+  // touched, so bad input leaves nothing behind.
+  SceneRun run(scene, opt, geometry::build_problem(scene));
+  std::map<std::string, ReferenceSeries> reference_series;
+  for (const auto& [name, ref] : scene.reference)
+    if (!ref.series.empty()) reference_series.emplace(name, read_reference_series(ref.series));
+  if (!opt.out.empty()) prepare_output_dir(opt.out);
+
+  run.start_result();
+  run.open_outputs();
+  const auto mass0 = run.solver().total_fluid_mass();
+  const std::optional<sph::HealthIssue> issue = run.march();
+
+  RunResult& r = run.result();
+  const sph::Solver& solver = run.solver();
+  r.steps = solver.steps();
+  r.t_end = solver.time();
+  r.particle_steps_per_second = r.wall_seconds > 0 ? static_cast<double>(r.steps) * static_cast<double>(r.particles) / r.wall_seconds : 0.0;
+  if (issue) {
+    r.status = RunStatus::unstable;
+    r.diagnosis = issue->message();
   }
-  return r;
+  const double period = excitation_period(scene);
+  r.summary = run_record(scene, solver, r, mass0, period);
+  measure_peaks(scene, reference_series, period, r);
+  if (!opt.out.empty()) {
+    run.commit_outputs();
+    sph::io::write_text_atomic(opt.out / "summary.json", r.summary.dump(2) + "\n");
+  }
+  return std::move(r);
 }
 
 }  // namespace studies
