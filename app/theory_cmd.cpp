@@ -29,8 +29,9 @@ void add_theory_options(CLI::App& sub, TheoryArgs& a) {
 
 // The theory's input from a rolling scene filled to a depth; throws for any other.
 studies::LinearRollInput roll_input(const geometry::Scene& s, int modes) {
-  if (s.motion.type != "roll")
-    throw std::invalid_argument(fmt::format("motion.type = {}: linear roll theory needs 'roll'", s.motion.type));
+  if (s.motion.type != geometry::MotionKind::roll)
+    throw std::invalid_argument(
+        fmt::format("motion.type = {}: linear roll theory needs 'roll'", geometry::to_string(s.motion.type)));
   if (!s.fluid.depth)
     throw std::invalid_argument("fluid.depth: linear roll theory needs a filling depth, not fluid blocks");
   if (!s.baffles.empty())

@@ -232,7 +232,7 @@ void put_run_facts(ojson& row, const nlohmann::json& s, bool done, const std::st
 
 // What the scene says: motion, filling, excitation period, baffles and their material.
 void put_scene_facts(ojson& row, const geometry::Scene& scene, double period) {
-  row["motion"] = scene.motion.type;
+  row["motion"] = geometry::to_string(scene.motion.type);
   row["amplitude_deg"] = scene.motion.amplitude_deg;
   row["omega"] = scene.motion.omega;
   row["depth"] = scene.fluid.depth ? ojson(*scene.fluid.depth) : ojson(nullptr);
@@ -559,13 +559,13 @@ class CaseRunner {
     std::lock_guard<std::mutex> g(mu_);
     CaseOutcome& o = outcome_[i];
     o.action = "ran";
-    o.status = r.status;
+    o.status = to_string(r.status);
     o.diagnosis = r.diagnosis;
     o.seconds = r.wall_seconds;
-    rows_[i] = case_row(name, rc_.scenes[i], dir, r.status);
+    rows_[i] = case_row(name, rc_.scenes[i], dir, to_string(r.status));
     write_study_summary(opt_.out, st_, opt_.overrides, rows_);
-    log_(fmt::format("{}: ran, {} in {}{}", tag(k), r.status, duration(r.wall_seconds),
-                     r.status == "completed" ? "" : ": " + r.diagnosis));
+    log_(fmt::format("{}: ran, {} in {}{}", tag(k), to_string(r.status), duration(r.wall_seconds),
+                     r.status == RunStatus::completed ? "" : ": " + r.diagnosis));
   }
 
   StudyRunResult tally() const {
