@@ -8,4 +8,10 @@ if(TARGET slosh_optimize)
 endif()
 target_compile_definitions(slosh_tests PRIVATE SLOSH_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SLOSH_BINARY="$<TARGET_FILE:slosh>")
 add_dependencies(slosh_tests slosh)
-catch_discover_tests(slosh_tests)
+# Two labels by purpose: `ctest -L fast` (everything but the physics runs
+# tagged [slow]: under a minute) and `ctest -L slow`; plain ctest runs both.
+# OMP_WAIT_POLICY is left at its default: passive waits made the hydrostatic
+# test 7.8 s instead of 5.4 s on the idle 2-core machine (ctest runs one test
+# at a time, so spinning threads compete with nothing).
+catch_discover_tests(slosh_tests TEST_SPEC "~[slow]" PROPERTIES LABELS fast)
+catch_discover_tests(slosh_tests TEST_SPEC "[slow]" PROPERTIES LABELS slow)

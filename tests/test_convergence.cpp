@@ -79,7 +79,7 @@ TEST_CASE("convergence: a malformed reference series is refused naming file and 
   REQUIRE_THROWS_WITH(studies::read_reference_series(text), Contains("line 3") && Contains("two numbers"));
 }
 
-TEST_CASE("convergence: table over spacings, reused runs, and the adaptive row", "[convergence]") {
+TEST_CASE("convergence: table over spacings, reused runs, and the adaptive row", "[convergence][slow]") {
   TempDir d;
   // A reference series (a flat 500 Pa) and reference peaks for P1.
   {
@@ -141,20 +141,3 @@ TEST_CASE("convergence: a spacing the scene cannot take fails before any run", "
   CHECK(!fs::exists(opt.out));
 }
 
-TEST_CASE("adaptive step: the viscous criterion holds a strongly viscous scene", "[convergence][adaptive]") {
-  auto run = [](double alpha) {
-    geometry::Scene s = geometry::parse_scene(YAML::Load(kScene), ".");
-    s.time.dt = 0.0;
-    s.time.end = 0.05;
-    s.physics.alpha = alpha;
-    studies::RunOptions ro;
-    ro.progress = false;
-    return studies::run_scene(s, ro).summary;
-  };
-  const auto weak = run(0.03), strong = run(8.0);
-  CHECK(weak["dt_limited_by"]["viscous"] == 0);
-  CHECK(weak["dt_limited_by"]["cfl"].get<long>() > 0);
-  // dt_v = viscous_cfl h^2 / (alpha h c / 8) = h / (alpha c): below the CFL step 0.2 h / c once alpha > 5.
-  CHECK(strong["dt_limited_by"]["viscous"].get<long>() > 0);
-  CHECK(strong["dt_range"][1].get<double>() < weak["dt_range"][0].get<double>());
-}

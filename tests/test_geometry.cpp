@@ -342,7 +342,7 @@ TEST_CASE("geometry: the material measure of known layouts", "[geometry]") {
 }
 
 TEST_CASE("geometry: a full-height baffle keeps two fluid bodies apart, each at its own hydrostatic pressure",
-          "[geometry][physics]") {
+          "[geometry][physics][slow]") {
   // 0.6 x 0.4 tank, wall to roof at x = 0.3 (4 layers at dx = 0.015), 0.3 m of
   // water on the left, 0.15 m on the right.
   const double dx = 0.015, D1 = 0.3, D2 = 0.15, xb = 0.3;
@@ -477,7 +477,7 @@ TEST_CASE("geometry: each face of a thin plate has half the wall layers of its o
   }
 }
 
-TEST_CASE("geometry: a 3-layer plate holds the fluid through a resonant roll", "[geometry][walls][physics]") {
+TEST_CASE("geometry: a 3-layer plate holds the fluid through a resonant roll", "[geometry][walls][physics][slow]") {
   // Before each face had its own layers, this scene put a particle into the
   // plate (0.06 m = 3 layers at dx = 0.02) well inside the first second.
   const std::string base = R"(
@@ -524,7 +524,9 @@ motion: {type: roll, amplitude_deg: 8, omega: 3.357}
   auto rel_vel = [&](std::size_t i) {  // tank-frame velocity relative to the solid
     const sph::Vec2 x{f.x[i], f.y[i]};
     const sph::Vec2 d = sph::Vec2{f.vx[i], f.vy[i]} - m.velocity(rs, x);
-    return sph::Motion::rotate(sph::RigidState{-rs.theta}, d);
+    sph::RigidState back;  // the inverse rotation
+    back.theta = -rs.theta;
+    return sph::Motion::rotate(back, d);
   };
   // 1: in the top plate, 1.25 dx below its top, moving down into it and sideways.
   put(0, {0.5, 0.275}, {0.3, -0.5});
@@ -562,7 +564,7 @@ motion: {type: roll, amplitude_deg: 8, omega: 3.357}
 }
 
 TEST_CASE("geometry: with the solid guard a run that leaked into a plate completes, unchanged up to the leak",
-          "[geometry][health][physics]") {
+          "[geometry][health][physics][slow]") {
   // Case 10's plate drawn 4 spacings thick at dx = 0.012: without the guard
   // fluid pouring over its top is driven into it at about 1.1 s.
   const std::string base = R"(

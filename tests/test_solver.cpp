@@ -38,7 +38,7 @@ double mean(const std::vector<double>& v) {
 
 }  // namespace
 
-TEST_CASE("solver: a tank at rest settles to hydrostatic pressure", "[solver][physics]") {
+TEST_CASE("solver: a tank at rest settles to hydrostatic pressure", "[solver][physics][slow]") {
   const double D = 0.18;  // 30% filling
   geometry::Scene s = coarse_scene(D, 0.015);
   s.probes = {{"B1", 0.3, 0.0}, {"B2", 0.6, 0.0}, {"B3", 0.9, 0.0}};
@@ -68,7 +68,7 @@ TEST_CASE("solver: a tank at rest settles to hydrostatic pressure", "[solver][ph
     if (cols[k] == "bottom") CHECK(loads[k] == Approx(expected * s.tank.length).epsilon(0.03));
 }
 
-TEST_CASE("solver: fluid mass is conserved and no particle leaves a rolling tank", "[solver][physics]") {
+TEST_CASE("solver: fluid mass is conserved and no particle leaves a rolling tank", "[solver][physics][slow]") {
   geometry::Scene s = rolling_scene();
   sph::Solver solver(geometry::build_problem(s));
   const double m0 = solver.total_fluid_mass();
@@ -91,7 +91,7 @@ TEST_CASE("solver: fluid mass is conserved and no particle leaves a rolling tank
   }
 }
 
-TEST_CASE("solver: probe output is bitwise identical at 1 and 2 threads", "[solver][determinism]") {
+TEST_CASE("solver: probe output is bitwise identical at 1 and 2 threads", "[solver][determinism][slow]") {
   geometry::Scene s = rolling_scene();
   s.gauges = {{"G1", 0.05}};
   auto run = [&](int threads) {
@@ -132,7 +132,7 @@ TEST_CASE("solver: a fixed time step above the CFL limit is refused", "[solver][
   }
 }
 
-TEST_CASE("solver: wall pressure clamp keeps dummy pressure non-negative", "[solver][walls]") {
+TEST_CASE("solver: wall pressure clamp keeps dummy pressure non-negative", "[solver][walls][slow]") {
   // A rolling tank near resonance: fluid leaves the walls and the raw
   // extrapolation goes negative where it does; with the clamp it never does.
   auto min_wall_p = [](bool clamp) {
@@ -180,7 +180,7 @@ TEST_CASE("solver: health check catches NaN, leaks and runaway time steps", "[so
   }
 }
 
-TEST_CASE("solver: a motion table reproduces the analytic roll it samples", "[solver][motion]") {
+TEST_CASE("solver: a motion table reproduces the analytic roll it samples", "[solver][motion][slow]") {
   // Measured ship motion comes as a table; sampled at 200 Hz from the roll
   // theta0 sin(omega t), its spline must drive the tank like the roll itself.
   test_support::TempDir dir("slosh_table_test_");

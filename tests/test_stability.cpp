@@ -15,7 +15,7 @@
 
 using Catch::Matchers::Contains;
 
-TEST_CASE("stability: the suite at tiny size completes or catches every case", "[stability]") {
+TEST_CASE("stability: the suite at tiny size completes or catches every case", "[stability][slow]") {
   test_support::TempDir d("slosh_stab_test_");
   studies::StabilityOptions opt;
   opt.study = std::string(SLOSH_SOURCE_DIR) + "/studies/stability/stability.yaml";

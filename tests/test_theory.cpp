@@ -67,7 +67,7 @@ TEST_CASE("theory: linear roll pressure at rest, quasi-static and at resonance",
 // (docs/peaks.md), over whole periods from rest, both sides. Above resonance
 // only: three periods of omega = 2 would cost CI 10 s of roll; the full runs
 // below resonance are in the docs.
-TEST_CASE("theory: off resonance the solver's P3 follows linear potential flow", "[theory][physics]") {
+TEST_CASE("theory: off resonance the solver's P3 follows linear potential flow", "[theory][physics][slow]") {
   struct Case { double theta, omega; int periods; };
   for (const Case c : {Case{4.0, 5.0, 3}, Case{8.0, 5.0, 3}}) {
     const double T = 2 * std::numbers::pi / c.omega;
