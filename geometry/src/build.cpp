@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 #include "geometry/layout.hpp"
 #include "geometry/motion_table.hpp"
+#include "sph/walls.hpp"
 
 namespace geometry {
 
@@ -49,7 +50,7 @@ void add_tank_walls(sph::Problem& p, const Scene& s, std::uint16_t body) {
       const double len = std::sqrt(nx_ * nx_ + ny_ * ny_);
       p.wall_normal.push_back({nx_ / len, ny_ / len});
       // nothing lies behind a tank wall; the solver's default reach
-      p.wall_reach.push_back(1.5 * s.dx);
+      p.wall_reach.push_back(sph::kFaceSlack * s.dx);
     }
   }
   const double t = n * std::max(sx, sy);

@@ -8,6 +8,7 @@
 #include <cctype>
 #include <cmath>
 #include <set>
+#include "sph/walls.hpp"
 
 namespace geometry {
 namespace {
@@ -315,12 +316,12 @@ BaffleDummies baffle_dummies(const Baffle& b, const TankSpec& tank, double dx) {
       const sph::Vec2 un = len > 0 ? (1.0 / len) * n : sph::Vec2{0, 0};
       d.X.push_back(X);
       d.n.push_back(un);
-      // Fluid up to 1.5 dx behind its own dummy still feels it (fluid turning
+      // Fluid up to kFaceSlack = 1.5 dx behind its own dummy still feels it (fluid turning
       // round a plate's corner); the other side's fluid lies further behind
       // (T - depth + dx/2 >= 1.85 dx at the thinnest plate) and never does.
       // Tighter, mid-plane reaches for these dummies stopped case 11 at
       // dx = 0.006 at 0.23 s.
-      d.reach.push_back(1.5 * dx);
+      d.reach.push_back(sph::kFaceSlack * dx);
       d.far_side.push_back(false);
     }
   }
