@@ -53,6 +53,11 @@ void print_peaks(const studies::RunResult& r) {
   for (const auto& [name, pj] : r.summary["probes"].items()) {
     if (!pj.contains("peaks")) continue;
     std::string vals;
+    if (pj["peaks"].empty()) {
+      // A mean of 0 read as a measured zero load; a short or calm run has no impacts.
+      std::printf("  %s: no impact peaks (docs/peaks.md)\n", name.c_str());
+      continue;
+    }
     for (const auto& p : pj["peaks"]) vals += fmt::format(" {:.0f}", p["value"].get<double>());
     std::printf("  %s peaks [Pa]:%s   mean %.0f\n", name.c_str(), vals.c_str(), pj["mean_peak"].get<double>());
   }

@@ -16,7 +16,7 @@ void add_optimize_options(CLI::App& cmd, OptimizeArgs& a) {
   cmd.add_option("--out", a.out, "output folder: journal.jsonl, best.yaml, summary.json, summary.csv; an existing journal is resumed")
       ->required();
   cmd.add_option("--set", a.overrides, "override a study key: key.path=value (repeatable), e.g. optimizer.max_evals=8");
-  cmd.add_flag("--no-progress", a.no_progress, "no progress line on the terminal");
+  cmd.add_flag("--no-progress,--quiet", a.no_progress, "no progress line on the terminal");
 }
 
 int cmd_optimize(const OptimizeArgs& a) {

@@ -18,7 +18,8 @@ CLI::Option* add_case_option(CLI::App& sub, std::string& case_name, const std::s
 }
 
 CLI::Option* add_no_progress_flag(CLI::App& sub, bool& no_progress, const std::string& help) {
-  return sub.add_flag("--no-progress", no_progress, help);
+  // --quiet is the name batch users look for; both turn the progress lines off.
+  return sub.add_flag("--no-progress,--quiet", no_progress, help);
 }
 
 CLI::Option* add_scene_argument(CLI::App& sub, std::string& scene, const std::string& help) {

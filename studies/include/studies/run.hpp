@@ -12,7 +12,7 @@ namespace studies {
 
 struct RunOptions {
   std::filesystem::path out;      // output folder; empty = write nothing (in-process use)
-  bool progress = true;           // progress line on stderr when it is a terminal
+  bool progress = true;           // progress on stderr: a line redrawn on a terminal, plain lines to a file or pipe
   bool snapshots = true;          // honour output.snapshot_every
 };
 

@@ -235,7 +235,18 @@ class SceneRun {
   // Samples the measurements; a non-finite value is not recorded: it is an
   // instability, diagnosed by the health check, and returned.
   std::optional<sph::HealthIssue> sample();
-  void show_progress(double elapsed, double& next_progress) const;
+  // The progress line: on a terminal, one line rewritten every second; to a
+  // file or pipe (logs, CI, batch jobs), a plain line each 5 % of the
+  // simulated time or 30 s of wall time, whichever comes first, so that a
+  // log shows the run is alive without filling up (and no two lines within
+  // 2 s: a run of seconds needs none).
+  struct Progress {
+    enum class Mode { off, terminal, log } mode = Mode::off;
+    double next_wall = 1.0;   // s of wall time
+    double next_sim = 0.0;    // s of simulated time (log mode)
+    double last_line = 0.0;   // wall time of the last line
+  };
+  void show_progress(double elapsed, Progress& p) const;
 
   const geometry::Scene& scene_;
   const RunOptions& opt_;
@@ -277,14 +288,22 @@ std::optional<sph::HealthIssue> SceneRun::sample() {
   return std::nullopt;
 }
 
-void SceneRun::show_progress(double el, double& next_progress) const {
-  const double tiny = 1e-12, t_end = scene_.time.end;
+void SceneRun::show_progress(double el, Progress& p) const {
+  const double tiny = 1e-12, t_end = scene_.time.end, t = solver_.time();
   const double rate = static_cast<double>(solver_.steps()) * static_cast<double>(r_.particles) / el;
-  const double left = el * (t_end - solver_.time()) / std::max(solver_.time(), tiny);
-  std::fprintf(stderr, "\r  t = %.3f / %.3f s   %.3g particle-steps/s   %s left   ", solver_.time(), t_end, rate,
-               hms(left).c_str());
+  const double left = el * (t_end - t) / std::max(t, tiny);
+  if (p.mode == Progress::Mode::terminal) {
+    std::fprintf(stderr, "\r  t = %.3f / %.3f s   %.3g particle-steps/s   %s left   ", t, t_end, rate, hms(left).c_str());
+    p.next_wall = el + 1.0;
+  } else {
+    std::fprintf(stderr, "%s: t = %.3f / %.3f s (%.0f%%), %ld steps, %.3g particle-steps/s, %s elapsed, %s left\n",
+                 scene_.name.empty() ? "run" : scene_.name.c_str(), t, t_end, 100.0 * t / std::max(t_end, tiny),
+                 solver_.steps(), rate, hms(el).c_str(), hms(left).c_str());
+    p.next_wall = el + 30.0;
+    p.last_line = el;
+    while (p.next_sim <= t + tiny) p.next_sim += 0.05 * t_end;
+  }
   std::fflush(stderr);
-  next_progress = el + 1.0;
 }
 
 std::optional<sph::HealthIssue> SceneRun::march() {
@@ -292,10 +311,11 @@ std::optional<sph::HealthIssue> SceneRun::march() {
   const double probe_every = scene_.output.probe_every;
   const double snap_every = scene_.output.snapshot_every;
   double next_sample = 0.0, next_snap = 0.0;
-  const bool tty = opt_.progress && isatty(fileno(stderr));
+  Progress progress;
+  if (opt_.progress) progress.mode = isatty(fileno(stderr)) ? Progress::Mode::terminal : Progress::Mode::log;
+  progress.next_sim = 0.05 * t_end;
   const auto wall0 = std::chrono::steady_clock::now();
   auto elapsed = [&]() { return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count(); };
-  double next_progress = 1.0;
   const double tiny = 1e-12;
 
   std::optional<sph::HealthIssue> issue = sample();
@@ -319,10 +339,16 @@ std::optional<sph::HealthIssue> SceneRun::march() {
       snapshot();
       while (next_snap <= solver_.time() + tiny) next_snap += snap_every;
     }
-    if (tty && elapsed() >= next_progress) show_progress(elapsed(), next_progress);
+    if (progress.mode != Progress::Mode::off) {
+      const double el = elapsed();
+      if (el >= progress.next_wall ||
+          (progress.mode == Progress::Mode::log && solver_.time() >= progress.next_sim - tiny &&
+           el >= progress.last_line + 2.0))
+        show_progress(el, progress);
+    }
   }
   if (!issue) issue = solver_.guard_and_check_health();
-  if (tty) std::fprintf(stderr, "\r%80s\r", "");
+  if (progress.mode == Progress::Mode::terminal) std::fprintf(stderr, "\r%80s\r", "");
   r_.wall_seconds = elapsed();
   return issue;
 }
