@@ -117,18 +117,24 @@ int cmd_validate(const ValidateArgs& a) {
     }
     return c;
   };
-  std::printf("Case 1 (20%% filling, 10 deg, 2.79 rad/s), P1 impact peaks (raw, and low-pass %g Hz)\n",
+  std::printf("Case 1 (20%% filling, 10 deg, 2.79 rad/s), P1 impact peaks, low-pass %g Hz (docs/peaks.md)\n",
               pf.contains("filter_hz") ? pf["filter_hz"].get<double>() : 0.0);
-  std::printf("%-5s %13s %13s %9s | %10s %9s %7s | %10s %9s %7s\n", "peak", "experiment/Pa", "paper SPH/Pa",
-              "paper err", "Slosh raw", "err", "t/s", "filtered", "err", "t/s");
+  std::printf("%-5s %13s %13s %9s | %10s %9s %7s\n", "peak", "experiment/Pa", "paper SPH/Pa", "paper err", "Slosh",
+              "err", "t/s");
   for (std::size_t k = 0; k < ref->second.peaks.size(); ++k) {
     const double e = ref->second.peaks[k];
     const double ps = k < 4 ? paper_sph[k] : 0.0;
-    const PeakCells raw = cells(pj, k, e), filtered = cells(pf, k, e);
-    std::printf("%-5zu %13.2f %13.2f %8.2f%% | %10s %9s %7s | %10s %9s %7s\n", k + 1, e, ps, 100.0 * (ps - e) / e,
-                raw.value.c_str(), raw.error.c_str(), raw.time.c_str(), filtered.value.c_str(), filtered.error.c_str(),
-                filtered.time.c_str());
+    const PeakCells filtered = cells(pf, k, e);
+    std::printf("%-5zu %13.2f %13.2f %8.2f%% | %10s %9s %7s\n", k + 1, e, ps, 100.0 * (ps - e) / e,
+                filtered.value.c_str(), filtered.error.c_str(), filtered.time.c_str());
   }
+  // The unfiltered history's peaks are the weakly compressible model's
+  // water-hammer spikes: not what a transducer reads, and not always one per
+  // impact, so they stay out of the comparison.
+  std::string raw;
+  for (const auto& p : pj.value("peaks", nlohmann::json::array())) raw += fmt::format(" {:.0f}", p["value"].get<double>());
+  std::printf("unfiltered P1 peaks [Pa]:%s (pressure spikes of the compressible model, not comparable with the sensor)\n",
+              raw.empty() ? " none" : raw.c_str());
   std::printf("particles %d, steps %ld, wall time %.1f s, %.3g particle-steps/s, status %s\n",
               summary["particles"].get<int>(), summary["steps"].get<long>(), summary["wall_seconds"].get<double>(),
               summary["particle_steps_per_second"].get<double>(), summary["status"].get<std::string>().c_str());
@@ -163,6 +169,7 @@ int cmd_validate(const ValidateArgs& a) {
     spec.series.push_back({ref_csv.string(), 1, 2, "experiment peak values (at our peak times)",
                            "points pt 7 ps 1.5 lc rgb '#d62728'"});
     spec.extra.push_back("set yrange [0:6000]");
+    spec.extra.push_back(fmt::format("set xrange [0:{}]", scene.time.end));
     studies::plot_png(spec, a.plot);
     std::printf("plot: %s\n", a.plot.c_str());
   }

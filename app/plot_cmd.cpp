@@ -1,11 +1,14 @@
 // slosh plot: time histories from run outputs on one figure, for reports.
 #include <stdexcept>
+#include <filesystem>
 #include <string>
 #include <vector>
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 #include "studies/plot.hpp"
 #include "subcommand.hpp"
+
+namespace fs = std::filesystem;
 
 namespace slosh {
 
@@ -48,11 +51,27 @@ int column_index(const std::string& csv, const std::string& name) {
   throw std::runtime_error(fmt::format("plot: '{}' has no column '{}' (header: {})", csv, name, header));
 }
 
+// The y label a run's own files imply (their units, docs/scenes.md); empty
+// when the series mix files of different kinds or come from elsewhere.
+std::string implied_ylabel(const std::vector<std::string>& series) {
+  std::string label;
+  for (const std::string& s : series) {
+    const std::string stem = fs::path(s.substr(0, s.find(':'))).filename().string();
+    const std::string l = stem == "probes.csv" ? "p [Pa]"
+                          : stem == "gauges.csv" ? "free-surface level [m]"
+                          : stem == "loads.csv"  ? "load [N/m]"
+                                                 : "";
+    if (l.empty() || (!label.empty() && l != label)) return "";
+    label = l;
+  }
+  return label;
+}
+
 int cmd_plot(const PlotArgs& a) {
   studies::PlotSpec spec;
   spec.title = a.title;
   spec.xlabel = a.xlabel;
-  spec.ylabel = a.ylabel;
+  spec.ylabel = a.ylabel.empty() ? implied_ylabel(a.series) : a.ylabel;
   for (const std::string& s : a.series) {
     const auto c1 = s.find(':');
     if (c1 == std::string::npos) throw std::runtime_error(fmt::format("plot: --series '{}': expected FILE:COLUMN[:TITLE]", s));
@@ -64,7 +83,9 @@ int cmd_plot(const PlotArgs& a) {
     studies::Series ser{file, 1, k, title, "lines lw 1.5"};
     spec.series.push_back(ser);
   }
-  if (!a.xrange.empty()) spec.extra.push_back(fmt::format("set xrange [{}]", a.xrange));
+  // Without a range the axis ends at the data, not at the next tic (a 10 s
+  // run drawn to 12 s).
+  spec.extra.push_back(a.xrange.empty() ? std::string("set autoscale xfix") : fmt::format("set xrange [{}]", a.xrange));
   studies::plot_png(spec, a.out);
   fmt::print("plot: {}\n", a.out);
   return 0;

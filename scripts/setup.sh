@@ -1,10 +1,17 @@
 #!/usr/bin/env bash
 # Slosh set-up for a fresh Debian 12 machine (run as root).
-#   scripts/setup.sh run    install what is missing, build, run the validation case (paper's case 1)
-#   scripts/setup.sh test   install what is missing, build, run the whole test suite
+#   scripts/setup.sh run    install what is missing, build slosh, run the main job: a small baffle
+#                           design search (studies/optimize/quick.yaml) into out/quick
+#   scripts/setup.sh test   install what is missing, build slosh and the tests, run the whole suite
+# Each part's wall time is printed at the end.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+root=$(pwd)
 
+declare -A took
+stamp() { date +%s; }
+
+t0=$(stamp)
 packages=(build-essential cmake pkg-config libnlopt-cxx-dev libeigen3-dev libyaml-cpp-dev catch2
           libcli11-dev libfmt-dev nlohmann-json3-dev gnuplot-nox)
 missing=()
@@ -17,21 +24,50 @@ if ((${#missing[@]})); then
   apt-get update -qq
   apt-get install -y -qq "${missing[@]}"
 fi
+took[install]=$(( $(stamp) - t0 ))
 
+mode=${1:-run}
+t0=$(stamp)
 jobs=$(nproc)
 cmake --preset release >/dev/null
-cmake --build --preset release -j "$jobs"
+case "$mode" in
+  run) cmake --build --preset release -j "$jobs" --target slosh ;;   # the tests are not needed to run
+  *) cmake --build --preset release -j "$jobs" ;;
+esac
+# `slosh` on the PATH, as the README's Use section writes it.
+if [[ -w /usr/local/bin ]]; then
+  ln -sf "$root/build/release/app/slosh" /usr/local/bin/slosh
+else
+  echo "note: /usr/local/bin is not writable; add $root/build/release/app to PATH to type 'slosh'"
+fi
+took[build]=$(( $(stamp) - t0 ))
 
-case "${1:-run}" in
+t0=$(stamp)
+case "$mode" in
   run)
-    ./build/release/app/slosh validate --out out/case01 --plot out/case01/p1.png
+    out=out/quick
+    ./build/release/app/slosh --threads "$jobs" optimize studies/optimize/quick.yaml --out "$out"
+    ./build/release/app/slosh draw "$out/best.yaml" --out "$out/best_layout.png"
+    took[run]=$(( $(stamp) - t0 ))
+    echo
+    echo "outputs in $root/$out:"
+    echo "  summary.json, summary.csv   every design scored, the best, the paper's cases 13 and 19 beside them"
+    echo "  journal.jsonl               every run of the search (rerunning the command resumes from it)"
+    echo "  best.yaml                   the recommended design as a scene: slosh run $out/best.yaml --out DIR"
+    echo "  best_layout.png             its layout, to scale"
+    echo "  runs/                       each run's probes.csv, loads.csv, snapshots/ (ParaView: particles.pvd)"
+    echo "validation against the experiment (the paper's case 1, ~6 min): slosh validate --out out/case01"
     ;;
   test)
     # one test at a time: each physics test already uses every core through OpenMP
     ctest --preset release
+    took[tests]=$(( $(stamp) - t0 ))
     ;;
   *)
     echo "usage: $0 run|test" >&2
     exit 2
     ;;
 esac
+summary="set-up times:"
+for k in install build run tests; do [[ -n "${took[$k]:-}" ]] && summary+=" $k ${took[$k]} s,"; done
+echo "${summary%,}"

@@ -404,6 +404,22 @@ std::string summary_csv(const OptimizationStudy& st, const Journal& journal, con
   return csv.str();
 }
 
+// The answer in an engineer's words: the design, and what it does to each
+// load against the bare tank (the objective's parts are each a ratio to the
+// bare tank's, so 1 - ratio is the reduction).
+void log_recommendation(const OptimizationStudy& st, const Tracker& tr, const json& best) {
+  const double objective = best["objective"].get<double>();
+  tr.log(fmt::format("recommended: {} {} ({:.5f} m^2/m of plate): objective {:.3f} (the bare tank 1), a {:.0f} % load "
+                     "{} at the search dx {} (one run per design)",
+                     best["family"].get<std::string>(), params_text(best), best["material"]["area"].get<double>(),
+                     objective, 100.0 * std::abs(1.0 - objective), objective <= 1.0 ? "reduction" : "increase",
+                     st.plan.dx(Fidelity::search)));
+  std::string parts;
+  for (const auto& [name, ratio] : best["ratios"].items())
+    parts += fmt::format("{}{} {:.2f}", parts.empty() ? "" : ", ", name, ratio.get<double>());
+  if (!parts.empty()) tr.log("  each load against the bare tank's: " + parts);
+}
+
 void log_end(const OptimizationStudy& st, const Evaluations& ev, const Tracker& tr, const json& summary, const Spent& sp,
              const Stages& sg) {
   const SearchOutcome& so = sg.search;
@@ -424,6 +440,7 @@ void log_end(const OptimizationStudy& st, const Evaluations& ev, const Tracker& 
   if (!fine.is_null() && !fine["order_holds"].is_null())
     tr.log(fmt::format("  fine dx {}: the order of the best {} {}", st.plan.fine_dx, sg.fine.reruns.size(),
                        fine["order_holds"].get<bool>() ? "holds" : "does not hold"));
+  log_recommendation(st, tr, summary["best"]);
 }
 
 // The time-left estimate's plan: runs after the search, in search-run units.
