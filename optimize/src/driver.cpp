@@ -430,6 +430,7 @@ void log_end(const OptimizationStudy& st, const Evaluations& ev, const Tracker& 
   tr.log(fmt::format("best: {} {}: objective {:.4f} (journal entry {}), {} solver runs, {} solver time in all",
                      (*so.best)["family"].get<std::string>(), params_text(*so.best), ev.objective_of(*so.best),
                      (*so.best)["n"].get<int>(), sp.runs, hms(sp.solver_seconds)));
+  log_recommendation(st, tr, summary["best"]);
   if (st.spaces.size() > 1)
     for (const auto& [fam, r] : summary["best_per_family"].items())
       tr.log(fmt::format("  best {}: {} objective {:.4f}", fam, params_text(r), r["objective"].get<double>()));
@@ -440,7 +441,6 @@ void log_end(const OptimizationStudy& st, const Evaluations& ev, const Tracker& 
   if (!fine.is_null() && !fine["order_holds"].is_null())
     tr.log(fmt::format("  fine dx {}: the order of the best {} {}", st.plan.fine_dx, sg.fine.reruns.size(),
                        fine["order_holds"].get<bool>() ? "holds" : "does not hold"));
-  log_recommendation(st, tr, summary["best"]);
 }
 
 // The time-left estimate's plan: runs after the search, in search-run units.
