@@ -134,12 +134,12 @@ TEST_CASE("optimize: every algorithm finds the constrained optimum of an analyti
       lo.ftol = 1e-7;
       const SearchOutcome out = search({vertical_space()}, ctx, cs, ev, lo);
       REQUIRE(out.best);
-      const json& b = *out.best;
-      INFO(alg << ": " << b.dump());
-      CHECK(b["params"]["height"].get<double>() == Approx(1.0).margin(2e-3));
-      CHECK(b["params"]["x"].get<double>() == Approx(0.45).margin(5e-3));
+      const EvaluationRecord& b = *out.best;
+      INFO(alg << ": " << to_json(b).dump());
+      CHECK(b.params.at("height") == Approx(1.0).margin(2e-3));
+      CHECK(b.params.at("x") == Approx(0.45).margin(5e-3));
       CHECK(ev.objective_of(b) == Approx(0.29).margin(1e-3));
-      CHECK(b["material"]["area"].get<double>() <= cs.material_area * (1 + cs.tolerance));
+      CHECK(b.material.area <= cs.material_area * (1 + cs.tolerance));
       CHECK(out.runs <= lo.max_evals);
       CHECK(an.runs == ev.fresh_runs);
     }
@@ -186,12 +186,12 @@ TEST_CASE("optimize: an active material budget is respected at the optimum and b
       lo.ftol = 1e-8;
       const SearchOutcome out = search({sp}, ctx, cs, ev, lo);
       REQUIRE(out.best);
-      const json& b = *out.best;
-      INFO(alg << ": " << b.dump() << " " << fmt::format("{}", fmt::join(out.stops, " | ")) << " runs " << out.runs);
-      const double area = b["material"]["area"].get<double>();
+      const EvaluationRecord& b = *out.best;
+      INFO(alg << ": " << to_json(b).dump() << " " << fmt::format("{}", fmt::join(out.stops, " | ")) << " runs " << out.runs);
+      const double area = b.material.area;
       CHECK(area <= cs.material_area * (1 + cs.tolerance));
       CHECK(area >= cs.material_area * (1 - 2e-3));  // active: the optimum spends the budget
-      CHECK(b["dims"]["height"].get<double>() == Approx(best_h).margin(3e-3));
+      CHECK(b.dims.at("height") == Approx(best_h).margin(3e-3));
       CHECK(ev.objective_of(b) == Approx(best_f).margin(1e-3));
       CHECK(worst_area <= cs.material_area * (1 + cs.tolerance));  // no over-budget design ever ran
       CHECK(ev.invalid + ev.fresh_runs + ev.cache_hits >= out.runs);
@@ -217,8 +217,8 @@ TEST_CASE("optimize: an invalid design is rejected before any solver call", "[op
     const auto r = ev.evaluate(l, constraints(l, cs, ctx), Fidelity::search, "design");
     CHECK(an.runs == 1);
     CHECK_FALSE(r.ran);
-    CHECK((*r.record)["status"] == "invalid");
-    CHECK_THAT((*r.record)["reason"].get<std::string>(), Catch::Contains("material_area"));
+    CHECK(r.record->status == Status::invalid);
+    CHECK_THAT(r.record->reason.value_or(""), Catch::Contains("material_area"));
     CHECK(r.value > PenaltySpec{}.infeasible);
   }
   SECTION("against the side wall, inside the clearance") {
@@ -227,7 +227,7 @@ TEST_CASE("optimize: an invalid design is rejected before any solver call", "[op
     const Layout l = layout(near, {0.8, 0.04}, ctx);
     const auto r = ev.evaluate(l, constraints(l, cs, ctx), Fidelity::search, "design");
     CHECK(an.runs == 1);
-    CHECK_THAT((*r.record)["reason"].get<std::string>(), Catch::Contains("wall_clearance") && Catch::Contains("left wall"));
+    CHECK_THAT(r.record->reason.value_or(""), Catch::Contains("wall_clearance") && Catch::Contains("left wall"));
   }
   SECTION("too thin for the search dx") {
     Context coarse = ctx;
@@ -235,7 +235,7 @@ TEST_CASE("optimize: an invalid design is rejected before any solver call", "[op
     const Layout l = layout(sp, {0.8, 0.6}, coarse);
     const auto r = ev.evaluate(l, constraints(l, cs, coarse), Fidelity::search, "design");
     CHECK(an.runs == 1);
-    CHECK_THAT((*r.record)["reason"].get<std::string>(), Catch::Contains("min_thickness"));
+    CHECK_THAT(r.record->reason.value_or(""), Catch::Contains("min_thickness"));
   }
   SECTION("refused by the evaluator's scene check") {
     an.max_height = 0.17;
@@ -244,8 +244,8 @@ TEST_CASE("optimize: an invalid design is rejected before any solver call", "[op
     REQUIRE_FALSE(worst_violation(cons, cs.tolerance));
     const auto r = ev.evaluate(l, cons, Fidelity::search, "design");
     CHECK(an.runs == 1);
-    CHECK((*r.record)["status"] == "invalid");
-    CHECK_THAT((*r.record)["reason"].get<std::string>(), Catch::Contains("taller"));
+    CHECK(r.record->status == Status::invalid);
+    CHECK_THAT(r.record->reason.value_or(""), Catch::Contains("taller"));
   }
   SECTION("a whole search where the start is infeasible runs only valid designs") {
     Analytic an2;
@@ -260,11 +260,11 @@ TEST_CASE("optimize: an invalid design is rejected before any solver call", "[op
     search({bad_start}, ctx, cs, ev2, lo);
     int invalid = 0;
     for (const auto& e : j2.entries()) {
-      if (e["status"] == "invalid") {
+      if (e.status == Status::invalid) {
         ++invalid;
-        CHECK(e["seconds"].get<double>() == 0.0);
+        CHECK(e.seconds == 0.0);
       } else {
-        CHECK(e["material"]["area"].get<double>() <= cs.material_area * (1 + cs.tolerance));
+        CHECK(e.material.area <= cs.material_area * (1 + cs.tolerance));
       }
     }
     CHECK(invalid > 0);
@@ -302,8 +302,8 @@ motion: {type: roll, amplitude_deg: 8, omega: 3.357}
   Evaluations ev(sph, j, one_term(), {}, 1e-6);
   const auto r = ev.evaluate(l, {}, Fidelity::search, "compare");
   CHECK(solver_calls == 0);
-  CHECK((*r.record)["status"] == "invalid");
-  CHECK_THAT((*r.record)["reason"].get<std::string>(), Catch::Contains("thinner than"));
+  CHECK(r.record->status == Status::invalid);
+  CHECK_THAT(r.record->reason.value_or(""), Catch::Contains("thinner than"));
 }
 
 namespace {
@@ -488,17 +488,24 @@ TEST_CASE("optimize: the journal drops a line cut by a kill and refuses a damage
   const fs::path p = dir / "journal.jsonl";
   {
     Journal j(p, false);
-    j.append({{"key", "a"}, {"v", 1.5}});
-    j.append({{"key", "b"}, {"v", 0.1 + 0.2}});
+    EvaluationRecord a, b;
+    a.key = "a";
+    a.seconds = 1.5;
+    b.key = "b";
+    b.seconds = 0.1 + 0.2;
+    j.append(a);
+    j.append(b);
   }
   { std::ofstream(p, std::ios::app) << R"({"key": "c", "v": 3)"; }
   Journal j(p, false);
   CHECK(j.loaded() == 2);
   CHECK(j.dropped_partial_line());
   REQUIRE(j.find("b"));
-  CHECK((*j.find("b"))["v"].get<double>() == 0.1 + 0.2);  // bit for bit
+  CHECK(j.find("b")->seconds == 0.1 + 0.2);  // bit for bit
   CHECK_FALSE(j.find("c"));
-  j.append({{"key", "c"}, {"v", 3}});
+  EvaluationRecord c;
+  c.key = "c";
+  j.append(c);
   CHECK(journal_lines(p, false).size() == 3);
   CHECK(journal_lines(p, false)[2]["n"] == 3);
   { std::ofstream(p, std::ios::app) << "not json\n{\"key\": \"d\"}\n"; }
@@ -793,11 +800,13 @@ probes: [{name: P1, x: 1.17, y: 0.0}]
   const YAML::Node baffles = YAML::Load("[{type: vertical, x: 0.6, height: 0.18, thickness: 0.024}]");
   const Layout paper = given_layout("vertical", baffles, plan.scene(geometry::read_baffles(baffles), Fidelity::search, 0));
   REQUIRE(paper.text() != design.text());
-  const auto b = ev.evaluate(paper, {}, Fidelity::search, "compare", {{"label", "case10"}});
+  RecordExtras extra;
+  extra.label = "case10";
+  const auto b = ev.evaluate(paper, {}, Fidelity::search, "compare", extra);
   CHECK(calls == 2);  // the bare tank and the design
   CHECK(b.cache_hit);
-  CHECK((*b.record)["same_run_as"] == (*a.record)["n"]);
-  CHECK((*b.record)["kind"] == "compare");
-  CHECK((*b.record)["parts"] == (*a.record)["parts"]);
+  CHECK(b.record->same_run_as == a.record->n);
+  CHECK(b.record->kind == "compare");
+  CHECK(b.record->parts == a.record->parts);
   CHECK(ev.objective_of(*b.record) == ev.objective_of(*a.record));
 }

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <map>
 #include <memory>
 #include <set>
 #include <fstream>
@@ -24,23 +25,26 @@ namespace {
 
 using studies::hms;
 
-std::string params_text(const json& rec) {
+std::string params_text(const NamedValues& params) {
   std::string s;
-  const json& p = rec.contains("params") && !rec["params"].empty() ? rec["params"] : json::object();
-  for (const auto& [k, v] : p.items()) s += fmt::format("{}{}={:.4g}", s.empty() ? "" : " ", k, v.get<double>());
+  for (const auto& [k, v] : params) s += fmt::format("{}{}={:.4g}", s.empty() ? "" : " ", k, v);
   return s;
 }
+std::string params_text(const EvaluationRecord& rec) { return params_text(rec.params); }
 
-// What the outputs say about one record.
-json brief(const Evaluations& ev, const json& rec) {
-  json j = {{"n", rec["n"]},           {"kind", rec["kind"]},         {"fidelity", rec["fidelity"]},
-            {"family", rec["family"]}, {"params", rec["params"]},     {"dims", rec["dims"]},
-            {"status", rec["status"]}, {"material", rec["material"]}, {"seconds", rec.value("seconds", 0.0)}};
-  for (const char* k : {"label", "reason", "scene_hashes", "baffles", "parts", "notes", "constraints"})
-    if (rec.contains(k)) j[k] = rec[k];
-  const json sc = ev.score_json(rec);
-  if (!sc.is_null())
-    for (const auto& [k, v] : sc.items()) j[k] = v;
+// What the outputs say about one record: summary.json's one view of a
+// record, its journal fields (as the journal writes them) and its score now.
+json brief(const Evaluations& ev, const EvaluationRecord& rec) {
+  const json full = to_json(rec);
+  json j = json::object();
+  for (const char* k : {"n", "kind", "fidelity", "family", "params", "dims", "status", "material", "seconds", "label",
+                        "reason", "scene_hashes", "baffles", "parts", "notes", "constraints"})
+    if (full.contains(k)) j[k] = full[k];
+  if (const auto sc = ev.score_of(rec)) {
+    j["objective"] = sc->value;
+    j["ratios"] = sc->ratios;
+    j["per_excitation"] = sc->per_excitation;
+  }
   return j;
 }
 
@@ -55,7 +59,7 @@ struct Tracker {
   double after_planned = 0.0;   // runs planned after the search (comparisons, re-runs), in search-run units
   double after_done = 0.0;
   double fine_cost = 1.0;
-  const json* best = nullptr;
+  const EvaluationRecord* best = nullptr;
 
   double elapsed() const { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); }
 
@@ -73,31 +77,31 @@ struct Tracker {
   }
 
   void record(const Evaluations::Result& r) {
-    const json& rec = *r.record;
-    if (r.fresh && r.ran && rec["fidelity"] == "search") {
+    const EvaluationRecord& rec = *r.record;
+    if (r.fresh && r.ran && rec.fidelity == Fidelity::search) {
       ++search_fresh;
-      search_fresh_s += rec.value("seconds", 0.0);
+      search_fresh_s += rec.seconds;
     }
-    const std::string kind = rec["kind"];
-    if (kind != "design" && !(kind == "reference" && rec["fidelity"] == "search"))
-      after_done += rec["fidelity"] == "fine" ? fine_cost : 1.0;
+    const std::string& kind = rec.kind;
+    if (kind != "design" && !(kind == "reference" && rec.fidelity == Fidelity::search))
+      after_done += rec.fidelity == Fidelity::fine ? fine_cost : 1.0;
     std::string what;
-    if (rec["status"] == "ok") {
-      const json sc = ev->score_json(rec);
-      what = sc.is_null() ? "completed" : fmt::format("objective {:.4f}", sc["objective"].get<double>());
+    if (rec.status == Status::ok) {
+      const auto sc = ev->score_of(rec);
+      what = !sc ? "completed" : fmt::format("objective {:.4f}", sc->value);
     } else {
-      what = fmt::format("{}: {}", rec["status"].get<std::string>(), rec.value("reason", ""));
+      what = fmt::format("{}: {}", to_string(rec.status), rec.reason.value_or(""));
     }
-    const std::string how = !r.ran                       ? ""
-                            : rec.contains("same_run_as") ? fmt::format(" (the run of journal entry {})", rec["same_run_as"].get<int>())
-                            : r.fresh                     ? fmt::format(" ({})", hms(rec.value("seconds", 0.0)))
-                                                          : " (journal)";
+    const std::string how = !r.ran             ? ""
+                            : rec.same_run_as ? fmt::format(" (the run of journal entry {})", *rec.same_run_as)
+                            : r.fresh         ? fmt::format(" ({})", hms(rec.seconds))
+                                              : " (journal)";
     if (kind == "design") return;  // the search progress prints these with its counter
     const std::string who = kind == "reference" ? "bare tank" : kind == "fine" ? "re-run" : "compare";
-    std::string label = rec.value("label", std::string());
+    std::string label = rec.label.value_or("");
     const std::string ptext = params_text(rec);
     if (!ptext.empty()) label += (label.empty() ? "" : " ") + ptext;
-    log(fmt::format("{} at the {} dx{}{}: {}{}", who, rec["fidelity"].get<std::string>(), label.empty() ? "" : ": ", label,
+    log(fmt::format("{} at the {} dx{}{}: {}{}", who, to_string(rec.fidelity), label.empty() ? "" : ": ", label,
                     what, how));
     status();
   }
@@ -161,13 +165,13 @@ void log_start(const OptimizationStudy& st, const Journal& journal, bool other_v
 void log_progress(Tracker& tr, const Evaluations& ev, const SearchProgress& p) {
   tr.runs = p.runs;
   tr.best = p.best;
-  const json& rec = *p.result->record;
+  const EvaluationRecord& rec = *p.result->record;
   std::string what;
-  if (rec["status"] == "ok")
+  if (rec.status == Status::ok)
     what = fmt::format("{:.4f}", ev.objective_of(rec));
   else
-    what = fmt::format("{} ({})", rec["status"].get<std::string>(), rec.value("reason", ""));
-  const std::string how = !p.result->ran ? "" : p.result->fresh ? fmt::format(", {}", hms(rec.value("seconds", 0.0))) : ", journal";
+    what = fmt::format("{} ({})", to_string(rec.status), rec.reason.value_or(""));
+  const std::string how = !p.result->ran ? "" : p.result->fresh ? fmt::format(", {}", hms(rec.seconds)) : ", journal";
   const std::string b = p.best ? fmt::format("{:.4f}", ev.objective_of(*p.best)) : "-";
   tr.log(fmt::format("[{}/{}] {} {}: {}{}   best {}", p.runs, p.budget, p.family, params_text(rec), what, how, b));
   tr.status();
@@ -175,12 +179,14 @@ void log_progress(Tracker& tr, const Evaluations& ev, const SearchProgress& p) {
 
 // The paper's designs at the search dx (not held to the study's
 // constraints: they are what the optimum is measured against).
-std::vector<const json*> compare_at_search(const OptimizationStudy& st, Evaluations& ev) {
-  std::vector<const json*> out;
+std::vector<const EvaluationRecord*> compare_at_search(const OptimizationStudy& st, Evaluations& ev) {
+  std::vector<const EvaluationRecord*> out;
   for (const CompareCase& cc : st.compare) {
-    json cons = json::object();
-    for (const auto& c : constraints(cc.layout, st.constraints, st.context)) cons[c.name] = c.value;
-    out.push_back(ev.evaluate(cc.layout, {}, Fidelity::search, "compare", {{"label", cc.name}, {"constraints", cons}}).record);
+    RecordExtras extra;
+    extra.label = cc.name;
+    extra.constraints.emplace();
+    for (const auto& c : constraints(cc.layout, st.constraints, st.context)) (*extra.constraints)[c.name] = c.value;
+    out.push_back(ev.evaluate(cc.layout, {}, Fidelity::search, "compare", extra).record);
   }
   return out;
 }
@@ -189,17 +195,17 @@ std::vector<const json*> compare_at_search(const OptimizationStudy& st, Evaluati
 // reference, and the compared designs marked for it.
 struct FineStage {
   json summary = nullptr;                                  // summary.json's "fine"
-  std::vector<std::pair<const json*, const json*>> reruns;  // search record, fine record
-  std::vector<const json*> compare;                        // per compared case; nullptr when not re-run
+  std::vector<std::pair<const EvaluationRecord*, const EvaluationRecord*>> reruns;  // search record, fine record
+  std::vector<const EvaluationRecord*> compare;                       // per compared case; nullptr when not re-run
 };
 
 // Whether the fine runs keep the search's order: summary.json's "fine".
-json fine_summary(const OptimizationStudy& st, const Evaluations& ev, const json& fref, const FineStage& fs_) {
+json fine_summary(const OptimizationStudy& st, const Evaluations& ev, const EvaluationRecord& fref, const FineStage& fs_) {
   json rows = json::array();
   std::vector<std::pair<double, std::size_t>> by_fine;
   for (std::size_t i = 0; i < fs_.reruns.size(); ++i) {
     rows.push_back({{"search_rank", i + 1}, {"search", brief(ev, *fs_.reruns[i].first)}, {"fine", brief(ev, *fs_.reruns[i].second)}});
-    if ((*fs_.reruns[i].second)["status"] == "ok") by_fine.emplace_back(ev.objective_of(*fs_.reruns[i].second), i);
+    if (fs_.reruns[i].second->status == Status::ok) by_fine.emplace_back(ev.objective_of(*fs_.reruns[i].second), i);
   }
   std::stable_sort(by_fine.begin(), by_fine.end());
   json order = json::array();
@@ -219,19 +225,26 @@ FineStage rerun_fine(const OptimizationStudy& st, const SearchOutcome& so, Evalu
   FineStage out;
   out.compare.assign(st.compare.size(), nullptr);
   if (st.rerun_best <= 0 || so.ranked.empty()) return out;
-  const json& fref = ev.reference(Fidelity::fine);
+  const EvaluationRecord& fref = ev.reference(Fidelity::fine);
   const std::size_t K = std::min<std::size_t>(static_cast<std::size_t>(st.rerun_best), so.ranked.size());
   for (std::size_t i = 0; i < K; ++i) {
-    const json& sr = *so.ranked[i];
+    const EvaluationRecord& sr = *so.ranked[i];
     // Material and clearances do not change with dx; plates come back from the scene.
     const Layout l = layout_of(sr);
-    const auto r = ev.evaluate(l, {}, Fidelity::fine, "fine",
-                               {{"label", fmt::format("search rank {}", i + 1)}, {"search_n", sr["n"]}, {"material", sr["material"]}});
+    RecordExtras extra;
+    extra.label = fmt::format("search rank {}", i + 1);
+    extra.search_n = sr.n;
+    extra.material = sr.material;
+    const auto r = ev.evaluate(l, {}, Fidelity::fine, "fine", extra);
     out.reruns.emplace_back(&sr, r.record);
   }
   for (std::size_t k = 0; k < st.compare.size(); ++k)
     if (st.compare[k].fine)
-      out.compare[k] = ev.evaluate(st.compare[k].layout, {}, Fidelity::fine, "compare", {{"label", st.compare[k].name}}).record;
+    {
+      RecordExtras extra;
+      extra.label = st.compare[k].name;
+      out.compare[k] = ev.evaluate(st.compare[k].layout, {}, Fidelity::fine, "compare", extra).record;
+    }
   out.summary = fine_summary(st, ev, fref, out);
   return out;
 }
@@ -245,13 +258,12 @@ struct Spent {
 Spent spent_of(const Journal& journal) {
   Spent sp;
   for (const auto& e : journal.entries()) {
-    const std::string s = e.value("status", "");
-    if (s == "invalid") {
+    if (e.status == Status::invalid) {
       ++sp.invalid;
-    } else if (!e.contains("same_run_as")) {  // a second description of a scene ran nothing
+    } else if (!e.same_run_as) {  // a second description of a scene ran nothing
       ++sp.runs;
-      sp.solver_seconds += e.value("seconds", 0.0);
-      if (s != "ok") ++sp.failed;
+      sp.solver_seconds += e.seconds;
+      if (e.status != Status::ok) ++sp.failed;
     }
   }
   return sp;
@@ -259,9 +271,9 @@ Spent spent_of(const Journal& journal) {
 
 // What the study ran and what it found, before the best design's entry.
 struct Stages {
-  const json* reference = nullptr;
+  const EvaluationRecord* reference = nullptr;
   SearchOutcome search;
-  std::vector<const json*> compare;
+  std::vector<const EvaluationRecord*> compare;
   FineStage fine;
 };
 
@@ -271,28 +283,31 @@ json evaluations_json(const Journal& journal, const Evaluations& ev, const Spent
           {"solver_runs", sp.runs}, {"invalid_points", sp.invalid}, {"failed_or_unstable", sp.failed}};
 }
 
-// The best of each family, in rank order.
+// The best of each family, by family name.
+std::map<std::string, const EvaluationRecord*> best_of_each_family(const SearchOutcome& so) {
+  std::map<std::string, const EvaluationRecord*> best;
+  for (const EvaluationRecord* r : so.ranked) best.emplace(r->family, r);
+  return best;
+}
+
 json best_per_family(const Evaluations& ev, const SearchOutcome& so) {
   json per_family = json::object();
-  for (const json* r : so.ranked) {
-    const std::string fam = (*r)["family"];
-    if (!per_family.contains(fam)) per_family[fam] = brief(ev, *r);
-  }
+  for (const auto& [fam, r] : best_of_each_family(so)) per_family[fam] = brief(ev, *r);
   return per_family;
 }
 
 // The best design against the paper's designs of its family.
 json against_paper(const OptimizationStudy& st, const Evaluations& ev, const Stages& sg) {
-  const json& best = *sg.search.best;
+  const EvaluationRecord& best = *sg.search.best;
   const double bv = ev.objective_of(best);
   const auto& reruns = sg.fine.reruns;
   json vs = json::array();
   for (std::size_t k = 0; k < st.compare.size(); ++k) {
-    if (st.compare[k].family != best["family"] || (*sg.compare[k])["status"] != "ok") continue;
+    if (st.compare[k].family != best.family || sg.compare[k]->status != Status::ok) continue;
     const double cv = ev.objective_of(*sg.compare[k]);
     json row = {{"case", st.compare[k].name}, {"case_objective", cv}, {"best_minus_case", bv - cv}};
-    const json* cf = sg.fine.compare[k];
-    if (cf && (*cf)["status"] == "ok" && !reruns.empty() && (*reruns[0].second)["status"] == "ok") {
+    const EvaluationRecord* cf = sg.fine.compare[k];
+    if (cf && cf->status == Status::ok && !reruns.empty() && reruns[0].second->status == Status::ok) {
       const double cfv = ev.objective_of(*cf), bf = ev.objective_of(*reruns[0].second);
       row["fine"] = {{"case_objective", cfv}, {"best_objective", bf}, {"best_minus_case", bf - cfv}};
     }
@@ -345,9 +360,9 @@ json summary_json(const OptimizationStudy& st, const Journal& journal, const Eva
 
 // best.yaml: the best design as a scene, at the fine dx when it was re-run there.
 void write_best_yaml(const OptimizationStudy& st, const Evaluations& ev, const Stages& sg, const fs::path& file) {
-  const json& best = *sg.search.best;
+  const EvaluationRecord& best = *sg.search.best;
   const auto& reruns = sg.fine.reruns;
-  const bool at_fine = !reruns.empty() && (*reruns[0].second)["status"] == "ok";
+  const bool at_fine = !reruns.empty() && reruns[0].second->status == Status::ok;
   YAML::Node doc = st.plan.scene_document(layout_of(best).baffles, at_fine ? Fidelity::fine : Fidelity::search, 0);
   if (st.run_output) doc["output"] = YAML::Clone(st.run_output);
   else doc.remove("output");
@@ -356,12 +371,11 @@ void write_best_yaml(const OptimizationStudy& st, const Evaluations& ev, const S
   YAML::Emitter e;
   e << doc;
   std::string head = fmt::format("# Best design of optimization study {} ({}), journal entry {}\n", st.name,
-                                 st.file.string(), best["n"].get<int>());
-  head += fmt::format("# family {}: {}\n", best["family"].get<std::string>(), params_text(best));
+                                 st.file.string(), best.n);
+  head += fmt::format("# family {}: {}\n", best.family, params_text(best));
   head += fmt::format("# objective {:.4f} at the search dx {} (the bare tank scores 1)", ev.objective_of(best), st.plan.search_dx);
   if (at_fine) head += fmt::format("; {:.4f} at the fine dx {}", ev.objective_of(*reruns[0].second), st.plan.fine_dx);
-  head += fmt::format("\n# material {:.5g} m^2/m, {:.4g} m of plate\n", best["material"]["area"].get<double>(),
-                      best["material"]["length"].get<double>());
+  head += fmt::format("\n# material {:.5g} m^2/m, {:.4g} m of plate\n", best.material.area, best.material.length);
   head += "# slosh run best.yaml --out DIR\n";
   sph::io::write_text_atomic(file, head + e.c_str() + "\n");
 }
@@ -373,18 +387,17 @@ std::string summary_csv(const OptimizationStudy& st, const Journal& journal, con
   csv << "label,kind,fidelity,family,status,objective";
   for (const auto& c : cols) csv << "," << csv_cell(c + " ratio");
   csv << ",material_area,material_length,params,journal_n\n";
-  auto row = [&](const std::string& label, const json& rec) {
-    const json sc = ev.score_json(rec);
-    csv << csv_cell(label) << "," << rec["kind"].get<std::string>() << "," << rec["fidelity"].get<std::string>() << ","
-        << rec["family"].get<std::string>() << "," << rec["status"].get<std::string>() << ",";
-    if (!sc.is_null()) csv << fmt::format("{:.6g}", sc["objective"].get<double>());
+  auto row = [&](const std::string& label, const EvaluationRecord& rec) {
+    const auto sc = ev.score_of(rec);
+    csv << csv_cell(label) << "," << rec.kind << "," << to_string(rec.fidelity) << "," << rec.family << ","
+        << to_string(rec.status) << ",";
+    if (sc) csv << fmt::format("{:.6g}", sc->value);
     for (const auto& c : cols) {
       csv << ",";
-      if (!sc.is_null() && sc["ratios"].contains(c)) csv << fmt::format("{:.6g}", sc["ratios"][c].get<double>());
+      if (sc && sc->ratios.count(c)) csv << fmt::format("{:.6g}", sc->ratios.at(c));
     }
-    csv << "," << fmt::format("{:.6g}", rec["material"]["area"].get<double>()) << ","
-        << fmt::format("{:.6g}", rec["material"]["length"].get<double>()) << "," << csv_cell(params_text(rec)) << ","
-        << rec["n"].get<int>() << "\n";
+    csv << "," << fmt::format("{:.6g}", rec.material.area) << "," << fmt::format("{:.6g}", rec.material.length) << ","
+        << csv_cell(params_text(rec)) << "," << rec.n << "\n";
   };
   const SearchOutcome& so = sg.search;
   row("bare", *sg.reference);
@@ -393,7 +406,7 @@ std::string summary_csv(const OptimizationStudy& st, const Journal& journal, con
   for (std::size_t k = 0; k < st.compare.size(); ++k) row(st.compare[k].name, *sg.compare[k]);
   if (!sg.fine.summary.is_null()) {
     for (const auto& e : journal.entries())
-      if (e["kind"] == "reference" && e["fidelity"] == "fine") {
+      if (e.kind == "reference" && e.fidelity == Fidelity::fine) {
         row("bare", e);
         break;
       }
@@ -407,16 +420,16 @@ std::string summary_csv(const OptimizationStudy& st, const Journal& journal, con
 // The answer in an engineer's words: the design, and what it does to each
 // load against the bare tank (the objective's parts are each a ratio to the
 // bare tank's, so 1 - ratio is the reduction).
-void log_recommendation(const OptimizationStudy& st, const Tracker& tr, const json& best) {
-  const double objective = best["objective"].get<double>();
+void log_recommendation(const OptimizationStudy& st, const Evaluations& ev, const Tracker& tr, const EvaluationRecord& best) {
+  const Score sc = *ev.score_of(best);
+  const double objective = sc.value;
   tr.log(fmt::format("recommended: {} {} ({:.5f} m^2/m of plate): objective {:.3f} (the bare tank 1), a {:.0f} % load "
                      "{} at the search dx {} (one run per design)",
-                     best["family"].get<std::string>(), params_text(best), best["material"]["area"].get<double>(),
+                     best.family, params_text(best), best.material.area,
                      objective, 100.0 * std::abs(1.0 - objective), objective <= 1.0 ? "reduction" : "increase",
                      st.plan.dx(Fidelity::search)));
   std::string parts;
-  for (const auto& [name, ratio] : best["ratios"].items())
-    parts += fmt::format("{}{} {:.2f}", parts.empty() ? "" : ", ", name, ratio.get<double>());
+  for (const auto& [name, ratio] : sc.ratios) parts += fmt::format("{}{} {:.2f}", parts.empty() ? "" : ", ", name, ratio);
   if (!parts.empty()) tr.log("  each load against the bare tank's: " + parts);
 }
 
@@ -428,12 +441,12 @@ void log_end(const OptimizationStudy& st, const Evaluations& ev, const Tracker& 
     return;
   }
   tr.log(fmt::format("best: {} {}: objective {:.4f} (journal entry {}), {} solver runs, {} solver time in all",
-                     (*so.best)["family"].get<std::string>(), params_text(*so.best), ev.objective_of(*so.best),
-                     (*so.best)["n"].get<int>(), sp.runs, hms(sp.solver_seconds)));
-  log_recommendation(st, tr, summary["best"]);
+                     so.best->family, params_text(*so.best), ev.objective_of(*so.best), so.best->n, sp.runs,
+                     hms(sp.solver_seconds)));
+  log_recommendation(st, ev, tr, *so.best);
   if (st.spaces.size() > 1)
-    for (const auto& [fam, r] : summary["best_per_family"].items())
-      tr.log(fmt::format("  best {}: {} objective {:.4f}", fam, params_text(r), r["objective"].get<double>()));
+    for (const auto& [fam, r] : best_of_each_family(so))
+      tr.log(fmt::format("  best {}: {} objective {:.4f}", fam, params_text(*r), ev.objective_of(*r)));
   for (const auto& v : summary["best"]["against_paper_same_family"])
     tr.log(fmt::format("  against {}: {:.4f} ({:+.4f})", v["case"].get<std::string>(), v["case_objective"].get<double>(),
                        v["best_minus_case"].get<double>()));

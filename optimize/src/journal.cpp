@@ -15,6 +15,92 @@
 namespace optimize {
 
 namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+template <class T>
+void put(json& j, const char* name, const std::optional<T>& v) {
+  if (v) j[name] = *v;
+}
+
+template <class T>
+std::optional<T> get_optional(const json& j, const char* name) {
+  if (!j.contains(name) || j[name].is_null()) return std::nullopt;
+  return j[name].get<T>();
+}
+
+}  // namespace
+
+// The keys, their presence and their number types are the journal's format:
+// a resumed study compares lines written by earlier versions bit for bit.
+json to_json(const EvaluationRecord& r) {
+  json j = json::object();
+  j["n"] = r.n;
+  j["key"] = r.key;
+  put(j, "run_key", r.run_key);
+  j["kind"] = r.kind;
+  j["fidelity"] = to_string(r.fidelity);
+  put(j, "label", r.label);
+  put(j, "space", r.space);
+  put(j, "start", r.start);
+  put(j, "search_n", r.search_n);
+  put(j, "repaired_from", r.repaired_from);
+  j["family"] = r.family;
+  j["params"] = r.params;
+  j["dims"] = r.dims;
+  j["baffles"] = r.baffles;
+  j["material"] = {{"area", r.material.area}, {"length", r.material.length}};
+  j["constraints"] = r.constraints;
+  j["status"] = to_string(r.status);
+  put(j, "reason", r.reason);
+  put(j, "scene_hashes", r.scene_hashes);
+  put(j, "parts", r.parts);
+  if (!r.notes.empty()) j["notes"] = r.notes;
+  j["objective"] = r.objective ? json(*r.objective) : json(nullptr);
+  put(j, "ratios", r.ratios);
+  put(j, "per_excitation", r.per_excitation);
+  j["value"] = r.value ? json(*r.value) : json(nullptr);
+  j["seconds"] = r.seconds;
+  put(j, "finished", r.finished);
+  put(j, "same_run_as", r.same_run_as);
+  return j;
+}
+
+EvaluationRecord record_from_json(const json& j) {
+  EvaluationRecord r;
+  r.n = j.value("n", 0);
+  r.key = j.at("key").get<std::string>();
+  r.run_key = get_optional<std::string>(j, "run_key");
+  r.kind = j.value("kind", "");
+  r.fidelity = j.value("fidelity", "") == to_string(Fidelity::fine) ? Fidelity::fine : Fidelity::search;
+  r.label = get_optional<std::string>(j, "label");
+  r.space = get_optional<int>(j, "space");
+  r.start = get_optional<int>(j, "start");
+  r.search_n = get_optional<int>(j, "search_n");
+  r.repaired_from = get_optional<NamedValues>(j, "repaired_from");
+  r.family = j.value("family", "");
+  r.params = j.value("params", NamedValues{});
+  r.dims = j.value("dims", NamedValues{});
+  r.baffles = j.value("baffles", "[]");
+  if (j.contains("material")) r.material = {j["material"].value("area", 0.0), j["material"].value("length", 0.0)};
+  r.constraints = j.value("constraints", NamedValues{});
+  if (j.contains("status")) r.status = parse_status(j["status"].get<std::string>());
+  r.reason = get_optional<std::string>(j, "reason");
+  r.scene_hashes = get_optional<std::vector<std::string>>(j, "scene_hashes");
+  r.parts = get_optional<Parts>(j, "parts");
+  r.notes = j.value("notes", std::vector<std::string>{});
+  r.objective = get_optional<double>(j, "objective");
+  r.ratios = get_optional<NamedValues>(j, "ratios");
+  r.per_excitation = get_optional<NamedValues>(j, "per_excitation");
+  r.value = get_optional<double>(j, "value");
+  r.seconds = j.value("seconds", 0.0);
+  r.finished = get_optional<std::string>(j, "finished");
+  r.same_run_as = get_optional<int>(j, "same_run_as");
+  return r;
+}
+
+std::string named_values_text(const NamedValues& values) { return json(values).dump(); }
 
 Journal::Journal(fs::path file, bool sync) : file_(std::move(file)), sync_(sync) {
   std::error_code ec;
@@ -48,22 +134,22 @@ Journal::Journal(fs::path file, bool sync) : file_(std::move(file)), sync_(sync)
     }
     if (!j.is_object() || !j.contains("key"))
       throw std::runtime_error(fmt::format("journal {}:{}: not a journal entry (no 'key')", file_.string(), line_no));
-    entries_.push_back(std::move(j));
-    index_.emplace(entries_.back()["key"].get<std::string>(), entries_.size() - 1);
+    entries_.push_back(record_from_json(j));
+    index_.emplace(entries_.back().key, entries_.size() - 1);
     good_end = pos;
   }
   loaded_ = entries_.size();
   if (dropped_) fs::resize_file(file_, good_end);
 }
 
-const nlohmann::json* Journal::find(const std::string& key) const {
+const EvaluationRecord* Journal::find(const std::string& key) const {
   const auto it = index_.find(key);
   return it == index_.end() ? nullptr : &entries_[it->second];
 }
 
-const nlohmann::json& Journal::append(nlohmann::json entry) {
-  entry["n"] = entries_.size() + 1;
-  const std::string line = entry.dump() + "\n";
+const EvaluationRecord& Journal::append(EvaluationRecord entry) {
+  entry.n = static_cast<int>(entries_.size() + 1);
+  const std::string line = to_json(entry).dump() + "\n";
   const int fd = ::open(file_.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
   if (fd < 0) throw std::runtime_error(fmt::format("journal {}: cannot open ({})", file_.string(), std::strerror(errno)));
   // One write of the whole line: a reader, or a kill, sees all of it or a
@@ -81,8 +167,8 @@ const nlohmann::json& Journal::append(nlohmann::json entry) {
   }
   if (sync_) ::fdatasync(fd);
   ::close(fd);
-  entries_.push_back(nlohmann::json::parse(line));
-  index_.emplace(entries_.back()["key"].get<std::string>(), entries_.size() - 1);
+  entries_.push_back(record_from_json(nlohmann::json::parse(line)));
+  index_.emplace(entries_.back().key, entries_.size() - 1);
   return entries_.back();
 }
 
@@ -92,12 +178,12 @@ std::string baffles_text(const Layout& layout) {
   return e.c_str();
 }
 
-Layout layout_of(const nlohmann::json& record) {
+Layout layout_of(const EvaluationRecord& record) {
   Layout l;
-  l.family = record["family"];
-  for (const auto& [k, v] : record["params"].items()) l.params.emplace_back(k, v.get<double>());
-  for (const auto& [k, v] : record["dims"].items()) l.dims.emplace_back(k, v.get<double>());
-  l.written = YAML::Load(record["baffles"].get<std::string>());
+  l.family = record.family;
+  l.params.assign(record.params.begin(), record.params.end());
+  l.dims.assign(record.dims.begin(), record.dims.end());
+  l.written = YAML::Load(record.baffles);
   l.baffles = geometry::read_baffles(l.written);
   return l;
 }

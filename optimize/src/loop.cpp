@@ -34,14 +34,6 @@ Status parse_status(const std::string& text) {
 
 namespace {
 
-using nlohmann::json;
-
-json pairs_json(const std::vector<std::pair<std::string, double>>& v) {
-  json j = json::object();
-  for (const auto& [k, x] : v) j[k] = x;
-  return j;
-}
-
 std::string now_utc() {
   const std::time_t t = std::time(nullptr);
   std::tm tm{};
@@ -51,12 +43,7 @@ std::string now_utc() {
   return buf;
 }
 
-Parts parts_of(const json& rec) {
-  Parts p;
-  if (rec.contains("parts"))
-    for (const auto& [k, v] : rec["parts"].items()) p[k] = v.get<double>();
-  return p;
-}
+Parts parts_of(const EvaluationRecord& rec) { return rec.parts ? *rec.parts : Parts{}; }
 
 }  // namespace
 
@@ -66,33 +53,31 @@ Evaluations::Evaluations(Evaluator& evaluator, Journal& journal, ObjectiveSpec o
   for (const auto& e : journal_.entries()) index_run(e);
 }
 
-void Evaluations::index_run(const json& rec) {
+void Evaluations::index_run(const EvaluationRecord& rec) {
   // Completed and unstable runs are what the scene gives; a run that threw
   // (a full disk, say) may not be, and is run again when asked for.
-  const std::string s = rec.value("status", "");
-  if (rec.contains("run_key") && (s == "ok" || s == "unstable")) runs_.emplace(rec["run_key"].get<std::string>(), &rec);
+  if (rec.run_key && (rec.status == Status::ok || rec.status == Status::unstable)) runs_.emplace(*rec.run_key, &rec);
 }
 
-double Evaluations::objective_of(const json& rec) const {
-  const auto it = reference_parts_.find(rec.at("fidelity").get<std::string>());
+double Evaluations::objective_of(const EvaluationRecord& rec) const {
+  const auto it = reference_parts_.find(to_string(rec.fidelity));
   if (it == reference_parts_.end()) throw std::logic_error("objective_of: no reference at this fidelity");
   return score(objective_, parts_of(rec), it->second).value;
 }
 
-json Evaluations::score_json(const json& rec) const {
-  const auto it = reference_parts_.find(rec.at("fidelity").get<std::string>());
-  if (it == reference_parts_.end() || rec.value("status", "") != "ok") return json();
-  const Score s = score(objective_, parts_of(rec), it->second);
-  return {{"objective", s.value}, {"ratios", s.ratios}, {"per_excitation", s.per_excitation}};
+std::optional<Score> Evaluations::score_of(const EvaluationRecord& rec) const {
+  const auto it = reference_parts_.find(to_string(rec.fidelity));
+  if (it == reference_parts_.end() || rec.status != Status::ok) return std::nullopt;
+  return score(objective_, parts_of(rec), it->second);
 }
 
-const json& Evaluations::reference(Fidelity f) {
+const EvaluationRecord& Evaluations::reference(Fidelity f) {
   const Result r = evaluate(bare_layout(), {}, f, "reference");
-  const json& rec = *r.record;
-  if (rec.value("status", "") != "ok")
+  const EvaluationRecord& rec = *r.record;
+  if (rec.status != Status::ok)
     throw std::runtime_error(fmt::format("the tank without baffles at {} fidelity did not complete ({}: {}); every "
                                          "objective part is normalised by it",
-                                         to_string(f), rec.value("status", "?"), rec.value("reason", "")));
+                                         to_string(f), to_string(rec.status), rec.reason.value_or("")));
   reference_parts_[to_string(f)] = parts_of(rec);
   // Every normaliser must be there and positive: checked once, here.
   score(objective_, parts_of(rec), parts_of(rec));
@@ -103,53 +88,56 @@ namespace {
 
 // A record's description of what is evaluated: the layout, its material and
 // constraint values, and the caller's extra fields.
-json describe(const Layout& layout, const std::vector<ConstraintValue>& cs, Fidelity f, const std::string& kind,
-              const json& extra) {
-  json rec = json::object();
-  rec["kind"] = kind;
-  rec["fidelity"] = to_string(f);
-  rec["family"] = layout.family;
-  rec["params"] = pairs_json(layout.params);
-  rec["dims"] = pairs_json(layout.dims);
-  rec["baffles"] = baffles_text(layout);
-  const MaterialUse m = material_of(layout);
-  rec["material"] = {{"area", m.area}, {"length", m.length}};
-  json cj = json::object();
-  for (const auto& c : cs) cj[c.name] = c.value;
-  rec["constraints"] = cj;
-  for (const auto& [k, v] : extra.items()) rec[k] = v;
+EvaluationRecord describe(const Layout& layout, const std::vector<ConstraintValue>& cs, Fidelity f,
+                          const std::string& kind, const RecordExtras& extra) {
+  EvaluationRecord rec;
+  rec.kind = kind;
+  rec.fidelity = f;
+  rec.family = layout.family;
+  rec.params = NamedValues(layout.params.begin(), layout.params.end());
+  rec.dims = NamedValues(layout.dims.begin(), layout.dims.end());
+  rec.baffles = baffles_text(layout);
+  rec.material = material_of(layout);
+  for (const auto& c : cs) rec.constraints[c.name] = c.value;
+  rec.label = extra.label;
+  rec.space = extra.space;
+  rec.start = extra.start;
+  rec.search_n = extra.search_n;
+  rec.repaired_from = extra.repaired_from;
+  if (extra.constraints) rec.constraints = *extra.constraints;
+  if (extra.material) rec.material = *extra.material;
   return rec;
 }
 
 // An outcome as a journalled run of the same scene recorded it.
-Outcome outcome_of_record(const json& same) {
+Outcome outcome_of_record(const EvaluationRecord& same) {
   Outcome o;
-  o.status = parse_status(same["status"].get<std::string>());
-  o.reason = same.value("reason", "");
+  o.status = same.status;
+  o.reason = same.reason.value_or("");
   o.parts = parts_of(same);
-  o.scene_hashes = same["scene_hashes"].get<std::vector<std::string>>();
-  if (same.contains("notes")) o.notes = same["notes"].get<std::vector<std::string>>();
+  o.scene_hashes = same.scene_hashes.value_or(std::vector<std::string>{});
+  o.notes = same.notes;
   return o;
 }
 
 }  // namespace
 
-Evaluations::Result Evaluations::finish_invalid(json rec, const Layout& layout, const std::string& reason, double value) {
+Evaluations::Result Evaluations::finish_invalid(EvaluationRecord rec, const Layout& layout, const std::string& reason,
+                                                double value) {
   // Invalid points are rechecked every time (it is cheap, and a changed dx
   // or clearance must not be served an old verdict); the key carries the
   // verdict so the journal holds each once.
-  const std::string key = fmt::format("{}|{}|invalid:{}", rec["fidelity"].get<std::string>(), layout.text(),
-                                      studies::fnv1a_hex(reason + rec["constraints"].dump()));
-  rec["key"] = key;
-  rec["status"] = to_string(Status::invalid);
-  rec["reason"] = reason;
-  rec["objective"] = nullptr;
-  rec["value"] = value;
-  rec["seconds"] = 0.0;
+  rec.key = fmt::format("{}|{}|invalid:{}", to_string(rec.fidelity), layout.text(),
+                        studies::fnv1a_hex(reason + named_values_text(rec.constraints)));
+  rec.status = Status::invalid;
+  rec.reason = reason;
+  rec.objective.reset();
+  rec.value = value;
+  rec.seconds = 0.0;
   Result res;
-  const json* have = journal_.find(key);
+  const EvaluationRecord* have = journal_.find(rec.key);
   res.fresh = have == nullptr;
-  res.record = have ? have : &journal_.append(rec);
+  res.record = have ? have : &journal_.append(std::move(rec));
   res.value = value;
   ++invalid;
   if (on_result) on_result(res);
@@ -174,32 +162,32 @@ Outcome Evaluations::run(const Layout& layout, Fidelity f) {
   return o;
 }
 
-void Evaluations::record_outcome(json& rec, const Outcome& o, bool reused) const {
-  const std::string fid = rec["fidelity"];
-  rec["scene_hashes"] = o.scene_hashes;
-  rec["status"] = to_string(o.status);
-  if (!o.reason.empty()) rec["reason"] = o.reason;
-  rec["parts"] = o.parts;
-  if (!o.notes.empty()) rec["notes"] = o.notes;
-  rec["seconds"] = reused ? 0.0 : o.seconds;
-  rec["finished"] = now_utc();
-  rec["objective"] = nullptr;
+void Evaluations::record_outcome(EvaluationRecord& rec, const Outcome& o, bool reused) const {
+  const std::string fid = to_string(rec.fidelity);
+  rec.scene_hashes = o.scene_hashes;
+  rec.status = o.status;
+  if (!o.reason.empty()) rec.reason = o.reason;
+  rec.parts = o.parts;
+  rec.notes = o.notes;
+  rec.seconds = reused ? 0.0 : o.seconds;
+  rec.finished = now_utc();
+  rec.objective.reset();
   if (o.status == Status::ok) {
-    if (rec["kind"] == "reference") {
-      rec["objective"] = 1.0;
+    if (rec.kind == "reference") {
+      rec.objective = 1.0;
     } else if (reference_parts_.count(fid)) {
       const Score s = score(objective_, o.parts, reference_parts_.at(fid));
-      rec["objective"] = s.value;
-      rec["ratios"] = s.ratios;
-      if (s.per_excitation.size() > 1) rec["per_excitation"] = s.per_excitation;
+      rec.objective = s.value;
+      rec.ratios = s.ratios;
+      if (s.per_excitation.size() > 1) rec.per_excitation = s.per_excitation;
     }
   }
-  rec["value"] = o.status == Status::ok ? rec["objective"] : json(penalty_.failed);
+  rec.value = o.status == Status::ok ? rec.objective : std::optional<double>(penalty_.failed);
 }
 
 Evaluations::Result Evaluations::evaluate(const Layout& layout, const std::vector<ConstraintValue>& cs, Fidelity f,
-                                          const std::string& kind, const json& extra) {
-  json rec = describe(layout, cs, f, kind, extra);
+                                          const std::string& kind, const RecordExtras& extra) {
+  EvaluationRecord rec = describe(layout, cs, f, kind, extra);
   const std::string fid = to_string(f);
   if (const ConstraintValue* w = worst_violation(cs, tol_)) {
     double violation = 0.0;
@@ -218,16 +206,16 @@ Evaluations::Result Evaluations::evaluate(const Layout& layout, const std::vecto
   // and the design (1.0 D, 0.6 m) are one scene, run once.
   const std::string run_key = fmt::format("{}|{}", fid, evkey);
   Result res;
-  const json* have = journal_.find(key);
+  const EvaluationRecord* have = journal_.find(key);
   if (!have) {
     const auto it = runs_.find(run_key);
-    const json* same = it != runs_.end() ? it->second : nullptr;
+    const EvaluationRecord* same = it != runs_.end() ? it->second : nullptr;
     const Outcome o = same ? outcome_of_record(*same) : run(layout, f);
-    if (same) rec["same_run_as"] = (*same)["n"];
-    rec["key"] = key;
-    rec["run_key"] = run_key;
+    if (same) rec.same_run_as = same->n;
+    rec.key = key;
+    rec.run_key = run_key;
     record_outcome(rec, o, same != nullptr);
-    have = &journal_.append(rec);
+    have = &journal_.append(std::move(rec));
     index_run(*have);
     if (same) {
       res.cache_hit = true;
@@ -243,7 +231,7 @@ Evaluations::Result Evaluations::evaluate(const Layout& layout, const std::vecto
   }
   res.record = have;
   res.ran = true;
-  res.ok = (*have)["status"] == "ok";
+  res.ok = have->status == Status::ok;
   res.value = res.ok ? (kind == "reference" ? 1.0 : objective_of(*have)) : penalty_.failed;
   if (!res.ok) ++failed;
   if (on_result) on_result(res);
@@ -336,9 +324,9 @@ struct StartState {
   std::set<std::string>* all_seen = nullptr;     // designs run in the whole search
   int budget_total = 0;
   std::size_t stop_at = 0;                        // space_seen size that ends this start
-  std::map<std::string, const json*>* ok_designs = nullptr;
-  const json** best = nullptr;        // over the whole search
-  const json** space_best = nullptr;  // in this space (where a polish starts)
+  std::map<std::string, const EvaluationRecord*>* ok_designs = nullptr;
+  const EvaluationRecord** best = nullptr;        // over the whole search
+  const EvaluationRecord** space_best = nullptr;  // in this space (where a polish starts)
   const std::function<void(const SearchProgress&)>* progress = nullptr;
   nlopt_opt opt = nullptr;
   std::exception_ptr error;
@@ -366,7 +354,9 @@ void eval_point(StartState& st, const double* u) {
   // NLopt is told the constraints at the point it asked for, also when a
   // repaired point is what runs: COBYLA's model of them stays true.
   const auto cs_asked = cs;
-  json extra = {{"space", st.space_index}, {"start", st.start}};
+  RecordExtras extra;
+  extra.space = st.space_index;
+  extra.start = st.start;
   double repair_cost = 0.0;
   if (st.repair && st.anchor && worst_violation(cs, st.cspec->tolerance)) {
     // Pull the point back along the line to the (feasible) anchor until the
@@ -390,23 +380,23 @@ void eval_point(StartState& st, const double* u) {
       d2 += (uv[i] - up[i]) * (uv[i] - up[i]);
     }
     repair_cost = st.takes_constraints ? 0.0 : st.repair_slope * std::sqrt(d2);
-    json from = json::object();
+    NamedValues from;
     const auto xs = st.space->to_params(uv);
     for (std::size_t i = 0; i < n; ++i) from[st.space->free[i].name] = xs[i];
-    extra["repaired_from"] = from;
+    extra.repaired_from = from;
     cs = check(up, l);
   }
   const Evaluations::Result r = st.evals->evaluate(l, cs, Fidelity::search, "design", extra);
-  const json& rec = *r.record;
+  const EvaluationRecord& rec = *r.record;
   if (r.ran) {
-    st.space_seen->insert(rec["key"].get<std::string>());
-    st.all_seen->insert(rec["key"].get<std::string>());
+    st.space_seen->insert(rec.key);
+    st.all_seen->insert(rec.key);
   }
   if (r.ok) {
-    (*st.ok_designs)[rec["key"].get<std::string>()] = &rec;
+    (*st.ok_designs)[rec.key] = &rec;
     // Ties keep the earlier design, so the best is the same on every replay.
     const double v = st.evals->objective_of(rec);
-    for (const json** slot : {st.best, st.space_best})
+    for (const EvaluationRecord** slot : {st.best, st.space_best})
       if (!*slot || v < st.evals->objective_of(**slot)) *slot = &rec;
   }
   st.last_u.assign(u, u + n);
@@ -486,8 +476,8 @@ SearchOutcome search(const std::vector<DesignSpace>& spaces, const Context& ctx,
   const AlgorithmInfo& polish_alg = info("cobyla");
   SearchOutcome out;
   std::set<std::string> all_seen;
-  std::map<std::string, const json*> ok_designs;
-  const json* best = nullptr;
+  std::map<std::string, const EvaluationRecord*> ok_designs;
+  const EvaluationRecord* best = nullptr;
   const int nspaces = static_cast<int>(spaces.size());
   for (int si = 0; si < nspaces; ++si) {
     const DesignSpace& space = spaces[static_cast<std::size_t>(si)];
@@ -501,8 +491,8 @@ SearchOutcome search(const std::vector<DesignSpace>& spaces, const Context& ctx,
     const int share = opt.max_evals / nspaces + (si < opt.max_evals % nspaces ? 1 : 0);
     const int polish_share = main_alg.global ? static_cast<int>(std::floor(opt.polish * share)) : 0;
     std::set<std::string> space_seen;
-    std::map<std::string, const json*> space_ok;
-    const json* space_best = nullptr;
+    std::map<std::string, const EvaluationRecord*> space_ok;
+    const EvaluationRecord* space_best = nullptr;
 
     // One NLopt run from u0 until it converges or has run `budget` new designs.
     auto run_start = [&](const AlgorithmInfo& alg, int k, std::vector<double> u, int budget, const char* label) {
@@ -572,7 +562,7 @@ SearchOutcome search(const std::vector<DesignSpace>& spaces, const Context& ctx,
     }
     if (polish_share > 0 && space_best) {
       std::vector<double> x;
-      for (const auto& p : space.free) x.push_back((*space_best)["params"][p.name].get<double>());
+      for (const auto& p : space.free) x.push_back(space_best->params.at(p.name));
       const int left = share - static_cast<int>(space_seen.size());
       if (left > 0) run_start(polish_alg, opt.starts, space.to_unit(x), left, "polish");
     }
@@ -580,10 +570,10 @@ SearchOutcome search(const std::vector<DesignSpace>& spaces, const Context& ctx,
   out.best = best;
   out.runs = static_cast<int>(all_seen.size());
   for (const auto& [key, rec] : ok_designs) out.ranked.push_back(rec);
-  std::stable_sort(out.ranked.begin(), out.ranked.end(), [&](const json* a, const json* b) {
+  std::stable_sort(out.ranked.begin(), out.ranked.end(), [&](const EvaluationRecord* a, const EvaluationRecord* b) {
     const double va = evals.objective_of(*a), vb = evals.objective_of(*b);
     if (va != vb) return va < vb;
-    return (*a)["n"].get<int>() < (*b)["n"].get<int>();
+    return a->n < b->n;
   });
   return out;
 }

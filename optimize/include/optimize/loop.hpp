@@ -4,7 +4,6 @@
 #include <set>
 #include <string>
 #include <vector>
-#include <nlohmann/json.hpp>
 #include "optimize/design_space.hpp"
 #include "optimize/evaluator.hpp"
 #include "optimize/journal.hpp"
@@ -25,6 +24,15 @@ struct PenaltySpec {
   double failed = 3.0;       // a run that went unstable or failed
 };
 
+// What a caller adds to an evaluation's record (a compared case's label and
+// the constraint values it is shown with, a search point's space and start).
+struct RecordExtras {
+  std::optional<std::string> label;
+  std::optional<int> space, start, search_n;
+  std::optional<NamedValues> repaired_from, constraints;
+  std::optional<MaterialUse> material;
+};
+
 // Evaluations with their journal: each is checked (constraints, then the
 // evaluator's resolve), looked up, and only then run. Every record is
 // appended to the journal once.
@@ -33,7 +41,7 @@ class Evaluations {
   Evaluations(Evaluator& evaluator, Journal& journal, ObjectiveSpec objective, PenaltySpec penalty, double tolerance);
 
   struct Result {
-    const nlohmann::json* record = nullptr;  // as journalled
+    const EvaluationRecord* record = nullptr;  // as journalled
     double value = 0.0;                      // what the optimizer sees
     bool ok = false;                         // feasible and the run completed: a candidate for the best
     bool ran = false;                        // it took (or once took) solver time: counts against the budget
@@ -43,16 +51,17 @@ class Evaluations {
 
   // The tank without baffles at f (evaluated or read back first); its parts
   // normalise every other evaluation at f. Throws when it cannot be run.
-  const nlohmann::json& reference(Fidelity f);
+  const EvaluationRecord& reference(Fidelity f);
 
   // kind: "design", "compare" or "fine"; extra fields go into the record.
   Result evaluate(const Layout& layout, const std::vector<ConstraintValue>& cs, Fidelity f, const std::string& kind,
-                  const nlohmann::json& extra = nlohmann::json::object());
+                  const RecordExtras& extra = {});
 
   // The score of an ok record against the current reference (recomputed, so a
   // resumed study with other weights scores the journalled runs its way).
-  double objective_of(const nlohmann::json& record) const;
-  nlohmann::json score_json(const nlohmann::json& record) const;
+  double objective_of(const EvaluationRecord& record) const;
+  // The score of an ok record, when its fidelity's reference is known.
+  std::optional<Score> score_of(const EvaluationRecord& record) const;
 
   const ObjectiveSpec& objective() const { return objective_; }
   Evaluator& evaluator() { return ev_; }
@@ -70,14 +79,14 @@ class Evaluations {
   PenaltySpec penalty_;
   double tol_;
   std::map<std::string, Parts> reference_parts_;  // by fidelity
-  std::map<std::string, const nlohmann::json*> runs_;  // first record of each run ("fidelity|evaluator key")
-  void index_run(const nlohmann::json& rec);
+  std::map<std::string, const EvaluationRecord*> runs_;  // first record of each run ("fidelity|evaluator key")
+  void index_run(const EvaluationRecord& rec);
   // An infeasible point's record (journalled once per verdict).
-  Result finish_invalid(nlohmann::json rec, const Layout& layout, const std::string& reason, double value);
+  Result finish_invalid(EvaluationRecord rec, const Layout& layout, const std::string& reason, double value);
   // The evaluator's run; what it throws, and a non-finite part, is a failed outcome.
   Outcome run(const Layout& layout, Fidelity f);
   // The outcome's fields of a record, its objective scored when the reference is known.
-  void record_outcome(nlohmann::json& rec, const Outcome& o, bool reused) const;
+  void record_outcome(EvaluationRecord& rec, const Outcome& o, bool reused) const;
 };
 
 // Algorithms offered (study key optimizer.algorithm).
@@ -108,12 +117,12 @@ struct SearchProgress {
   int start = 0, starts = 1;
   int runs = 0, budget = 0;            // distinct designs run so far, of the budget
   const Evaluations::Result* result = nullptr;
-  const nlohmann::json* best = nullptr;
+  const EvaluationRecord* best = nullptr;
 };
 
 struct SearchOutcome {
-  const nlohmann::json* best = nullptr;                 // lowest objective among ok designs
-  std::vector<const nlohmann::json*> ranked;           // every distinct ok design, best first
+  const EvaluationRecord* best = nullptr;               // lowest objective among ok designs
+  std::vector<const EvaluationRecord*> ranked;         // every distinct ok design, best first
   int runs = 0, calls = 0;
   std::vector<std::string> stops;                      // why each start ended
 };
