@@ -6,20 +6,11 @@
 #include <string>
 #include "geometry/scene.hpp"
 #include "studies/run.hpp"
+#include "support.hpp"
 
 namespace {
 
-// A small rolling tank: 0.6 x 0.4 m, 0.1 m of water, resonant roll, coarse.
-const std::string kScene = R"(
-name: small
-tank: {length: 0.6, height: 0.4}
-fluid: {depth: 0.1}
-resolution: {dx: 0.03}
-time: {end: 3.0, dt: 2.5e-4}
-motion: {type: roll, amplitude_deg: 8, omega: 4.97}
-probes: [{name: P1, x: 0.57, y: 0.0}]
-output: {snapshot_every: 0, probe_every: 1.0e-3}
-)";
+const std::string kScene = test_support::kSmallRollingScene;
 
 }  // namespace
 
