@@ -9,6 +9,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <fmt/format.h>
+#include "sph/io.hpp"
 #include <yaml-cpp/yaml.h>
 #include "geometry/baffle.hpp"
 
@@ -154,16 +155,9 @@ const EvaluationRecord& Journal::append(EvaluationRecord entry) {
   if (fd < 0) throw std::runtime_error(fmt::format("journal {}: cannot open ({})", file_.string(), std::strerror(errno)));
   // One write of the whole line: a reader, or a kill, sees all of it or a
   // prefix without its newline, never a line mixed with another.
-  std::size_t done = 0;
-  while (done < line.size()) {
-    const ssize_t w = ::write(fd, line.data() + done, line.size() - done);
-    if (w < 0) {
-      if (errno == EINTR) continue;
-      const int err = errno;
-      ::close(fd);
-      throw std::runtime_error(fmt::format("journal {}: write failed ({})", file_.string(), std::strerror(err)));
-    }
-    done += static_cast<std::size_t>(w);
+  if (const int err = sph::io::write_all(fd, line)) {
+    ::close(fd);
+    throw std::runtime_error(fmt::format("journal {}: write failed ({})", file_.string(), std::strerror(err)));
   }
   if (sync_) ::fdatasync(fd);
   ::close(fd);

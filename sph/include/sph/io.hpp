@@ -2,6 +2,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <string_view>
 #include <vector>
 #include "sph/particles.hpp"
 
@@ -9,6 +10,12 @@
 // and renamed into place only when complete, so an interrupted run never leaves
 // a file that looks complete but is not.
 namespace sph::io {
+
+// Writes all of `text` to an open file descriptor, retrying short writes and
+// EINTR: 0 when it is all written, otherwise the errno of the failed write
+// (the caller names the file in its own message).
+int write_all(int fd, std::string_view text);
+
 
 // Write a whole text file atomically (temporary file + rename).
 void write_text_atomic(const std::filesystem::path& path, const std::string& content);

@@ -1,6 +1,7 @@
 #include "studies/gnuplot.hpp"
 
 #include <fmt/format.h>
+#include "sph/io.hpp"
 
 #include <sys/wait.h>
 #include <unistd.h>
@@ -49,17 +50,10 @@ class TempScript {
     if (fd < 0)
       throw std::runtime_error(fmt::format("cannot create a gnuplot script '{}': {}", tmpl, std::strerror(errno)));
     path_ = tmpl;
-    std::size_t done = 0;
-    while (done < content.size()) {
-      const ssize_t n = ::write(fd, content.data() + done, content.size() - done);
-      if (n < 0) {
-        if (errno == EINTR) continue;
-        const int err = errno;
-        ::close(fd);
-        remove();
-        throw std::runtime_error(fmt::format("cannot write '{}': {}", path_.string(), std::strerror(err)));
-      }
-      done += static_cast<std::size_t>(n);
+    if (const int err = sph::io::write_all(fd, content)) {
+      ::close(fd);
+      remove();
+      throw std::runtime_error(fmt::format("cannot write '{}': {}", path_.string(), std::strerror(err)));
     }
     if (::close(fd) != 0) {
       const int err = errno;
