@@ -25,6 +25,13 @@ struct TempDir : test_support::TempDir {
   TempDir() : test_support::TempDir("slosh-test-plot-") {}
 };
 
+// Whether gnuplot is here; without it the test says so and is skipped.
+bool gnuplot_or_warn() {
+  if (studies::gnuplot_available()) return true;
+  WARN("gnuplot not found: install the Debian package gnuplot-nox; plot test skipped");
+  return false;
+}
+
 fs::path write_demo_csv(const TempDir& dir) {
   const auto csv = dir / "series.csv";
   sph::io::SeriesWriter w(csv, {"sin", "cos"});
@@ -74,10 +81,7 @@ TEST_CASE("plot: gnuplot_script quotes strings and skips the CSV header") {
 }
 
 TEST_CASE("plot: plot_png produces a PNG file") {
-  if (!studies::gnuplot_available()) {
-    WARN("gnuplot not found: install the Debian package gnuplot-nox; plot test skipped");
-    return;
-  }
+  if (!gnuplot_or_warn()) return;
   TempDir dir;
   const auto csv = write_demo_csv(dir);
   studies::PlotSpec spec = demo_spec(csv);
@@ -95,10 +99,7 @@ TEST_CASE("plot: plot_png produces a PNG file") {
 }
 
 TEST_CASE("plot: plot_svg produces an SVG file") {
-  if (!studies::gnuplot_available()) {
-    WARN("gnuplot not found: install the Debian package gnuplot-nox; plot test skipped");
-    return;
-  }
+  if (!gnuplot_or_warn()) return;
   TempDir dir;
   const auto csv = write_demo_csv(dir);
   const auto svg = dir / "plot.svg";
@@ -110,10 +111,7 @@ TEST_CASE("plot: plot_svg produces an SVG file") {
 }
 
 TEST_CASE("plot: plot_png reports gnuplot errors in one line and leaves no file") {
-  if (!studies::gnuplot_available()) {
-    WARN("gnuplot not found: install the Debian package gnuplot-nox; plot test skipped");
-    return;
-  }
+  if (!gnuplot_or_warn()) return;
   TempDir dir;
   const auto csv = write_demo_csv(dir);
   studies::PlotSpec spec = demo_spec(csv);
