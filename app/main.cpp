@@ -18,7 +18,8 @@ std::vector<slosh::Subcommand> subcommands() {
   using namespace slosh;
   return {run_subcommand(),       bench_subcommand(),     validate_subcommand(),    plot_subcommand(),
           draw_subcommand(),      convergence_subcommand(), stability_subcommand(), study_subcommand(),
-          report_subcommand(),    optimize_subcommand(),  peaks_subcommand(),       theory_subcommand()};
+          report_subcommand(),    optimize_subcommand(),  tradeoff_subcommand(),    peaks_subcommand(),
+          theory_subcommand()};
 }
 
 }  // namespace

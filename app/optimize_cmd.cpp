@@ -22,6 +22,9 @@ void add_optimize_options(CLI::App& cmd, OptimizeArgs& a) {
 int cmd_optimize(const OptimizeArgs& a) {
   // Everything that can refuse the input is checked here, before the output
   // folder is touched.
+  if (optimize::is_tradeoff_file(a.study))
+    throw std::runtime_error(fmt::format("{}: a trade-off study (it has a 'tradeoff' key): run slosh tradeoff {} --out DIR",
+                                         a.study, a.study));
   const optimize::OptimizationStudy study = optimize::load_optimization_study(a.study, a.overrides);
   const bool tty = !a.no_progress && ::isatty(::fileno(stderr));
   bool status_shown = false;

@@ -44,6 +44,7 @@ Subcommand stability_subcommand();
 Subcommand study_subcommand();
 Subcommand report_subcommand();
 Subcommand optimize_subcommand();
+Subcommand tradeoff_subcommand();
 Subcommand peaks_subcommand();
 Subcommand theory_subcommand();
 

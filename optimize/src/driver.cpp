@@ -11,6 +11,7 @@
 #include <fstream>
 #include <sstream>
 #include <fmt/format.h>
+#include "driver_parts.hpp"
 #include "optimize/sph_evaluator.hpp"
 #include "optimize/study.hpp"
 #include "sph/io.hpp"
@@ -21,7 +22,7 @@ namespace optimize {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-namespace {
+namespace detail {
 
 using studies::hms;
 
@@ -38,7 +39,7 @@ json brief(const Evaluations& ev, const EvaluationRecord& rec) {
   const json full = to_json(rec);
   json j = json::object();
   for (const char* k : {"n", "kind", "fidelity", "family", "params", "dims", "status", "material", "seconds", "label",
-                        "reason", "scene_hashes", "baffles", "parts", "notes", "constraints"})
+                        "reason", "scene_hashes", "baffles", "parts", "notes", "constraints", "guarded"})
     if (full.contains(k)) j[k] = full[k];
   if (const auto sc = ev.score_of(rec)) {
     j["objective"] = sc->value;
@@ -48,64 +49,6 @@ json brief(const Evaluations& ev, const EvaluationRecord& rec) {
   return j;
 }
 
-struct Tracker {
-  const OptimizationStudy* st = nullptr;
-  const StudyRunOptions* opt = nullptr;
-  Evaluations* ev = nullptr;
-  std::chrono::steady_clock::time_point t0 = std::chrono::steady_clock::now();
-  int search_fresh = 0;
-  double search_fresh_s = 0.0;
-  int runs = 0, budget = 0;
-  double after_planned = 0.0;   // runs planned after the search (comparisons, re-runs), in search-run units
-  double after_done = 0.0;
-  double fine_cost = 1.0;
-  const EvaluationRecord* best = nullptr;
-
-  double elapsed() const { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); }
-
-  void log(const std::string& line) const {
-    if (opt->log) opt->log(line);
-  }
-
-  void status() const {
-    if (!opt->status) return;
-    const double per = search_fresh > 0 ? search_fresh_s / search_fresh : NAN;
-    const double left = per * (std::max(0, budget - runs) + std::max(0.0, after_planned - after_done));
-    const std::string b = best ? fmt::format("{:.4f}", ev->objective_of(*best)) : "-";
-    opt->status(fmt::format("evaluation {} of {}, best {}, {} elapsed, ~{} left at most", runs, budget, b,
-                            hms(elapsed()), hms(left)));
-  }
-
-  void record(const Evaluations::Result& r) {
-    const EvaluationRecord& rec = *r.record;
-    if (r.fresh && r.ran && rec.fidelity == Fidelity::search) {
-      ++search_fresh;
-      search_fresh_s += rec.seconds;
-    }
-    const std::string& kind = rec.kind;
-    if (kind != "design" && !(kind == "reference" && rec.fidelity == Fidelity::search))
-      after_done += rec.fidelity == Fidelity::fine ? fine_cost : 1.0;
-    std::string what;
-    if (rec.status == Status::ok) {
-      const auto sc = ev->score_of(rec);
-      what = !sc ? "completed" : fmt::format("objective {:.4f}", sc->value);
-    } else {
-      what = fmt::format("{}: {}", to_string(rec.status), rec.reason.value_or(""));
-    }
-    const std::string how = !r.ran             ? ""
-                            : rec.same_run_as ? fmt::format(" (the run of journal entry {})", *rec.same_run_as)
-                            : r.fresh         ? fmt::format(" ({})", hms(rec.seconds))
-                                              : " (journal)";
-    if (kind == "design") return;  // the search progress prints these with its counter
-    const std::string who = kind == "reference" ? "bare tank" : kind == "fine" ? "re-run" : "compare";
-    std::string label = rec.label.value_or("");
-    const std::string ptext = params_text(rec);
-    if (!ptext.empty()) label += (label.empty() ? "" : " ") + ptext;
-    log(fmt::format("{} at the {} dx{}{}: {}{}", who, to_string(rec.fidelity), label.empty() ? "" : ": ", label,
-                    what, how));
-    status();
-  }
-};
 
 void absolutise(YAML::Node doc, const fs::path& base_dir) {
   auto fix = [&](YAML::Node n) {
@@ -249,12 +192,6 @@ FineStage rerun_fine(const OptimizationStudy& st, const SearchOutcome& so, Evalu
   return out;
 }
 
-// Solver runs and time over the whole journal (every session).
-struct Spent {
-  int runs = 0, invalid = 0, failed = 0;
-  double solver_seconds = 0.0;
-};
-
 Spent spent_of(const Journal& journal) {
   Spent sp;
   for (const auto& e : journal.entries()) {
@@ -358,25 +295,24 @@ json summary_json(const OptimizationStudy& st, const Journal& journal, const Eva
   return summary;
 }
 
-// best.yaml: the best design as a scene, at the fine dx when it was re-run there.
-void write_best_yaml(const OptimizationStudy& st, const Evaluations& ev, const Stages& sg, const fs::path& file) {
-  const EvaluationRecord& best = *sg.search.best;
-  const auto& reruns = sg.fine.reruns;
-  const bool at_fine = !reruns.empty() && reruns[0].second->status == Status::ok;
-  YAML::Node doc = st.plan.scene_document(layout_of(best).baffles, at_fine ? Fidelity::fine : Fidelity::search, 0);
+// A design as a scene file: at the fine dx when its fine re-run completed.
+void write_design_yaml(const OptimizationStudy& st, const Evaluations& ev, const EvaluationRecord& design,
+                       const EvaluationRecord* fine, const std::string& title, const fs::path& file) {
+  const bool at_fine = fine && fine->status == Status::ok;
+  YAML::Node doc = st.plan.scene_document(layout_of(design).baffles, at_fine ? Fidelity::fine : Fidelity::search, 0);
   if (st.run_output) doc["output"] = YAML::Clone(st.run_output);
   else doc.remove("output");
-  doc["name"] = st.name + "-best";
+  doc["name"] = st.name + "-" + file.stem().string();
   absolutise(doc, st.plan.base_dir);
   YAML::Emitter e;
   e << doc;
-  std::string head = fmt::format("# Best design of optimization study {} ({}), journal entry {}\n", st.name,
-                                 st.file.string(), best.n);
-  head += fmt::format("# family {}: {}\n", best.family, params_text(best));
-  head += fmt::format("# objective {:.4f} at the search dx {} (the bare tank scores 1)", ev.objective_of(best), st.plan.search_dx);
-  if (at_fine) head += fmt::format("; {:.4f} at the fine dx {}", ev.objective_of(*reruns[0].second), st.plan.fine_dx);
-  head += fmt::format("\n# material {:.5g} m^2/m, {:.4g} m of plate\n", best.material.area, best.material.length);
-  head += "# slosh run best.yaml --out DIR\n";
+  std::string head = fmt::format("# {} of {} study {} ({}), journal entry {}\n", title,
+                                 st.tradeoff ? "trade-off" : "optimization", st.name, st.file.string(), design.n);
+  head += fmt::format("# family {}: {}\n", design.family, params_text(design));
+  head += fmt::format("# objective {:.4f} at the search dx {} (the bare tank scores 1)", ev.objective_of(design), st.plan.search_dx);
+  if (at_fine) head += fmt::format("; {:.4f} at the fine dx {}", ev.objective_of(*fine), st.plan.fine_dx);
+  head += fmt::format("\n# material {:.5g} m^2/m, {:.4g} m of plate\n", design.material.area, design.material.length);
+  head += fmt::format("# slosh run {} --out DIR\n", file.filename().string());
   sph::io::write_text_atomic(file, head + e.c_str() + "\n");
 }
 
@@ -463,7 +399,9 @@ double planned_after_search(const OptimizationStudy& st, double fine_cost) {
   return static_cast<double>(st.compare.size()) + fine_runs * fine_cost;
 }
 
-}  // namespace
+}  // namespace detail
+
+using namespace detail;
 
 json run_study(const OptimizationStudy& st, const StudyRunOptions& opt) {
   studies::prepare_output_dir(opt.out);
@@ -502,7 +440,8 @@ json run_study(const OptimizationStudy& st, const StudyRunOptions& opt) {
   const Spent sp = spent_of(journal);
   json summary = summary_json(st, journal, ev, tr, sg, sp);
   if (sg.search.best) {
-    write_best_yaml(st, ev, sg, opt.out / "best.yaml");
+    write_design_yaml(st, ev, *sg.search.best,
+                      sg.fine.reruns.empty() ? nullptr : sg.fine.reruns[0].second, "Best design", opt.out / "best.yaml");
     summary["best_scene"] = (opt.out / "best.yaml").string();
   }
   sph::io::write_text_atomic(opt.out / "summary.json", summary.dump(2) + "\n");

@@ -63,6 +63,7 @@ json to_json(const EvaluationRecord& r) {
   put(j, "per_excitation", r.per_excitation);
   j["value"] = r.value ? json(*r.value) : json(nullptr);
   j["seconds"] = r.seconds;
+  put(j, "guarded", r.guarded);
   put(j, "finished", r.finished);
   put(j, "same_run_as", r.same_run_as);
   return j;
@@ -96,6 +97,7 @@ EvaluationRecord record_from_json(const json& j) {
   r.per_excitation = get_optional<NamedValues>(j, "per_excitation");
   r.value = get_optional<double>(j, "value");
   r.seconds = j.value("seconds", 0.0);
+  r.guarded = get_optional<long>(j, "guarded");
   r.finished = get_optional<std::string>(j, "finished");
   r.same_run_as = get_optional<int>(j, "same_run_as");
   return r;

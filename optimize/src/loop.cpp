@@ -117,6 +117,7 @@ Outcome outcome_of_record(const EvaluationRecord& same) {
   o.parts = parts_of(same);
   o.scene_hashes = same.scene_hashes.value_or(std::vector<std::string>{});
   o.notes = same.notes;
+  o.guarded = same.guarded;
   return o;
 }
 
@@ -169,6 +170,7 @@ void Evaluations::record_outcome(EvaluationRecord& rec, const Outcome& o, bool r
   if (!o.reason.empty()) rec.reason = o.reason;
   rec.parts = o.parts;
   rec.notes = o.notes;
+  rec.guarded = o.guarded;
   rec.seconds = reused ? 0.0 : o.seconds;
   rec.finished = now_utc();
   rec.objective.reset();

@@ -37,6 +37,13 @@ studies::PeakSummary baffle_load_peaks(const studies::History& loads, const std:
 
 }  // namespace
 
+double phase_snapshot_time(const geometry::Scene& scene) {
+  const double T = studies::excitation_period(scene);
+  if (T <= 0) return 0.0;
+  const double k = std::floor((scene.time.end - 0.75 * T) / T + 1e-9);
+  return k < 0 ? 0.0 : k * T + 0.75 * T;
+}
+
 Parts measure_run(const studies::RunResult& r, const geometry::Scene& scene, const std::string& exc, bool filtered,
                   std::vector<std::string>& notes) {
   Parts parts;
@@ -119,8 +126,10 @@ Outcome SphEvaluator::evaluate(const Layout& layout, Fidelity f) {
     studies::RunOptions ro;
     ro.progress = false;
     ro.snapshots = false;
-    if (!runs_dir_.empty() && (keep_ == "all" || (keep_ == "fine" && f == Fidelity::fine)))
+    if (!runs_dir_.empty() && (keep_ == "all" || (keep_ == "fine" && f == Fidelity::fine))) {
       ro.out = runs_dir_ / fmt::format("{}_{}", to_string(f), hash);
+      if (const double t = phase_snapshot_time(sc[e]); t > 0) ro.snapshot_at = {t};
+    }
     ++solver_calls_;
     const studies::RunResult r = runner_(sc[e], ro);
     o.seconds += r.wall_seconds;
@@ -130,6 +139,8 @@ Outcome SphEvaluator::evaluate(const Layout& layout, Fidelity f) {
       o.parts.clear();
       return o;
     }
+    if (r.summary.contains("health") && r.summary["health"].contains("guarded"))
+      o.guarded = o.guarded.value_or(0) + r.summary["health"]["guarded"].get<long>();
     const Parts p = measure_run(r, sc[e], plan_.excitation_names[e], filtered_, o.notes);
     o.parts.insert(p.begin(), p.end());
   }

@@ -62,6 +62,15 @@ YAML::Node ScenePlan::scene_document(const std::vector<geometry::BaffleSpec>& ba
   return doc;
 }
 
+bool is_tradeoff_file(const fs::path& file) {
+  try {
+    const YAML::Node root = YAML::LoadFile(file.string());
+    return root.IsMap() && static_cast<bool>(root["optimization"]) && static_cast<bool>(root["tradeoff"]);
+  } catch (const YAML::Exception&) {
+    return false;
+  }
+}
+
 bool is_optimization_file(const fs::path& file) {
   try {
     const YAML::Node root = YAML::LoadFile(file.string());
@@ -178,7 +187,7 @@ YAML::Node load_root(const Reader& rd, const fs::path& file, const std::vector<s
   if (!root.IsMap()) rd.fail("expected a map with the keys of an optimization study (docs/optimize.md)");
   rd.keys(root, "", {"optimization", "description", "base", "resolution", "time", "fine_time", "search_scene",
                      "fine_scene", "excitations",
-                     "objective", "design", "constraints", "optimizer", "penalty", "compare", "output"});
+                     "objective", "design", "constraints", "optimizer", "penalty", "compare", "output", "tradeoff"});
   return root;
 }
 
@@ -279,11 +288,16 @@ void read_levels(const Reader& rd, const YAML::Node& root, ScenePlan& plan) {
 
 void read_excitations(const Reader& rd, const YAML::Node& root, OptimizationStudy& st) {
   ScenePlan& plan = st.plan;
-  if (root["excitations"]) {
-    const YAML::Node ex = root["excitations"];
-    if (!ex.IsSequence() || ex.size() == 0) rd.fail(fmt::format("excitations = {}: expected a non-empty list", Reader::show(ex)));
+  // A trade-off may list its excitations under tradeoff: (the same keys).
+  const bool in_tradeoff = root["tradeoff"] && root["tradeoff"].IsMap() && root["tradeoff"]["excitations"];
+  if (in_tradeoff && root["excitations"])
+    rd.fail("tradeoff.excitations: the excitations are given twice (also as 'excitations'); keep one");
+  const std::string key = in_tradeoff ? "tradeoff.excitations" : "excitations";
+  if (root["excitations"] || in_tradeoff) {
+    const YAML::Node ex = in_tradeoff ? root["tradeoff"]["excitations"] : root["excitations"];
+    if (!ex.IsSequence() || ex.size() == 0) rd.fail(fmt::format("{} = {}: expected a non-empty list", key, Reader::show(ex)));
     for (std::size_t i = 0; i < ex.size(); ++i) {
-      const std::string where = fmt::format("excitations[{}]", i);
+      const std::string where = fmt::format("{}[{}]", key, i);
       rd.keys(ex[i], where, {"name", "weight", "motion"});
       if (!ex[i]["name"]) rd.fail(where + ": missing 'name'");
       const std::string nm = rd.text(ex[i]["name"], where + ".name");
@@ -571,6 +585,62 @@ void check_feasible(const Reader& rd, const OptimizationStudy& st) {
   }
 }
 
+// The trade-off's material budgets: numbers (m^2/m) or compared cases'
+// names, as a list or as {from, to, points} (evenly spaced). The study's
+// feasibility check then runs under the largest budget.
+void read_tradeoff(const Reader& rd, const YAML::Node& root, OptimizationStudy& st) {
+  if (!root["tradeoff"]) return;
+  const YAML::Node t = root["tradeoff"];
+  if (!t.IsMap()) rd.fail(fmt::format("tradeoff = {}: expected a map (material, excitations, fine)", Reader::show(t)));
+  rd.keys(t, "tradeoff", {"material", "excitations", "fine"});
+  if (root["constraints"] && root["constraints"]["material_area"])
+    rd.fail("constraints.material_area: a trade-off sweeps the material budget (tradeoff.material); remove it");
+  TradeoffSpec spec;
+  auto budget = [&](const YAML::Node& v, const std::string& key) -> Budget {
+    if (v.IsScalar() && !v.Scalar().empty() && std::isalpha(static_cast<unsigned char>(v.Scalar()[0]))) {
+      for (const auto& cc : st.compare)
+        if (cc.name == v.Scalar()) return {cc.name, material_of(cc.layout).area};
+      rd.fail(fmt::format("{} = '{}': neither a number (m^2/m) nor a case of compare.cases", key, v.Scalar()));
+    }
+    const double x = rd.number(v, key);
+    rd.positive(x, key);
+    return {fmt::format("{:.4g}", x), x};
+  };
+  const YAML::Node m = t["material"];
+  if (!m) rd.fail("tradeoff.material: missing (a list of budgets in m^2/m or case names, or {from, to, points})");
+  if (m.IsSequence()) {
+    if (m.size() == 0) rd.fail("tradeoff.material = []: give at least one budget");
+    for (std::size_t i = 0; i < m.size(); ++i) spec.budgets.push_back(budget(m[i], fmt::format("tradeoff.material[{}]", i)));
+  } else if (m.IsMap()) {
+    rd.keys(m, "tradeoff.material", {"from", "to", "points"});
+    if (!m["from"] || !m["to"] || !m["points"]) rd.fail("tradeoff.material: a range needs from, to and points");
+    const Budget a = budget(m["from"], "tradeoff.material.from"), b = budget(m["to"], "tradeoff.material.to");
+    const int n = rd.integer(m["points"], "tradeoff.material.points");
+    if (n < 2 || n > 50) rd.fail(fmt::format("tradeoff.material.points = {}: must be in [2, 50]", n));
+    if (!(b.area > a.area))
+      rd.fail(fmt::format("tradeoff.material: to ({} = {:.5g}) must be above from ({} = {:.5g})", b.label, b.area, a.label, a.area));
+    for (int i = 0; i < n; ++i) {
+      if (i == 0) spec.budgets.push_back(a);
+      else if (i == n - 1) spec.budgets.push_back(b);
+      else {
+        const double x = a.area + (b.area - a.area) * i / (n - 1);
+        spec.budgets.push_back({fmt::format("{:.4g}", x), x});
+      }
+    }
+  } else {
+    rd.fail(fmt::format("tradeoff.material = {}: expected a list or {{from, to, points}}", Reader::show(m)));
+  }
+  std::sort(spec.budgets.begin(), spec.budgets.end(), [](const Budget& x, const Budget& y) { return x.area < y.area; });
+  for (std::size_t i = 1; i < spec.budgets.size(); ++i)
+    if (spec.budgets[i].area <= spec.budgets[i - 1].area * (1 + 1e-9))
+      rd.fail(fmt::format("tradeoff.material: budgets {} and {} are the same ({:.5g} m^2/m)", spec.budgets[i - 1].label,
+                          spec.budgets[i].label, spec.budgets[i].area));
+  if (t["fine"]) spec.fine = rd.word(t["fine"], "tradeoff.fine", {"budgets", "front", "none"});
+  if (st.plan.fine_dx == 0.0) spec.fine = "none";
+  st.constraints.material_area = spec.budgets.back().area;
+  st.tradeoff = spec;
+}
+
 void read_output(const Reader& rd, const YAML::Node& root, OptimizationStudy& st) {
   if (root["output"]) {
     rd.keys(root["output"], "output", {"keep_runs"});
@@ -597,6 +667,7 @@ OptimizationStudy load_optimization_study(const fs::path& file, const std::vecto
   read_design(rd, root, st);
   read_compare(rd, root, st);
   read_constraints(rd, root, st);
+  read_tradeoff(rd, root, st);
   read_optimizer(rd, root, st);
   read_penalty(rd, root, st);
   check_feasible(rd, st);

@@ -1,4 +1,5 @@
 #pragma once
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -36,6 +37,7 @@ struct Outcome {
   double seconds = 0.0;             // solver wall time
   std::vector<std::string> scene_hashes;
   std::vector<std::string> notes;   // e.g. a quantity with no impact peak, measured by its maximum
+  std::optional<long> guarded;      // particles the solid guard moved (docs/solver.md), all excitations; when known
 };
 
 class Evaluator {

@@ -44,6 +44,7 @@ struct EvaluationRecord {
   std::optional<NamedValues> ratios, per_excitation;
   std::optional<double> value;                 // what the optimizer saw
   double seconds = 0.0;
+  std::optional<long> guarded;                 // particles the solid guard moved in the run, when known
   std::optional<std::string> finished;         // UTC time the run ended
   std::optional<int> same_run_as;              // n of the record whose run this one reuses
 };

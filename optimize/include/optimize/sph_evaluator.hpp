@@ -47,6 +47,12 @@ class SphEvaluator : public Evaluator {
 // Mean impact peaks of the low-pass filtered histories when `filtered`, of
 // the raw ones otherwise. A history with no impact peak (a quiet record)
 // counts its largest value after T/4 instead, and says so in notes.
+// When a kept run's particle snapshot for reports is taken: 3T/4 into the
+// last whole period the run reaches (the paper's phase of Figures 6-10,
+// 3T + 3T/4, needs 3.75 T of simulated time; a 3.2 T search run gets
+// 2T + 3T/4). 0 when the scene has no period or is shorter than 3T/4.
+double phase_snapshot_time(const geometry::Scene& scene);
+
 Parts measure_run(const studies::RunResult& r, const geometry::Scene& scene, const std::string& excitation,
                   bool filtered, std::vector<std::string>& notes);
 

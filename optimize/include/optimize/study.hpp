@@ -1,6 +1,7 @@
 #pragma once
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 #include <nlohmann/json.hpp>
@@ -56,6 +57,19 @@ struct CompareCase {
   Layout layout;                   // plates from a parse at the finer dx
 };
 
+// A trade-off (docs/tradeoff.md): the same study searched under each of
+// several material budgets, its designs placed on a material-score plane.
+struct Budget {
+  std::string label;     // a compared case's name, or the number as given
+  double area = 0.0;     // m^2/m
+};
+struct TradeoffSpec {
+  std::vector<Budget> budgets;     // ascending
+  // Which designs are re-run at the fine dx: the recommended design of each
+  // budget ("budgets"), every design on the front ("front"), or none.
+  std::string fine = "budgets";
+};
+
 struct OptimizationStudy {
   std::string name, description;
   std::filesystem::path file;
@@ -73,6 +87,7 @@ struct OptimizationStudy {
   std::vector<CompareCase> compare;
   std::string keep_runs = "fine";  // none | fine | all: which runs write their folders under DIR/runs
   YAML::Node run_output;           // the base scene's output keys (best.yaml keeps its snapshots)
+  std::optional<TradeoffSpec> tradeoff;   // a trade-off study; constraints.material_area is then its largest budget
 };
 
 // Read, override (--set key.path=value, as for scenes) and check a study,
@@ -82,8 +97,10 @@ struct OptimizationStudy {
 OptimizationStudy load_optimization_study(const std::filesystem::path& file,
                                           const std::vector<std::string>& overrides = {});
 
-// Whether a YAML file is an optimization study (top-level key 'optimization').
+// Whether a YAML file is an optimization study (top-level key 'optimization'),
+// and whether it is a trade-off (also 'tradeoff').
 bool is_optimization_file(const std::filesystem::path& file);
+bool is_tradeoff_file(const std::filesystem::path& file);
 
 struct StudyRunOptions {
   std::filesystem::path out;
@@ -96,5 +113,11 @@ struct StudyRunOptions {
 // Run a study to the end, or resume it from DIR/journal.jsonl, and write
 // DIR/best.yaml, DIR/summary.json, DIR/summary.csv. Returns the summary.
 nlohmann::json run_study(const OptimizationStudy& study, const StudyRunOptions& opt);
+
+// Run a trade-off study (study.tradeoff set) to the end, or resume it from
+// DIR/journal.jsonl: the search under each budget, the compared designs, the
+// fine re-runs; writes DIR/front.csv, front.json, designs.csv, summary.json
+// and DIR/recommended/<budget>.yaml. Returns front.json's content.
+nlohmann::json run_tradeoff(const OptimizationStudy& study, const StudyRunOptions& opt);
 
 }  // namespace optimize

@@ -14,6 +14,10 @@ struct RunOptions {
   std::filesystem::path out;      // output folder; empty = write nothing (in-process use)
   bool progress = true;           // progress on stderr: a line redrawn on a terminal, plain lines to a file or pipe
   bool snapshots = true;          // honour output.snapshot_every
+  // Extra snapshots, each at the first step at or after its time, written as
+  // snapshots/at_<t>.vtp (a report's picture at a chosen phase, e.g. 3T/4 of
+  // the last whole period). Output only: not part of the scene or its hash.
+  std::vector<double> snapshot_at;
 };
 
 // The sampled histories of one run, kept in memory for peak statistics.

@@ -3,6 +3,7 @@
 #include <omp.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -205,6 +206,7 @@ class SceneRun {
     out_.probes = std::make_unique<sph::io::SeriesWriter>(opt_.out / "probes.csv", r_.probes.names);
     out_.gauges = std::make_unique<sph::io::SeriesWriter>(opt_.out / "gauges.csv", r_.gauges.names);
     out_.loads = std::make_unique<sph::io::SeriesWriter>(opt_.out / "loads.csv", r_.loads.names);
+    if (!opt_.snapshot_at.empty()) fs::create_directories(opt_.out / "snapshots");
     if (snaps_) {
       fs::create_directories(opt_.out / "snapshots");
       out_.pvd = std::make_unique<sph::io::PvdWriter>(opt_.out / "snapshots" / "particles.pvd");
@@ -230,6 +232,12 @@ class SceneRun {
       out_.pvd->add(solver_.time(), stem + ".vtp");
     }
     if (want_csv_) sph::io::write_particles_csv(dir / (stem + ".csv"), solver_.fluid(), solver_.walls(), kinds_);
+  }
+
+  // A snapshot at a requested time (RunOptions::snapshot_at), named by that time.
+  void phase_snapshot(double at) {
+    const fs::path file = opt_.out / "snapshots" / fmt::format("at_{:.4f}.vtp", at);
+    sph::io::write_vtp(file, solver_.fluid(), solver_.walls(), kinds_, solver_.time());
   }
 
   // Samples the measurements; a non-finite value is not recorded: it is an
@@ -321,6 +329,9 @@ std::optional<sph::HealthIssue> SceneRun::march() {
   std::optional<sph::HealthIssue> issue = sample();
   next_sample += probe_every;
   if (snaps_) { snapshot(); next_snap += snap_every; }
+  std::vector<double> phase_times = opt_.out.empty() ? std::vector<double>{} : opt_.snapshot_at;
+  std::sort(phase_times.begin(), phase_times.end());
+  std::size_t next_phase = 0;
   const int health_every = std::max(1, solver_.problem().health_every);
   while (solver_.time() < t_end - tiny) {
     solver_.step();
@@ -339,6 +350,8 @@ std::optional<sph::HealthIssue> SceneRun::march() {
       snapshot();
       while (next_snap <= solver_.time() + tiny) next_snap += snap_every;
     }
+    while (next_phase < phase_times.size() && solver_.time() >= phase_times[next_phase] - tiny)
+      phase_snapshot(phase_times[next_phase++]);
     if (progress.mode != Progress::Mode::off) {
       const double el = elapsed();
       if (el >= progress.next_wall ||
