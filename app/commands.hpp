@@ -1,6 +1,8 @@
 #pragma once
+#include <filesystem>
 #include <string>
 #include <vector>
+#include "geometry/layout.hpp"
 #include "geometry/scene.hpp"
 
 namespace slosh {
@@ -22,6 +24,15 @@ int cmd_validate(const ValidateArgs& a);
 // A scene file, or one case of a study file, with key=value overrides applied.
 geometry::Scene load_scene_or_case(const std::string& file, const std::string& case_name,
                                    const std::vector<std::string>& overrides);
+
+// Pictures for reports (slosh draw's two kinds): a scene's layout to scale,
+// and a particle snapshot (.vtp or particle .csv) coloured by pressure
+// (prange "lo:hi" in Pa, or "" for 0 to the maximum). Each returns what its
+// caption needs: the plates' material, the snapshot's time (NaN if unknown).
+geometry::Material draw_layout_png(const geometry::Scene& scene, const std::filesystem::path& out, int width = 1400,
+                                   bool particles = false);
+double draw_snapshot_png(const std::filesystem::path& snapshot, const std::filesystem::path& out, int width = 1400,
+                         const std::string& prange = "", const std::string& title = "");
 
 // Source tree root (for default scene paths), from SLOSH_ROOT or the build.
 std::string source_root();

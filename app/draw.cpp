@@ -268,23 +268,31 @@ void add_probe_layer(Script& S, const LayoutFrame& f, const geometry::Scene& sc,
   layers.plots.push_back("$probes using 1:2 with points pt 7 ps 1.6 lc rgb '#e00000'");
 }
 
-int draw_layout(const DrawArgs& a) {
-  const geometry::Scene sc = load_scene_or_case(a.scene, a.case_name, a.overrides);
-  const fs::path out = a.out;
+}  // namespace
+
+geometry::Material draw_layout_png(const geometry::Scene& sc, const fs::path& out, int width, bool particles) {
   check_png(out);
-  const LayoutFrame f = layout_frame(sc, a.width);
+  const LayoutFrame f = layout_frame(sc, width);
   const geometry::Material m = geometry::material(sc);
   Script S;
   layout_preamble(S, f, out, sc, m);
   draw_tank(S, f, sc);
-  for (const auto& b : sc.baffles) draw_baffle(S, f, b, a.particles);
+  for (const auto& b : sc.baffles) draw_baffle(S, f, b, particles);
   PointLayers layers;
-  if (a.particles) add_particle_layers(S, f, sc, layers);
+  if (particles) add_particle_layers(S, f, sc, layers);
   add_probe_layer(S, f, sc, layers);
   const std::string script = layers.data + S.text() + "plot " +
                              fmt::format("{}", fmt::join(layers.plots, ", \\\n     ")) + "\nunset output\n";
   studies::run_gnuplot(script, out);
-  std::printf("%s: %s (%zu baffles, plates %.5f m^2/m, %.4g m)\n", sc.name.c_str(), out.c_str(), sc.baffles.size(),
+  return m;
+}
+
+namespace {
+
+int draw_layout(const DrawArgs& a) {
+  const geometry::Scene sc = load_scene_or_case(a.scene, a.case_name, a.overrides);
+  const geometry::Material m = draw_layout_png(sc, a.out, a.width, a.particles);
+  std::printf("%s: %s (%zu baffles, plates %.5f m^2/m, %.4g m)\n", sc.name.c_str(), a.out.c_str(), sc.baffles.size(),
               m.area, m.length);
   return 0;
 }
@@ -426,13 +434,15 @@ std::string snapshot_data(const Snapshot& s) {
   return data + "EOD\n";
 }
 
-int draw_snapshot(const DrawArgs& a) {
-  const fs::path file = a.snapshot, out = a.out;
+}  // namespace
+
+double draw_snapshot_png(const fs::path& file, const fs::path& out, int width, const std::string& prange,
+                         const std::string& title) {
   check_png(out);
   const Snapshot s = file.extension() == ".csv" ? read_csv(file) : read_vtp(file);
   if (s.x.empty()) throw std::runtime_error(fmt::format("{}: no particles", file.string()));
-  const SnapshotFrame f = snapshot_frame(s, a.width);
-  const auto [lo, hi] = colour_range(a.prange, f.pmax);
+  const SnapshotFrame f = snapshot_frame(s, width);
+  const auto [lo, hi] = colour_range(prange, f.pmax);
   std::string script = snapshot_data(s);
   script += fmt::format("set terminal pngcairo size {},{} noenhanced font ',11'\n", f.width, f.height);
   script += "set output " + gnuplot_string(gnuplot_part_path(out).string()) + "\n";
@@ -442,14 +452,23 @@ int draw_snapshot(const DrawArgs& a) {
             "6 '#f46d43', 7 '#d73027', 8 '#a50026')\n";
   script += fmt::format("set cbrange [{}:{}]\nset cblabel 'p [Pa]'\n", lo, hi);
   const std::string when = std::isnan(s.t) ? std::string() : fmt::format(", t = {:.4f} s", s.t);
-  script += "set title " + gnuplot_string(fmt::format("{}{}  ({} particles; walls grey, baffles black)", file.filename().string(),
+  const std::string head = title.empty() ? file.filename().string() : title;
+  script += "set title " + gnuplot_string(fmt::format("{}{}  ({} particles; walls grey, baffles black)", head,
                                           when, s.x.size())) + "\n";
   script += fmt::format(
       "plot $solid using 1:2:($3 == 1 ? 0x9e9e9e : 0x202020) with points pt 7 ps {0} lc rgb variable, \\\n"
       "     $fluid using 1:2:3 with points pt 7 ps {0} lc palette\nunset output\n",
       f.point_size);
   studies::run_gnuplot(script, out);
-  std::printf("%s: %s (%zu particles%s)\n", file.c_str(), out.c_str(), s.x.size(), when.c_str());
+  return s.t;
+}
+
+namespace {
+
+int draw_snapshot(const DrawArgs& a) {
+  const double t = draw_snapshot_png(a.snapshot, a.out, a.width, a.prange, "");
+  std::printf("%s: %s%s\n", a.snapshot.c_str(), a.out.c_str(),
+              std::isnan(t) ? "" : fmt::format(" (t = {:.4f} s)", t).c_str());
   return 0;
 }
 

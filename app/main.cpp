@@ -25,6 +25,7 @@ std::vector<slosh::Subcommand> subcommands() {
 }  // namespace
 
 int main(int argc, char** argv) {
+  slosh::set_command_line(argc, argv);
   CLI::App app{"slosh: 2D SPH sloshing in rolling tanks, and baffle design"};
   app.require_subcommand(1);
   int threads = 0;

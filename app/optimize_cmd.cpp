@@ -5,9 +5,11 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <stdexcept>
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 #include "optimize/study.hpp"
+#include "subcommand.hpp"
 
 namespace slosh {
 
@@ -30,6 +32,7 @@ int cmd_optimize(const OptimizeArgs& a) {
   bool status_shown = false;
   optimize::StudyRunOptions opt;
   opt.out = a.out;
+  opt.command = command_line();
   opt.log = [&](const std::string& line) {
     if (status_shown) {
       std::fprintf(stderr, "\r\033[K");

@@ -33,3 +33,26 @@ Subcommand optimize_subcommand() {
 }
 
 }  // namespace slosh
+
+namespace slosh {
+
+namespace {
+std::string& command_line_text() {
+  static std::string text;
+  return text;
+}
+}  // namespace
+
+void set_command_line(int argc, char** argv) {
+  std::string& s = command_line_text();
+  s.clear();
+  for (int i = 0; i < argc; ++i) {
+    const std::string w = i == 0 ? std::string("slosh") : std::string(argv[i]);
+    if (!s.empty()) s += ' ';
+    s += w.find_first_of(" \t'\"") == std::string::npos ? w : "'" + w + "'";
+  }
+}
+
+const std::string& command_line() { return command_line_text(); }
+
+}  // namespace slosh

@@ -48,6 +48,11 @@ Subcommand tradeoff_subcommand();
 Subcommand peaks_subcommand();
 Subcommand theory_subcommand();
 
+// The command line as typed (argv joined, words with spaces quoted), for the
+// provenance a command writes into its outputs; set once by main.
+void set_command_line(int argc, char** argv);
+const std::string& command_line();
+
 // The options several subcommands share, each spelled once. The help text
 // is the usual one unless a subcommand says more.
 CLI::Option* add_out_option(CLI::App& sub, std::string& out, const std::string& help);  // --out, required

@@ -37,6 +37,7 @@ int cmd_tradeoff(const TradeoffArgs& a) {
   bool status_shown = false;
   optimize::StudyRunOptions opt;
   opt.out = a.out;
+  opt.command = command_line();
   opt.log = [&](const std::string& line) {
     if (status_shown) {
       std::fprintf(stderr, "\r\033[K");

@@ -13,7 +13,7 @@ stamp() { date +%s; }
 
 t0=$(stamp)
 packages=(build-essential cmake pkg-config libnlopt-cxx-dev libeigen3-dev libyaml-cpp-dev catch2
-          libcli11-dev libfmt-dev nlohmann-json3-dev gnuplot-nox)
+          libcli11-dev libfmt-dev nlohmann-json3-dev gnuplot-nox libxml2-utils)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
@@ -48,8 +48,10 @@ case "$mode" in
     out=out/quick
     ./build/release/app/slosh --threads "$jobs" optimize studies/optimize/quick.yaml --out "$out"
     ./build/release/app/slosh draw "$out/best.yaml" --out "$out/best_layout.png"
+    ./build/release/app/slosh report "$out" --html
     took[run]=$(( $(stamp) - t0 ))
     echo
+    echo "the report to open: $root/$out/report/index.html (pictures and CSV tables beside it)"
     echo "outputs in $root/$out:"
     echo "  summary.json, summary.csv   every design scored, the best, the paper's cases 13 and 19 beside them"
     echo "  journal.jsonl               every run of the search (rerunning the command resumes from it)"

@@ -3,7 +3,10 @@
 // through the journal, so a killed study started again replays to the point
 // where it stopped and carries on.
 #include <algorithm>
+#include <omp.h>
+
 #include <chrono>
+#include <ctime>
 #include <cmath>
 #include <map>
 #include <memory>
@@ -15,6 +18,7 @@
 #include "optimize/sph_evaluator.hpp"
 #include "optimize/study.hpp"
 #include "sph/io.hpp"
+#include "studies/build_info.hpp"
 #include "studies/run.hpp"
 
 namespace optimize {
@@ -102,6 +106,13 @@ void log_start(const OptimizationStudy& st, const Journal& journal, bool other_v
       tr.log(fmt::format("note: the start point of {} is infeasible ({} = {:.3g}: {})", st.spaces[i].family, w->name,
                          w->value, w->detail));
   }
+}
+
+json provenance(const StudyRunOptions& opt) {
+  const std::time_t now = std::time(nullptr);
+  char when[32];
+  std::strftime(when, sizeof when, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
+  return {{"command", opt.command}, {"build", studies::build_id()}, {"finished", when}, {"threads", omp_get_max_threads()}};
 }
 
 // The search's progress line for one evaluation.
@@ -268,6 +279,7 @@ json summary_json(const OptimizationStudy& st, const Journal& journal, const Eva
                        {"objective_calls", sg.search.calls},
                        {"stops", sg.search.stops}};
   summary["evaluations"] = evaluations_json(journal, ev, sp);
+  summary["provenance"] = provenance(*tr.opt);
   summary["time"] = {{"solver_seconds", sp.solver_seconds},
                      {"solver_seconds_this_session", ev.fresh_seconds},
                      {"wall_seconds_this_session", tr.elapsed()}};

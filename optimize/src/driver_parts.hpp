@@ -113,4 +113,7 @@ json evaluations_json(const Journal& journal, const Evaluations& ev, const Spent
 void write_design_yaml(const OptimizationStudy& st, const Evaluations& ev, const EvaluationRecord& design,
                        const EvaluationRecord* fine, const std::string& title, const std::filesystem::path& file);
 
+// Where the outputs came from: the command, the build, the date, the threads.
+json provenance(const StudyRunOptions& opt);
+
 }  // namespace optimize::detail

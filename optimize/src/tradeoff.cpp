@@ -38,6 +38,7 @@ struct BudgetSearch {
   Budget budget;
   std::vector<std::string> searched, without_feasible;  // families
   SearchOutcome outcome;
+  std::vector<int> history;   // journal n of each completed design the search met, in its order
 };
 
 // One design on the material-score plane: a searched design or a compared one.
@@ -323,6 +324,7 @@ json run_tradeoff(const OptimizationStudy& st, const StudyRunOptions& opt) {
                            : fmt::format("; no feasible {} under it", fmt::join(bs.without_feasible, ", "))));
     if (!spaces.empty())
       bs.outcome = search(spaces, st.context, c, ev, st.optimizer, [&](const SearchProgress& p) {
+        if (p.result->record->status == Status::ok) bs.history.push_back(p.result->record->n);
         SearchProgress q = p;
         q.runs += runs_before;
         q.budget = tr.budget;
@@ -357,9 +359,11 @@ json run_tradeoff(const OptimizationStudy& st, const StudyRunOptions& opt) {
   out["budgets"] = json::array();
   for (const auto& bs : searches) {
     json b = {{"label", bs.budget.label}, {"material_area", bs.budget.area}, {"families", bs.searched},
-              {"families_without_feasible", bs.without_feasible}, {"runs", bs.outcome.runs}, {"stops", bs.outcome.stops}};
+              {"families_without_feasible", bs.without_feasible}, {"runs", bs.outcome.runs}, {"stops", bs.outcome.stops},
+              {"history", bs.history}};
     b["recommended"] = f.recommended.count(bs.budget.label) ? json(f.points[f.recommended.at(bs.budget.label)].search->n)
                                                             : json(nullptr);
+    if (f.recommended.count(bs.budget.label)) b["scene"] = "recommended/" + budget_file(bs.budget) + ".yaml";
     out["budgets"].push_back(b);
   }
   std::vector<const Point*> front_rows, design_rows;
@@ -378,7 +382,10 @@ json run_tradeoff(const OptimizationStudy& st, const StudyRunOptions& opt) {
                         {"definition",
                          "|objective at the fine dx - objective at the search dx| for a re-run design; the RMS of those "
                          "for the others (estimated); one run per design, so the run-to-run spread of impacts is not in it"}};
-  out["evaluations"] = evaluations_json(journal, ev, sp);
+  // Counts over the whole journal only: front.json is the same however many
+  // sessions it took (this session's counts are in summary.json).
+  out["evaluations"] = {{"journal_entries", journal.entries().size()}, {"solver_runs", sp.runs},
+                        {"invalid_points", sp.invalid}, {"failed_or_unstable", sp.failed}};
   out["solver_seconds"] = sp.solver_seconds;
 
   fs::create_directories(opt.out / "recommended");
@@ -394,11 +401,12 @@ json run_tradeoff(const OptimizationStudy& st, const StudyRunOptions& opt) {
   json summary = {{"study", st.name},
                   {"kind", "tradeoff"},
                   {"file", st.file.string()},
-                  {"evaluations", out["evaluations"]},
+                  {"evaluations", evaluations_json(journal, ev, sp)},
                   {"time", {{"solver_seconds", sp.solver_seconds},
                             {"solver_seconds_this_session", ev.fresh_seconds},
                             {"wall_seconds_this_session", tr.elapsed()}}},
-                  {"front", "front.json"}};
+                  {"front", "front.json"},
+                  {"provenance", provenance(opt)}};
   sph::io::write_text_atomic(opt.out / "summary.json", summary.dump(2) + "\n");
   log_tradeoff_end(st, ev, tr, f, searches, held, sp);
   return out;

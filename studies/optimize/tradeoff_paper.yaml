@@ -3,18 +3,19 @@
 # m^2/m) and case 22 (three of them, 0.0104 m^2/m), how much load the best
 # single vertical, T or double T baffle takes off the walls and the bottom of
 # the paper's resonant tank (30% filling, 8 deg, 3.357 rad/s), and where the
-# paper's own designs (cases 10-22) fall against that front.
+# paper's own vertical, T, double T and triple vertical designs (cases 10-15,
+# 19, 22) fall against that front.
 #
 #   slosh --threads 2 tradeoff studies/optimize/tradeoff_paper.yaml --out out/tradeoff_paper
 #   slosh report out/tradeoff_paper --html
 #
 # Search fidelity as the shipped optimization studies (dx 0.012, plates run as
 # 4 dx stand-ins, delta-SPH 0.1, 6 s from rest: the start-up and the first
-# three impacts), 12 runs per budget shared by the three families, one run
+# three impacts), 9 runs per budget shared by the families, one run
 # (one sample) per design. The recommended design of each budget, the bare
 # tank and the paper's recommended double T (case 19) are re-run at dx 0.008
 # (plates 3 layers thick as designed, 0.024 m); the report says whether the
-# front held. Expected wall time on 2 idle cores: about 50 minutes
+# front held. Expected wall time on 2 idle cores: about 40 minutes
 # (docs/tradeoff.md gives the measured one).
 optimization: tradeoff_paper
 description: "vertical, T or double T baffle: material against load (30% filling, 8 deg, 3.357 rad/s)"
@@ -52,13 +53,13 @@ tradeoff:
   fine: budgets
 optimizer:
   algorithm: cobyla
-  max_evals: 12
+  max_evals: 9
   xtol: 0.01
   ftol: 0.002
   initial_step: 0.25
 compare:
   study: ../paper/table4.yaml
-  cases: [case10, case11, case12, case13, case14, case15, case16, case17, case18, case19, case20, case21, case22]
+  cases: [case10, case11, case12, case13, case14, case15, case19, case22]
   fine_cases: [case19]
 output:
   keep_runs: fine

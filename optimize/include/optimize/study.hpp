@@ -104,6 +104,7 @@ bool is_tradeoff_file(const std::filesystem::path& file);
 
 struct StudyRunOptions {
   std::filesystem::path out;
+  std::string command;                                  // the command line, for the outputs' provenance
   bool sync = true;                                     // fsync each journal line
   Evaluator* evaluator = nullptr;                       // default: the SPH evaluator of the study
   std::function<void(const std::string&)> log;          // a line per evaluation and stage

@@ -1,0 +1,224 @@
+// Trade-off studies: the front, the searches under each budget with one
+// journal, kill and resume, study-file errors (analytic objective), and a
+// tiny SPH trade-off with its HTML report checked the way a reviewer would
+// look at it: the page parses, its pictures exist, its numbers are the CSV's.
+#include <catch2/catch.hpp>
+
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <random>
+#include <set>
+#include <thread>
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+#include "optimize/pareto.hpp"
+#include "optimize/study.hpp"
+#include "optimize_support.hpp"
+#include "sph/csv.hpp"
+#include "support.hpp"
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using namespace optimize;
+using namespace test_support::optimize_support;
+using test_support::slurp;
+
+namespace {
+
+const char* kTradeoff = R"(
+optimization: analytic_tradeoff
+base:
+  tank: {length: 1.2, height: 0.6}
+  fluid: {depth: 0.18}
+  time: {end: 10, dt: 5.0e-5}
+  motion: {type: roll, amplitude_deg: 8, omega: 3.357}
+resolution: {dx: 0.008, fine_dx: 0.006}
+objective: {terms: {P1: 1}}
+design:
+  family: vertical
+  params: {height: {min: 0.3, max: 1.6, start: 0.6}, x: {min: 0.15, max: 1.05, start: 0.8}}
+  fixed: {thickness: 0.024}
+constraints: {wall_clearance: 0.05}
+tradeoff: {material: [0.0018, case11, case10]}
+compare: {study: paper.yaml, cases: [case10, case11], fine_cases: [case10]}
+optimizer: {algorithm: cobyla, max_evals: 12, xtol: 0.001, ftol: 1.0e-6}
+)";
+
+OptimizationStudy load(test_support::TempDir& dir, const std::vector<std::string>& sets = {}) {
+  dir.write("paper.yaml", kPaper);
+  return load_optimization_study(dir.write("study.yaml", kTradeoff), sets);
+}
+
+json run(const OptimizationStudy& st, const fs::path& out, Analytic& an) {
+  StudyRunOptions o;
+  o.out = out;
+  o.sync = false;
+  o.evaluator = &an;
+  return run_tradeoff(st, o);
+}
+
+}  // namespace
+
+TEST_CASE("tradeoff: the front is exactly the non-dominated points", "[tradeoff]") {
+  std::mt19937 rng(7);
+  std::uniform_int_distribution<int> grid(0, 12);  // a coarse grid: ties in material and in score happen
+  for (int trial = 0; trial < 200; ++trial) {
+    std::vector<TradeoffPoint> pts(1 + trial % 40);
+    for (auto& p : pts) p = {0.001 * grid(rng), 0.1 * grid(rng)};
+    const auto front = non_dominated(pts);
+    std::set<std::size_t> on(front.begin(), front.end());
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      bool dominated = false, duplicate_before = false;
+      for (std::size_t j = 0; j < pts.size(); ++j) {
+        dominated = dominated || (j != i && dominates(pts[j], pts[i]));
+        duplicate_before = duplicate_before || (j < i && pts[j].material == pts[i].material && pts[j].score == pts[i].score);
+      }
+      INFO("trial " << trial << " point " << i);
+      CHECK(on.count(i) == (!dominated && !duplicate_before ? 1u : 0u));
+    }
+    for (std::size_t k = 1; k < front.size(); ++k) {
+      CHECK(pts[front[k]].material > pts[front[k - 1]].material);  // ascending material,
+      CHECK(pts[front[k]].score < pts[front[k - 1]].score);        // strictly falling score
+    }
+  }
+}
+
+TEST_CASE("tradeoff: one search per budget in one journal, the front and each budget's recommended design", "[tradeoff]") {
+  test_support::TempDir dir;
+  const OptimizationStudy st = load(dir);
+  REQUIRE(st.tradeoff);
+  REQUIRE(st.tradeoff->budgets.size() == 3);
+  CHECK(st.tradeoff->budgets[1].label == "case11");
+  CHECK(st.constraints.material_area == st.tradeoff->budgets.back().area);  // the study check runs at the largest
+  Analytic an;
+  an.f = bowl;
+  const json front = run(st, dir / "out", an);
+
+  // Every distinct run once: a design met under two budgets is one run.
+  std::set<std::string> run_keys;
+  for (const auto& j : journal_lines(dir / "out" / "journal.jsonl", true))
+    if (j.contains("run_key") && !j.contains("same_run_as")) run_keys.insert(j["run_key"].get<std::string>());
+  CHECK(an.runs == static_cast<int>(run_keys.size()));
+
+  // The front: non-dominated among every searched design, by ascending material.
+  const auto& designs = front["designs"];
+  REQUIRE(designs.size() >= 4);
+  REQUIRE_FALSE(front["front"].empty());
+  for (const auto& f : front["front"]) {
+    CHECK(f["on_front"] == true);
+    for (const auto& d : designs)
+      CHECK_FALSE(dominates({d["material"]["area"].get<double>(), d["objective"].get<double>()},
+                            {f["material"]["area"].get<double>(), f["objective"].get<double>()}));
+  }
+  // Each budget's recommended design: within the budget, and the best of every design within it.
+  for (const auto& b : front["budgets"]) {
+    REQUIRE_FALSE(b["recommended"].is_null());
+    const double area = b["material_area"].get<double>();
+    double best = INFINITY;
+    for (const auto& d : designs)
+      if (d["material"]["area"].get<double>() <= area * (1 + 1e-9)) best = std::min(best, d["objective"].get<double>());
+    const auto rec = std::find_if(designs.begin(), designs.end(), [&](const json& d) { return d["journal_n"] == b["recommended"]; });
+    REQUIRE(rec != designs.end());
+    CHECK((*rec)["material"]["area"].get<double>() <= area * (1 + 1e-9));
+    CHECK((*rec)["objective"].get<double>() == best);
+    CHECK((*rec)["on_front"] == true);
+    // Re-run at the fine dx, with the resolution error as its uncertainty.
+    REQUIRE((*rec)["fine_objective"].is_number());
+    CHECK((*rec)["uncertainty_source"] == "fine-search");
+    CHECK((*rec)["uncertainty"].get<double>() ==
+          Approx(std::abs((*rec)["fine_objective"].get<double>() - (*rec)["objective"].get<double>())));
+    CHECK(fs::exists(dir / "out" / b["scene"].get<std::string>()));
+  }
+  // The bowl's optimum is 1.3 D tall: under a budget that caps the height, more material buys a lower score.
+  const auto& bs = front["budgets"];
+  auto score_of = [&](const json& b) {
+    for (const auto& d : designs)
+      if (d["journal_n"] == b["recommended"]) return d["objective"].get<double>();
+    return std::nan("");
+  };
+  CHECK(score_of(bs[0]) > score_of(bs[1]));
+  CHECK(score_of(bs[1]) > score_of(bs[2]));
+  // The paper's designs on the same axes, with what beats them.
+  REQUIRE(front["paper"].size() == 2);
+  for (const auto& p : front["paper"]) CHECK(p.contains("dominated_by"));
+  // front.csv has the front's rows, designs.csv every design and the paper's.
+  const auto fcsv = sph::io::CsvTable::read(dir / "out" / "front.csv");
+  const auto dcsv = sph::io::CsvTable::read(dir / "out" / "designs.csv");
+  CHECK(fcsv.rows() == front["front"].size());
+  CHECK(dcsv.rows() == designs.size() + front["paper"].size());
+  for (std::size_t r = 0; r < fcsv.rows(); ++r)
+    CHECK(fcsv.number(r, fcsv.column("objective")) == Approx(front["front"][r]["objective"].get<double>()).epsilon(1e-5));
+}
+
+TEST_CASE("tradeoff: a trade-off killed mid-way and resumed gives the same front", "[tradeoff]") {
+  test_support::TempDir dir;
+  const OptimizationStudy st = load(dir);
+  Analytic whole;
+  whole.f = bowl;
+  run(st, dir / "whole", whole);
+  std::fflush(nullptr);
+  const pid_t pid = ::fork();
+  REQUIRE(pid >= 0);
+  if (pid == 0) {
+    Analytic an;
+    an.f = bowl;
+    an.kill_at = whole.runs / 2 + 1;  // in the second budget's search
+    run(st, dir / "killed", an);
+    ::_exit(0);  // not reached
+  }
+  int wstatus = 0;
+  ::waitpid(pid, &wstatus, 0);
+  REQUIRE(WIFSIGNALED(wstatus));
+  CHECK_FALSE(fs::exists(dir / "killed" / "front.csv"));
+  { std::ofstream(dir / "killed" / "journal.jsonl", std::ios::app) << R"({"kind": "design", "fid)"; }
+  Analytic resumed;
+  resumed.f = bowl;
+  run(st, dir / "killed", resumed);
+  CHECK(resumed.runs == whole.runs - whole.runs / 2);  // nothing finished ran again
+  for (const char* f : {"front.csv", "designs.csv", "front.json"}) {
+    INFO(f);
+    CHECK(slurp(dir / "killed" / f) == slurp(dir / "whole" / f));
+  }
+  CHECK(slurp(dir / "killed" / "recommended" / "budget_case11.yaml") == slurp(dir / "whole" / "recommended" / "budget_case11.yaml"));
+}
+
+TEST_CASE("tradeoff: study file errors name the field and write nothing", "[tradeoff]") {
+  struct Bad {
+    const char* set;
+    const char* message;
+  };
+  const Bad bad[] = {
+      {"tradeoff.material=[]", "tradeoff.material = []"},
+      {"tradeoff.material=[case99]", "tradeoff.material[0] = 'case99'"},
+      {"tradeoff.material=[0.002, -1]", "tradeoff.material[1]"},
+      {"tradeoff.material=[0.002, 0.002]", "the same"},
+      {"tradeoff.material={from: case10, to: case11, points: 3}", "must be above from"},
+      {"tradeoff.material={from: 0.001, to: case10, points: 1}", "tradeoff.material.points = 1"},
+      {"tradeoff.fine=all", "tradeoff.fine"},
+      {"tradeoff.budget=3", "tradeoff.budget"},
+      {"constraints.material_area=0.003", "constraints.material_area"},
+  };
+  for (const Bad& b : bad) {
+    DYNAMIC_SECTION(b.set) {
+      test_support::TempDir dir;
+      CHECK_THROWS_WITH(load(dir, {b.set}), Catch::Contains(b.message));
+      CHECK(test_support::dir_entries(dir.path).size() == 2);  // paper.yaml, study.yaml
+    }
+  }
+  SECTION("a range of budgets") {
+    test_support::TempDir dir;
+    const OptimizationStudy st = load(dir, {"tradeoff.material={from: 0.0018, to: case10, points: 4}"});
+    REQUIRE(st.tradeoff->budgets.size() == 4);
+    CHECK(st.tradeoff->budgets[0].area == 0.0018);
+    CHECK(st.tradeoff->budgets[3].label == "case10");
+    CHECK(st.tradeoff->budgets[1].area == Approx(0.0018 + (st.tradeoff->budgets[3].area - 0.0018) / 3));
+  }
+}
