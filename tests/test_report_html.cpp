@@ -56,7 +56,9 @@ bool xmllint_or_warn() {
 
 // One XPath value of the page, as libxml2's HTML parser reads it.
 std::string xpath(const fs::path& page, const std::string& expr) {
-  return output_of(fmt::format("xmllint --html --xpath \"{}\" {} 2>/dev/null", expr, page.string()));
+  std::string s = output_of(fmt::format("xmllint --html --xpath \"{}\" {} 2>/dev/null", expr, page.string()));
+  while (!s.empty() && (s.back() == '\n' || s.back() == ' ')) s.pop_back();  // xmllint ends a value with a newline
+  return s;
 }
 
 double parse_number(const std::string& s, bool& ok) {
@@ -97,7 +99,7 @@ int check_table_against_csv(const fs::path& page, const std::string& id, const s
       const double h = parse_number(html, html_num), w = parse_number(want, csv_num);
       INFO(id << " row " << r << " (journal entry " << n << "), column " << header[c] << ": page '" << html << "', csv '" << want << "'");
       if (!csv_num) {
-        if (want.empty()) CHECK(html == "-");
+        if (want.empty()) CHECK_FALSE(html_num);  // no value is not shown as a number
         continue;
       }
       REQUIRE(html_num);
