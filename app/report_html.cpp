@@ -195,7 +195,7 @@ void draw_tradeoff(const json& front, const std::vector<std::string>& panels, co
     }
     for (const auto& p : front["paper"])
       // A datablock's string column is double-quoted (single quotes would be drawn).
-      paper.push_back({gnum(p["material"]["area"].get<double>()), gnum(score_in(p, ex)), "\"" + p.value("label", "") + "\""});
+      paper.push_back({gnum(p["material"]["area"].get<double>()), gnum(score_in(p, ex)), fmt::format("\"{}\"", p.value("label", ""))});
     data += datablock(fmt::format("d{}", k), d) + datablock(fmt::format("f{}", k), f) +
             datablock(fmt::format("x{}", k), fine) + datablock(fmt::format("p{}", k), paper);
     plots += fmt::format(
@@ -457,6 +457,11 @@ void optimization_page(Report& r) {
       a += fmt::format(" ({} at the fine dx {})", num(s["fine"]["reruns"][0]["fine"].value("objective", json(nullptr))),
                        num(s["fine"]["dx"]));
     a += ". ";
+    if (b.contains("ratios") && b["ratios"].is_object() && !b["ratios"].empty()) {
+      std::string parts;
+      for (const auto& [k, v] : b["ratios"].items()) parts += fmt::format("{}{} {}", parts.empty() ? "" : ", ", k, num(v));
+      a += "Each load against the bare tank's: " + parts + ". ";
+    }
     for (const auto& c : s["compare"])
       a += fmt::format("The paper's {} scores {}. ", c["case"].get<std::string>(), num(c["search"].value("objective", json(nullptr))));
     a += "One run per design, from rest (start-up transient).";

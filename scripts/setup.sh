@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Slosh set-up for a fresh Debian 12 machine (run as root).
 #   scripts/setup.sh run    install what is missing, build slosh, run the main job: a small baffle
-#                           design search (studies/optimize/quick.yaml) into out/quick
+#                           trade-off (studies/optimize/tradeoff_quick.yaml) into out/tradeoff_quick,
+#                           and its HTML report
 #   scripts/setup.sh test   install what is missing, build slosh and the tests, run the whole suite
 # Each part's wall time is printed at the end.
 set -euo pipefail
@@ -45,18 +46,16 @@ took[build]=$(( $(stamp) - t0 ))
 t0=$(stamp)
 case "$mode" in
   run)
-    out=out/quick
-    ./build/release/app/slosh --threads "$jobs" optimize studies/optimize/quick.yaml --out "$out"
-    ./build/release/app/slosh draw "$out/best.yaml" --out "$out/best_layout.png"
+    out=out/tradeoff_quick
+    ./build/release/app/slosh --threads "$jobs" tradeoff studies/optimize/tradeoff_quick.yaml --out "$out"
     ./build/release/app/slosh report "$out" --html
     took[run]=$(( $(stamp) - t0 ))
     echo
-    echo "the report to open: $root/$out/report/index.html (pictures and CSV tables beside it)"
+    echo "the report to open: $root/$out/report/index.html (its pictures and CSV tables beside it)"
     echo "outputs in $root/$out:"
-    echo "  summary.json, summary.csv   every design scored, the best, the paper's cases 13 and 19 beside them"
-    echo "  journal.jsonl               every run of the search (rerunning the command resumes from it)"
-    echo "  best.yaml                   the recommended design as a scene: slosh run $out/best.yaml --out DIR"
-    echo "  best_layout.png             its layout, to scale"
+    echo "  front.csv, designs.csv      the front (material against score) and every design, the paper's cases 13 and 19 beside them"
+    echo "  recommended/*.yaml          each budget's recommended design as a scene: slosh run FILE --out DIR"
+    echo "  journal.jsonl               every run (rerunning the command resumes from it)"
     echo "  runs/                       each run's probes.csv, loads.csv, snapshots/ (ParaView: particles.pvd)"
     echo "validation against the experiment (the paper's case 1, ~6 min): slosh validate --out out/case01"
     ;;

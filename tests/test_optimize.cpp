@@ -648,7 +648,7 @@ TEST_CASE("optimize: study file errors name the field and write nothing", "[opti
 }
 
 TEST_CASE("optimize: the shipped studies load and every family's start point is feasible", "[optimize]") {
-  for (const char* name : {"single_vertical", "layouts"}) {
+  for (const char* name : {"single_vertical", "layouts", "quick", "tradeoff_quick", "tradeoff_paper"}) {
     INFO(name);
     const OptimizationStudy st =
         load_optimization_study(fs::path(SLOSH_SOURCE_DIR) / "studies" / "optimize" / (std::string(name) + ".yaml"));

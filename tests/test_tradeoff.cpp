@@ -222,3 +222,16 @@ TEST_CASE("tradeoff: study file errors name the field and write nothing", "[trad
     CHECK(st.tradeoff->budgets[1].area == Approx(0.0018 + (st.tradeoff->budgets[3].area - 0.0018) / 3));
   }
 }
+
+TEST_CASE("tradeoff: the shipped trade-offs span their budgets and every family can be searched under one", "[tradeoff]") {
+  for (const char* name : {"tradeoff_quick", "tradeoff_paper"}) {
+    INFO(name);
+    const OptimizationStudy st =
+        load_optimization_study(fs::path(SLOSH_SOURCE_DIR) / "studies" / "optimize" / (std::string(name) + ".yaml"));
+    REQUIRE(st.tradeoff);
+    REQUIRE(st.tradeoff->budgets.size() >= 2);
+    // From the paper's case 11 (one vertical plate of 0.8 D: 0.144 m x 0.024 m).
+    CHECK(st.tradeoff->budgets.front().area == Approx(0.144 * 0.024));
+    CHECK(st.tradeoff->budgets.front().label == "case11");
+  }
+}

@@ -41,6 +41,25 @@ struct BudgetSearch {
   std::vector<int> history;   // journal n of each completed design the search met, in its order
 };
 
+// The space searched under a larger budget: it starts from the best design of
+// its family the smaller budgets' searches completed (a continuation along
+// the front: that design is feasible here, and the search goes on from it
+// rather than repeating the same first steps). Designs are matched to the
+// space by family and free parameter names.
+DesignSpace warm_started(const DesignSpace& sp, const Evaluations& ev, const std::vector<BudgetSearch>& done) {
+  const EvaluationRecord* best = nullptr;
+  for (const auto& bs : done)
+    for (const EvaluationRecord* r : bs.outcome.ranked) {
+      if (r->family != sp.family) continue;
+      const bool same_space = std::all_of(sp.free.begin(), sp.free.end(), [&](const Param& p) { return r->params.count(p.name); });
+      if (same_space && (!best || ev.objective_of(*r) < ev.objective_of(*best))) best = r;
+    }
+  DesignSpace out = sp;
+  if (best)
+    for (Param& p : out.free) p.start = std::clamp(best->params.at(p.name), p.lo, p.hi);
+  return out;
+}
+
 // One design on the material-score plane: a searched design or a compared one.
 struct Point {
   const EvaluationRecord* search = nullptr;
@@ -311,7 +330,7 @@ json run_tradeoff(const OptimizationStudy& st, const StudyRunOptions& opt) {
     std::vector<DesignSpace> spaces;
     for (const DesignSpace& sp : st.spaces) {
       if (has_feasible_point(sp, st, c)) {
-        spaces.push_back(sp);
+        spaces.push_back(warm_started(sp, ev, searches));
         bs.searched.push_back(sp.family);
       } else {
         bs.without_feasible.push_back(sp.family);

@@ -11,7 +11,9 @@
 #
 # Search fidelity as the shipped optimization studies (dx 0.012, plates run as
 # 4 dx stand-ins, delta-SPH 0.1, 6 s from rest: the start-up and the first
-# three impacts), 9 runs per budget shared by the families, one run
+# three impacts), 12 runs per budget shared by the families, each
+# budget's search starting from the best design of each family the smaller
+# budgets found, one run
 # (one sample) per design. The recommended design of each budget, the bare
 # tank and the paper's recommended double T (case 19) are re-run at dx 0.008
 # (plates 3 layers thick as designed, 0.024 m); the report says whether the
@@ -53,7 +55,7 @@ tradeoff:
   fine: budgets
 optimizer:
   algorithm: cobyla
-  max_evals: 9
+  max_evals: 12
   xtol: 0.01
   ftol: 0.002
   initial_step: 0.25
