@@ -235,3 +235,37 @@ TEST_CASE("tradeoff: the shipped trade-offs span their budgets and every family 
     CHECK(st.tradeoff->budgets.front().label == "case11");
   }
 }
+
+TEST_CASE("tradeoff: several excitations are scored apart and combined, and the report draws a panel for each", "[tradeoff]") {
+  test_support::TempDir dir;
+  const OptimizationStudy st =
+      load(dir, {"tradeoff.excitations=[{name: res}, {name: off, weight: 3, motion: {omega: 3.0}}]", "objective.combine=worst"});
+  REQUIRE(st.objective.excitations.size() == 2);
+  Analytic an;
+  an.f = bowl;
+  an.quantities = {"res/P1", "off/P1"};
+  const json front = run(st, dir / "out", an);
+  REQUIRE_FALSE(front["front"].empty());
+  for (const auto& p : front["designs"]) {
+    REQUIRE(p["per_excitation"].size() == 2);
+    const double worst = std::max(p["per_excitation"]["res"].get<double>(), p["per_excitation"]["off"].get<double>());
+    CHECK(p["objective"].get<double>() == Approx(worst));
+  }
+  const auto csv = sph::io::CsvTable::read(dir / "out" / "designs.csv");
+  CHECK(csv.find("objective res"));
+  CHECK(csv.find("objective off"));
+  // Both excitations in one study file key is an error.
+  CHECK_THROWS_WITH(load(dir, {"tradeoff.excitations=[{name: a}]", "excitations=[{name: b}]"}),
+                    Catch::Contains("given twice"));
+  // The page: a trade-off plot with the combined score and one panel per excitation.
+  const std::string cmd = fmt::format("{} report {} --html > {} 2>&1", SLOSH_BINARY, (dir / "out").string(), (dir / "log").string());
+  REQUIRE(std::system(cmd.c_str()) == 0);
+  const std::string html = slurp(dir / "out" / "report" / "index.html");
+  CHECK(html.find("src=\"tradeoff.png\"") != std::string::npos);
+  // Three panels (combined, res, off) stacked: the PNG's height (IHDR, big-endian at byte 20) is three panels'.
+  const std::string png = slurp(dir / "out" / "report" / "tradeoff.png");
+  REQUIRE(png.size() > 24);
+  const auto byte = [&](int i) { return static_cast<unsigned>(static_cast<unsigned char>(png[static_cast<std::size_t>(i)])); };
+  const unsigned height = (byte(20) << 24) | (byte(21) << 16) | (byte(22) << 8) | byte(23);
+  CHECK(height == 3 * 620);
+}
