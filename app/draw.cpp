@@ -21,6 +21,7 @@
 #include "geometry/layout.hpp"
 #include "geometry/scene.hpp"
 #include "sph/csv.hpp"
+#include "sph/snapshot.hpp"
 #include "studies/gnuplot.hpp"
 #include "studies/study_file.hpp"
 
@@ -299,73 +300,7 @@ int draw_layout(const DrawArgs& a) {
 
 // ---- snapshots -------------------------------------------------------------
 
-struct Snapshot {
-  std::vector<double> x, y, p;
-  std::vector<int> kind;  // 0 fluid, 1 wall, 2 baffle
-  double t = std::numeric_limits<double>::quiet_NaN();
-};
-
-// The numbers of the DataArray named `name` in a VTP file written by sph::io.
-std::vector<double> vtp_array(const std::string& text, const std::string& name, const std::string& file) {
-  const std::string tag = "Name=\"" + name + "\"";
-  const std::size_t at = text.find(tag);
-  if (at == std::string::npos) throw std::runtime_error(fmt::format("{}: no DataArray '{}'", file, name));
-  const std::size_t begin = text.find('>', at);
-  const std::size_t end = text.find("</DataArray>", begin);
-  if (begin == std::string::npos || end == std::string::npos)
-    throw std::runtime_error(fmt::format("{}: DataArray '{}' is not closed", file, name));
-  if (text.substr(at, begin - at).find("format=\"ascii\"") == std::string::npos)
-    throw std::runtime_error(fmt::format("{}: DataArray '{}' is not ASCII", file, name));
-  std::istringstream in(text.substr(begin + 1, end - begin - 1));
-  std::vector<double> v;
-  double d;
-  while (in >> d) v.push_back(d);
-  if (!in.eof()) throw std::runtime_error(fmt::format("{}: DataArray '{}' holds a value that is not a number", file, name));
-  return v;
-}
-
-Snapshot read_vtp(const fs::path& file) {
-  std::ifstream f(file);
-  if (!f) throw std::runtime_error(fmt::format("cannot read '{}': {}", file.string(), std::strerror(errno)));
-  std::stringstream ss;
-  ss << f.rdbuf();
-  const std::string text = ss.str();
-  Snapshot s;
-  const auto pts = vtp_array(text, "Points", file.string());
-  const auto p = vtp_array(text, "p", file.string());
-  const auto kind = vtp_array(text, "kind", file.string());
-  if (pts.size() != 3 * p.size() || kind.size() != p.size())
-    throw std::runtime_error(fmt::format("{}: {} points but {} pressures and {} kinds", file.string(), pts.size() / 3,
-                                         p.size(), kind.size()));
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    s.x.push_back(pts[3 * i]);
-    s.y.push_back(pts[3 * i + 1]);
-    s.p.push_back(p[i]);
-    s.kind.push_back(static_cast<int>(kind[i]));
-  }
-  if (text.find("Name=\"TimeValue\"") != std::string::npos) {
-    const auto t = vtp_array(text, "TimeValue", file.string());
-    if (!t.empty()) s.t = t[0];
-  }
-  return s;
-}
-
-// The particle CSV of sph::io: x,y,vx,vy,rho,p,kind (kind as text).
-Snapshot read_csv(const fs::path& file) {
-  const sph::io::CsvTable table = sph::io::CsvTable::read(file);
-  if (table.header() != std::vector<std::string>{"x", "y", "vx", "vy", "rho", "p", "kind"})
-    throw std::runtime_error(fmt::format("{}: expected the header x,y,vx,vy,rho,p,kind", file.string()));
-  Snapshot s;
-  s.x = table.numbers("x");
-  s.y = table.numbers("y");
-  s.p = table.numbers("p");
-  const std::size_t kind = table.column("kind");
-  for (std::size_t r = 0; r < table.rows(); ++r) {
-    const std::string& k = table.cell(r, kind);
-    s.kind.push_back(k == "fluid" ? 0 : k == "wall" ? 1 : 2);
-  }
-  return s;
-}
+using sph::io::Snapshot;
 
 // The snapshot drawing's extent (the particles' bounds, padded), size and dot size.
 struct SnapshotFrame {
@@ -439,7 +374,7 @@ std::string snapshot_data(const Snapshot& s) {
 double draw_snapshot_png(const fs::path& file, const fs::path& out, int width, const std::string& prange,
                          const std::string& title) {
   check_png(out);
-  const Snapshot s = file.extension() == ".csv" ? read_csv(file) : read_vtp(file);
+  const Snapshot s = sph::io::read_snapshot(file);
   if (s.x.empty()) throw std::runtime_error(fmt::format("{}: no particles", file.string()));
   const SnapshotFrame f = snapshot_frame(s, width);
   const auto [lo, hi] = colour_range(prange, f.pmax);

@@ -15,6 +15,8 @@ stamp() { date +%s; }
 t0=$(stamp)
 packages=(build-essential cmake pkg-config libnlopt-cxx-dev libeigen3-dev libyaml-cpp-dev catch2
           libcli11-dev libfmt-dev nlohmann-json3-dev gnuplot-nox libxml2-utils)
+# The test command also fuzzes every input reader (scripts/fuzz.sh): clang and libFuzzer.
+[[ "${1:-run}" == test ]] && packages+=(clang libclang-rt-14-dev)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
@@ -63,6 +65,10 @@ case "$mode" in
     # one test at a time: each physics test already uses every core through OpenMP
     ctest --preset release
     took[tests]=$(( $(stamp) - t0 ))
+    # Every reader of outside data fuzzed for 20 s from its seeds (docs/fuzzing.md).
+    t0=$(stamp)
+    bash scripts/fuzz.sh 20
+    took[fuzz]=$(( $(stamp) - t0 ))
     ;;
   *)
     echo "usage: $0 run|test" >&2
@@ -70,5 +76,5 @@ case "$mode" in
     ;;
 esac
 summary="set-up times:"
-for k in install build run tests; do [[ -n "${took[$k]:-}" ]] && summary+=" $k ${took[$k]} s,"; done
+for k in install build run tests fuzz; do [[ -n "${took[$k]:-}" ]] && summary+=" $k ${took[$k]} s,"; done
 echo "${summary%,}"

@@ -1,3 +1,4 @@
+#include <algorithm>
 #include "optimize/journal.hpp"
 
 #include <fcntl.h>
@@ -137,7 +138,15 @@ Journal::Journal(fs::path file, bool sync) : file_(std::move(file)), sync_(sync)
     }
     if (!j.is_object() || !j.contains("key"))
       throw std::runtime_error(fmt::format("journal {}:{}: not a journal entry (no 'key')", file_.string(), line_no));
-    entries_.push_back(record_from_json(j));
+    // A field of the wrong type or an unknown status is damage too (found by
+    // fuzz_journal: such a line escaped as std::invalid_argument or a JSON
+    // type error, not the journal's one-line error).
+    try {
+      entries_.push_back(record_from_json(j));
+    } catch (const std::exception& e) {
+      throw std::runtime_error(fmt::format("journal {}:{}: not a journal entry ({}); the journal is damaged",
+                                           file_.string(), line_no, e.what()));
+    }
     index_.emplace(entries_.back().key, entries_.size() - 1);
     good_end = pos;
   }
@@ -179,7 +188,14 @@ Layout layout_of(const EvaluationRecord& record) {
   l.family = record.family;
   l.params.assign(record.params.begin(), record.params.end());
   l.dims.assign(record.dims.begin(), record.dims.end());
-  l.written = YAML::Load(record.baffles);
+  try {
+    l.written = YAML::Load(record.baffles);
+  } catch (const YAML::Exception& e) {
+    // Found by fuzz_journal: a damaged baffles text escaped as yaml-cpp's exception.
+    std::string shown = record.baffles.substr(0, 80);
+    std::replace_if(shown.begin(), shown.end(), [](char c) { return c == '\n' || c == '\r'; }, ' ');
+    throw geometry::SceneError(fmt::format("journal entry {}: baffles '{}' are not YAML ({})", record.n, shown, e.msg));
+  }
   l.baffles = geometry::read_baffles(l.written);
   return l;
 }

@@ -3,8 +3,8 @@
 # m^2/m) and case 22 (three of them, 0.0104 m^2/m), how much load the best
 # single vertical, T or double T baffle takes off the walls and the bottom of
 # the paper's resonant tank (30% filling, 8 deg, 3.357 rad/s), and where the
-# paper's own vertical, T, double T and triple vertical designs (cases 10-15,
-# 19, 22) fall against that front.
+# paper's own designs (cases 10-22 but 16, whose 4 dx stand-in shelf would
+# cover probe P3 at the search dx) fall against that front.
 #
 #   slosh --threads 2 tradeoff studies/optimize/tradeoff_paper.yaml --out out/tradeoff_paper
 #   slosh report out/tradeoff_paper --html
@@ -61,7 +61,7 @@ optimizer:
   initial_step: 0.25
 compare:
   study: ../paper/table4.yaml
-  cases: [case10, case11, case12, case13, case14, case15, case19, case22]
+  cases: [case10, case11, case12, case13, case14, case15, case17, case18, case19, case20, case21, case22]
   fine_cases: [case19]
 output:
   keep_runs: fine

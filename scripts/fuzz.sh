@@ -1,0 +1,46 @@
+#!/usr/bin/env bash
+# Fuzz every reader of outside data (docs/fuzzing.md).
+#   bash scripts/fuzz.sh [SECONDS]   build the fuzz preset (clang, ASan + UBSan) and run each
+#                                    target SECONDS (default 20) from its seed corpus
+# A crash, sanitizer report, hang (>10 s an input), allocation over 1 GB or a
+# broken reader contract fails the step and names the reproducer file
+# (out/fuzz/<target>/crash-*); replay one with build/fuzz/tests/fuzz/fuzz_<target> FILE.
+# Where clang cannot build libFuzzer targets, the step says so and exits 0.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+seconds=${1:-20}
+if ! command -v clang++ >/dev/null || ! echo 'extern "C" int LLVMFuzzerTestOneInput(const unsigned char*, unsigned long){return 0;}' |
+     clang++ -x c++ -fsanitize=fuzzer - -o /tmp/slosh_fuzz_probe.$$ 2>/dev/null; then
+  echo "fuzz: SKIPPED: clang++ with libFuzzer not found (Debian packages clang and libclang-rt-14-dev)"
+  exit 0
+fi
+rm -f /tmp/slosh_fuzz_probe.$$
+cmake --preset fuzz >/dev/null
+cmake --build --preset fuzz -j "$(nproc)"
+status=0
+printf '%-14s %10s %8s %8s  %s\n' target runs cov ft result
+for bin in build/fuzz/tests/fuzz/fuzz_*; do
+  t=${bin##*/fuzz_}
+  work=out/fuzz/$t
+  rm -rf "$work"
+  mkdir -p "$work/corpus"
+  log=$work/log.txt
+  # The repository's seeds and the regression inputs of defects found before
+  # are read, never written: new inputs go to out/fuzz.
+  dirs=("tests/fuzz/corpus/$t")
+  [ -d "tests/fuzz/regressions/$t" ] && dirs+=("tests/fuzz/regressions/$t")
+  if ASAN_OPTIONS=detect_leaks=1 "$bin" "$work/corpus" "${dirs[@]}" -dict=tests/fuzz/keys.dict \
+       -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -malloc_limit_mb=1024 -print_final_stats=1 \
+       -artifact_prefix="$work/" >"$log" 2>&1; then
+    result=ok
+  else
+    result="FAILED: $(ls "$work"/crash-* "$work"/timeout-* "$work"/oom-* "$work"/leak-* 2>/dev/null | head -1 || true) (log $log)"
+    status=1
+  fi
+  runs=$(grep -oE 'stat::number_of_executed_units: *[0-9]+' "$log" | grep -oE '[0-9]+$' || echo "?")
+  cov=$(grep -oE 'cov: [0-9]+' "$log" | tail -1 | grep -oE '[0-9]+' || echo "?")
+  ft=$(grep -oE 'ft: [0-9]+' "$log" | tail -1 | grep -oE '[0-9]+' || echo "?")
+  printf '%-14s %10s %8s %8s  %s\n' "$t" "$runs" "$cov" "$ft" "$result"
+  [ "$result" = ok ] || grep -m3 -E 'ERROR|contract broken|runtime error' "$log" || true
+done
+exit $status
