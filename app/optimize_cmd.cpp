@@ -21,6 +21,30 @@ void add_optimize_options(CLI::App& cmd, OptimizeArgs& a) {
   cmd.add_flag("--no-progress,--quiet", a.no_progress, "no progress line on the terminal");
 }
 
+StudyConsole::StudyConsole(bool no_progress) : tty_(!no_progress && ::isatty(::fileno(stderr))) {}
+StudyConsole::~StudyConsole() { clear(); }
+
+void StudyConsole::clear() {
+  if (!shown_) return;
+  std::fprintf(stderr, "\r\033[K");
+  shown_ = false;
+}
+
+void StudyConsole::attach(optimize::StudyRunOptions& opt) {
+  opt.command = command_line();
+  opt.log = [this](const std::string& line) {
+    clear();
+    std::printf("%s\n", line.c_str());
+    std::fflush(stdout);
+  };
+  if (tty_)
+    opt.status = [this](const std::string& line) {
+      std::fprintf(stderr, "\r\033[K%s", line.c_str());
+      std::fflush(stderr);
+      shown_ = true;
+    };
+}
+
 int cmd_optimize(const OptimizeArgs& a) {
   // Everything that can refuse the input is checked here, before the output
   // folder is touched.
@@ -28,27 +52,12 @@ int cmd_optimize(const OptimizeArgs& a) {
     throw std::runtime_error(fmt::format("{}: a trade-off study (it has a 'tradeoff' key): run slosh tradeoff {} --out DIR",
                                          a.study, a.study));
   const optimize::OptimizationStudy study = optimize::load_optimization_study(a.study, a.overrides);
-  const bool tty = !a.no_progress && ::isatty(::fileno(stderr));
-  bool status_shown = false;
   optimize::StudyRunOptions opt;
   opt.out = a.out;
-  opt.command = command_line();
-  opt.log = [&](const std::string& line) {
-    if (status_shown) {
-      std::fprintf(stderr, "\r\033[K");
-      status_shown = false;
-    }
-    std::printf("%s\n", line.c_str());
-    std::fflush(stdout);
-  };
-  if (tty)
-    opt.status = [&](const std::string& line) {
-      std::fprintf(stderr, "\r\033[K%s", line.c_str());
-      std::fflush(stderr);
-      status_shown = true;
-    };
+  StudyConsole console(a.no_progress);
+  console.attach(opt);
   const nlohmann::json summary = optimize::run_study(study, opt);
-  if (status_shown) std::fprintf(stderr, "\r\033[K");
+  console.clear();
   std::printf("outputs: %s/journal.jsonl, summary.json, summary.csv%s\n", a.out.c_str(),
               summary["best"].is_null() ? "" : ", best.yaml");
   if (summary["best"].is_null()) {

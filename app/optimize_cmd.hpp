@@ -3,6 +3,7 @@
 #include <vector>
 
 namespace CLI { class App; }
+namespace optimize { struct StudyRunOptions; }
 
 namespace slosh {
 
@@ -14,5 +15,21 @@ struct OptimizeArgs {
 };
 void add_optimize_options(CLI::App& cmd, OptimizeArgs& a);
 int cmd_optimize(const OptimizeArgs& a);
+
+// The console of slosh optimize and slosh tradeoff: a line per evaluation and
+// stage on stdout, and on a terminal (unless --quiet) the one status line,
+// redrawn on stderr and cleared before each line and at the end.
+class StudyConsole {
+ public:
+  explicit StudyConsole(bool no_progress);
+  ~StudyConsole();
+  // Sets opt's log and status (and its command line, for the provenance).
+  void attach(optimize::StudyRunOptions& opt);
+  // Clears the status line (before the command's last lines).
+  void clear();
+
+ private:
+  bool tty_ = false, shown_ = false;
+};
 
 }  // namespace slosh

@@ -2,12 +2,11 @@
 // search under each material budget, the paper's designs on the same axes,
 // the front re-run at the fine dx (docs/tradeoff.md); resumed from
 // DIR/journal.jsonl when run again.
-#include <unistd.h>
-
 #include <cstdio>
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 #include "optimize/study.hpp"
+#include "optimize_cmd.hpp"
 #include "subcommand.hpp"
 
 namespace slosh {
@@ -33,27 +32,12 @@ int cmd_tradeoff(const TradeoffArgs& a) {
                                          "docs/tradeoff.md); for an optimization use slosh optimize",
                                          a.study));
   const optimize::OptimizationStudy study = optimize::load_optimization_study(a.study, a.overrides);
-  const bool tty = !a.no_progress && ::isatty(::fileno(stderr));
-  bool status_shown = false;
   optimize::StudyRunOptions opt;
   opt.out = a.out;
-  opt.command = command_line();
-  opt.log = [&](const std::string& line) {
-    if (status_shown) {
-      std::fprintf(stderr, "\r\033[K");
-      status_shown = false;
-    }
-    std::printf("%s\n", line.c_str());
-    std::fflush(stdout);
-  };
-  if (tty)
-    opt.status = [&](const std::string& line) {
-      std::fprintf(stderr, "\r\033[K%s", line.c_str());
-      std::fflush(stderr);
-      status_shown = true;
-    };
+  StudyConsole console(a.no_progress);
+  console.attach(opt);
   const nlohmann::json front = optimize::run_tradeoff(study, opt);
-  if (status_shown) std::fprintf(stderr, "\r\033[K");
+  console.clear();
   std::printf("outputs: %s/front.csv, front.json, designs.csv, journal.jsonl, recommended/\n", a.out.c_str());
   std::printf("report: slosh report %s --html\n", a.out.c_str());
   if (front["front"].empty()) {

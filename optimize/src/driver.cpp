@@ -108,6 +108,24 @@ void log_start(const OptimizationStudy& st, const Journal& journal, bool other_v
   }
 }
 
+namespace {
+std::string prepared(const OptimizationStudy& st, const StudyRunOptions& opt) {
+  studies::prepare_output_dir(opt.out);
+  return write_study_copy(st, opt.out);
+}
+std::unique_ptr<Evaluator> sph_evaluator_unless_given(const OptimizationStudy& st, const StudyRunOptions& opt) {
+  if (opt.evaluator) return nullptr;
+  return std::make_unique<SphEvaluator>(st.plan, st.peaks == "filtered", opt.out / "runs", st.keep_runs);
+}
+}  // namespace
+
+StudySession::StudySession(const OptimizationStudy& st, const StudyRunOptions& opt)
+    : resumed_other(prepared(st, opt)),
+      own_evaluator(sph_evaluator_unless_given(st, opt)),
+      evaluator(opt.evaluator ? opt.evaluator : own_evaluator.get()),
+      journal(opt.out / "journal.jsonl", opt.sync),
+      ev(*evaluator, journal, st.objective, st.penalty, st.constraints.tolerance) {}
+
 json provenance(const StudyRunOptions& opt) {
   const std::time_t now = std::time(nullptr);
   char when[32];
@@ -416,16 +434,11 @@ double planned_after_search(const OptimizationStudy& st, double fine_cost) {
 using namespace detail;
 
 json run_study(const OptimizationStudy& st, const StudyRunOptions& opt) {
-  studies::prepare_output_dir(opt.out);
-  const std::string resumed_other = write_study_copy(st, opt.out);
-  std::unique_ptr<SphEvaluator> sph;
-  Evaluator* evaluator = opt.evaluator;
-  if (!evaluator) {
-    sph = std::make_unique<SphEvaluator>(st.plan, st.peaks == "filtered", opt.out / "runs", st.keep_runs);
-    evaluator = sph.get();
-  }
-  Journal journal(opt.out / "journal.jsonl", opt.sync);
-  Evaluations ev(*evaluator, journal, st.objective, st.penalty, st.constraints.tolerance);
+  StudySession session(st, opt);
+  const std::string& resumed_other = session.resumed_other;
+  Evaluator* evaluator = session.evaluator;
+  Journal& journal = session.journal;
+  Evaluations& ev = session.ev;
   Tracker tr;
   tr.st = &st;
   tr.opt = &opt;

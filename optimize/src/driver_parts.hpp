@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <vector>
 #include <fmt/format.h>
@@ -112,6 +113,21 @@ json evaluations_json(const Journal& journal, const Evaluations& ev, const Spent
 // fine dx when its fine re-run completed, with a header saying what it is.
 void write_design_yaml(const OptimizationStudy& st, const Evaluations& ev, const EvaluationRecord& design,
                        const EvaluationRecord* fine, const std::string& title, const std::filesystem::path& file);
+
+// What a study's run holds from its start: the output folder checked and its
+// study.yaml written, the evaluator (the SPH one unless the options give one),
+// the journal read back, and the evaluations over them. Not movable: the
+// evaluations refer to the journal and the evaluator.
+struct StudySession {
+  StudySession(const OptimizationStudy& st, const StudyRunOptions& opt);
+  StudySession(const StudySession&) = delete;
+  StudySession& operator=(const StudySession&) = delete;
+  std::string resumed_other;   // write_study_copy's answer
+  std::unique_ptr<Evaluator> own_evaluator;
+  Evaluator* evaluator = nullptr;
+  Journal journal;
+  Evaluations ev;
+};
 
 // Where the outputs came from: the command, the build, the date, the threads.
 json provenance(const StudyRunOptions& opt);

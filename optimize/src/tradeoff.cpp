@@ -289,16 +289,11 @@ void log_tradeoff_end(const OptimizationStudy& st, const Evaluations& ev, const 
 
 json run_tradeoff(const OptimizationStudy& st, const StudyRunOptions& opt) {
   if (!st.tradeoff) throw StudyError(fmt::format("{}: not a trade-off study (no 'tradeoff' key)", st.file.string()));
-  studies::prepare_output_dir(opt.out);
-  const std::string resumed_other = write_study_copy(st, opt.out);
-  std::unique_ptr<SphEvaluator> sph;
-  Evaluator* evaluator = opt.evaluator;
-  if (!evaluator) {
-    sph = std::make_unique<SphEvaluator>(st.plan, st.peaks == "filtered", opt.out / "runs", st.keep_runs);
-    evaluator = sph.get();
-  }
-  Journal journal(opt.out / "journal.jsonl", opt.sync);
-  Evaluations ev(*evaluator, journal, st.objective, st.penalty, st.constraints.tolerance);
+  StudySession session(st, opt);
+  const std::string& resumed_other = session.resumed_other;
+  Evaluator* evaluator = session.evaluator;
+  Journal& journal = session.journal;
+  Evaluations& ev = session.ev;
   const auto& budgets = st.tradeoff->budgets;
   Tracker tr;
   tr.st = &st;

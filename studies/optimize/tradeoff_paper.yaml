@@ -17,7 +17,7 @@
 # (one sample) per design. The recommended design of each budget, the bare
 # tank and the paper's recommended double T (case 19) are re-run at dx 0.008
 # (plates 3 layers thick as designed, 0.024 m); the report says whether the
-# front held. Expected wall time on 2 idle cores: about 40 minutes
+# front held. Expected wall time on 2 idle cores: about 47 minutes
 # (docs/tradeoff.md gives the measured one).
 optimization: tradeoff_paper
 description: "vertical, T or double T baffle: material against load (30% filling, 8 deg, 3.357 rad/s)"
