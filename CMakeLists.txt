@@ -33,7 +33,9 @@ if(SLOSH_FUZZ)
   if(NOT SLOSH_HAS_LIBFUZZER)
     message(FATAL_ERROR "SLOSH_FUZZ: ${CMAKE_CXX_COMPILER} cannot build libFuzzer targets (use clang++ with Debian's libclang-rt-14-dev)")
   endif()
-  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  # -Wno-pass-failed: clang cannot vectorise the pair sweep's omp simd loop under the sanitizers, and says so.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer
+                      -Wno-pass-failed)
   add_link_options(-fsanitize=address,undefined)
 endif()
 if(SLOSH_NATIVE)

@@ -337,8 +337,12 @@ std::string tradeoff_answer(const json& front) {
     }
   }
   s += "Every score is one run (one sample) per design, started from rest: the start-up transient and the first impacts, "
-       "not a periodic state; the uncertainty is the resolution error (fine against search dx), and the run-to-run "
-       "spread of impact peaks is not in it.";
+       "not a periodic state; ";
+  s += front.value("fine_dx", 0.0) > 0
+           ? "the uncertainty is the resolution error (fine against search dx), and the run-to-run spread of impact peaks "
+             "is not in it."
+           : "no design was re-run at a finer dx, so no uncertainty is measured: differences of a few per cent may be "
+             "resolution error or chance.";
   return s;
 }
 
@@ -356,9 +360,11 @@ void tradeoff_page(Report& r) {
     for (const auto& e : front["excitations"]) panels.push_back(e["name"].get<std::string>());
   r.picture("tradeoff.png",
             fmt::format("Score (the bare tank scores 1) against plate material. Grey: designs the searches ran; blue: "
-                        "the front (no design has less material and a lower score); red rings: the front's re-runs at "
-                        "dx {}; green: the paper's designs in the same scene at the search dx {}.",
-                        num(front["fine_dx"]), num(front["search_dx"])),
+                        "the front (no design has less material and a lower score); {}green: the paper's designs in the "
+                        "same scene at the search dx {}.",
+                        front.value("fine_dx", 0.0) > 0 ? fmt::format("red rings: the front's re-runs at dx {}; ", num(front["fine_dx"]))
+                                                        : std::string(),
+                        num(front["search_dx"])),
             [&](const fs::path& out) { draw_tradeoff(front, panels, out); });
   const json& held = front["fine"];
   if (!held["holds"].is_null())

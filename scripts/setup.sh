@@ -55,7 +55,7 @@ case "$mode" in
     echo
     echo "the report to open: $root/$out/report/index.html (its pictures and CSV tables beside it)"
     echo "outputs in $root/$out:"
-    echo "  front.csv, designs.csv      the front (material against score) and every design, the paper's cases 13 and 19 beside them"
+    echo "  front.csv, designs.csv      the front (material against score) and every design, the paper's cases 11, 13 and 19 beside them"
     echo "  recommended/*.yaml          each budget's recommended design as a scene: slosh run FILE --out DIR"
     echo "  journal.jsonl               every run (rerunning the command resumes from it)"
     echo "  runs/                       each run's probes.csv, loads.csv, snapshots/ (ParaView: particles.pvd)"
