@@ -10,6 +10,7 @@
 #include <cmath>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -74,16 +75,22 @@ std::string png_head(const fs::path& out, int w, int h) {
                      quoted(studies::gnuplot_part_path(out).string()));
 }
 
-// One history column, thinned to at most n points (every k-th sample).
-std::vector<std::pair<double, double>> history(const fs::path& csv, const std::string& column, std::size_t n = 3000) {
+// A run's history file, when it has one.
+std::optional<sph::io::CsvTable> read_history(const fs::path& csv) {
+  if (!fs::exists(csv)) return std::nullopt;
+  return sph::io::CsvTable::read(csv);
+}
+
+// One history column, thinned to at most n points (every k-th sample); empty
+// when the file or the column is missing.
+std::vector<std::pair<double, double>> history(const std::optional<sph::io::CsvTable>& t, const std::string& column,
+                                               std::size_t n = 3000) {
   std::vector<std::pair<double, double>> out;
-  if (!fs::exists(csv)) return out;
-  const auto t = sph::io::CsvTable::read(csv);
-  const auto c = t.find(column);
+  const auto c = t ? t->find(column) : std::nullopt;
   if (!c) return out;
-  const std::size_t tc = t.column("t");
-  const std::size_t k = std::max<std::size_t>(1, t.rows() / n);
-  for (std::size_t r = 0; r < t.rows(); r += k) out.emplace_back(t.number(r, tc), t.number(r, *c));
+  const std::size_t tc = t->column("t");
+  const std::size_t k = std::max<std::size_t>(1, t->rows() / n);
+  for (std::size_t r = 0; r < t->rows(); r += k) out.emplace_back(t->number(r, tc), t->number(r, *c));
   return out;
 }
 
@@ -120,10 +127,16 @@ void draw_histories(const fs::path& run, const fs::path& bare, const std::string
   };
   const Panel panels[] = {{"probes.csv", "P1", "p [Pa]"}, {"probes.csv", "P3", "p [Pa]"},
                           {"loads.csv", "right", "load [N/m]"}, {"loads.csv", "bottom", "load [N/m]"}};
+  // Each file read once, for all its panels.
+  std::map<std::string, std::optional<sph::io::CsvTable>> design, bare_tank;
+  for (const char* f : {"probes.csv", "loads.csv"}) {
+    design[f] = read_history(run / f);
+    bare_tank[f] = bare.empty() ? std::nullopt : read_history(bare / f);
+  }
   std::string data, plots;
   int n = 0;
   for (const Panel& p : panels) {
-    const auto d = history(run / p.file, p.column), b = history(bare / p.file, p.column);
+    const auto d = history(design.at(p.file), p.column), b = history(bare_tank.at(p.file), p.column);
     if (d.empty()) continue;
     auto rows = [](const std::vector<std::pair<double, double>>& v) {
       std::vector<std::vector<std::string>> r;
@@ -251,7 +264,7 @@ std::vector<std::string> ratio_columns(const json& front) {
 
 // The design table: every searched design and the paper's, ranked by the
 // search score with ties where the uncertainties overlap.
-void design_table(Report& r, const json& front, const std::vector<std::string>& ratios, const std::string& id,
+void design_table(Report& r, const std::vector<std::string>& ratios, const std::string& id,
                   const std::vector<const json*>& points) {
   std::vector<double> score, err;
   for (const json* p : points) {
@@ -289,7 +302,6 @@ void design_table(Report& r, const json& front, const std::vector<std::string>& 
     row.cells.push_back({fmt::format("{}", fmt::join(p.value("recommended_for", std::vector<std::string>{}), ";")), ""});
     rows.push_back(std::move(row));
   }
-  (void)front;
   r.page.table(header, rows, id);
 }
 
@@ -376,7 +388,7 @@ void tradeoff_page(Report& r) {
   r.page.h2("The front", "front-table");
   std::vector<const json*> fp;
   for (const auto& p : front["front"]) fp.push_back(&p);
-  design_table(r, front, ratios, "front", fp);
+  design_table(r, ratios, "front", fp);
   r.page.h2("Every design", "designs-table");
   r.page.para("Ranked by the search score; designs whose scores differ by less than their combined uncertainty "
               "(sqrt(u_a^2 + u_b^2)) share a rank (\"3=\"). Shaded rows are on the front. Run time is solver seconds, "
@@ -384,7 +396,7 @@ void tradeoff_page(Report& r) {
   std::vector<const json*> all;
   for (const auto& p : front["designs"]) all.push_back(&p);
   for (const auto& p : front["paper"]) all.push_back(&p);
-  design_table(r, front, ratios, "designs", all);
+  design_table(r, ratios, "designs", all);
 
   r.page.h2("The recommended designs", "recommended");
   std::set<int> shown;
@@ -396,10 +408,9 @@ void tradeoff_page(Report& r) {
       if (d["journal_n"] == b["recommended"]) p = &d;
     const std::string label = b["label"].get<std::string>();
     r.page.h3(fmt::format("Budget {}: {} {}", label, (*p)["family"].get<std::string>(), params_text((*p)["params"])));
-    std::string safe = label;
-    for (char& c : safe)
-      if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+    // Pictures are named after the budget's scene file, whose name the trade-off already made safe.
     const fs::path scene = r.dir / b.value("scene", "");
+    const std::string safe = scene.stem().string();
     r.picture("layout_" + safe + ".png", "The layout to scale as run at the fine dx (probes marked).", [&](const fs::path& out) {
       draw_layout_png(load_scene_or_case(scene.string(), "", {}), out, 1200);
     });

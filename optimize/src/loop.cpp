@@ -297,6 +297,17 @@ double unit(std::uint64_t& s) { return static_cast<double>(mix(s) >> 11) * 0x1.0
 
 }  // namespace
 
+std::optional<ConstraintValue> no_feasible_start(const DesignSpace& space, unsigned seed, const Context& ctx,
+                                                 const ConstraintSpec& cspec) {
+  auto worst = [&](int k) {
+    const auto cs = constraints(layout(space, start_point(space, k, seed, ctx, cspec), ctx), cspec, ctx);
+    const ConstraintValue* w = worst_violation(cs, cspec.tolerance);
+    return w ? std::optional<ConstraintValue>(*w) : std::nullopt;
+  };
+  const auto w0 = worst(0);
+  return w0 && worst(1) ? w0 : std::nullopt;
+}
+
 std::vector<double> start_point(const DesignSpace& space, int k, unsigned seed, const Context& ctx,
                                 const ConstraintSpec& cspec) {
   std::vector<double> x;

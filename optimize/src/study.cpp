@@ -570,13 +570,7 @@ void check_feasible(const Reader& rd, const OptimizationStudy& st) {
   // plate through the roof): refuse it before the bare tank costs a run.
   for (std::size_t i = 0; i < st.spaces.size(); ++i) {
     const DesignSpace& sp = st.spaces[i];
-    auto check = [&](int k) {
-      return constraints(layout(sp, start_point(sp, k, st.optimizer.seed, st.context, st.constraints), st.context),
-                         st.constraints, st.context);
-    };
-    const auto cs0 = check(0);
-    const ConstraintValue* w0 = worst_violation(cs0, st.constraints.tolerance);
-    if (w0 && worst_violation(check(1), st.constraints.tolerance)) {
+    if (const auto w0 = no_feasible_start(sp, st.optimizer.seed, st.context, st.constraints)) {
       const std::string where = st.spaces.size() > 1 ? fmt::format("design[{}]", i) : "design";
       rd.fail(fmt::format("{} ({}): no feasible design among the start point and 200 random points at dx = {}; "
                           "the start point fails {} = {:.3g}: {}",

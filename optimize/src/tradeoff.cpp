@@ -24,16 +24,6 @@ using namespace detail;
 
 namespace {
 
-// Whether a space has a feasible design under these constraints: its start
-// point or one of 200 seeded random points (start_point), as the study check.
-bool has_feasible_point(const DesignSpace& sp, const OptimizationStudy& st, const ConstraintSpec& c) {
-  for (int k = 0; k < 2; ++k) {
-    const auto cs = constraints(layout(sp, start_point(sp, k, st.optimizer.seed, st.context, c), st.context), c, st.context);
-    if (!worst_violation(cs, c.tolerance)) return true;
-  }
-  return false;
-}
-
 struct BudgetSearch {
   Budget budget;
   std::vector<std::string> searched, without_feasible;  // families
@@ -204,7 +194,7 @@ std::string hashes_text(const EvaluationRecord& r) {
 
 std::string number(double v) { return std::isfinite(v) ? fmt::format("{:.6g}", v) : std::string(); }
 
-json point_json(const OptimizationStudy& st, const Evaluations& ev, const Front& f, const Point& p) {
+json point_json(const Evaluations& ev, const Front& f, const Point& p) {
   json j = brief(ev, *p.search);
   j["source"] = p.source;
   if (!p.label.empty()) j["label"] = p.label;
@@ -219,7 +209,6 @@ json point_json(const OptimizationStudy& st, const Evaluations& ev, const Front&
     j["fine"] = brief(ev, *p.fine);
     j["fine_objective"] = p.fine->status == Status::ok ? json(ev.objective_of(*p.fine)) : json(nullptr);
   }
-  (void)st;
   return j;
 }
 
@@ -324,7 +313,7 @@ json run_tradeoff(const OptimizationStudy& st, const StudyRunOptions& opt) {
     c.material_area = b.area;
     std::vector<DesignSpace> spaces;
     for (const DesignSpace& sp : st.spaces) {
-      if (has_feasible_point(sp, st, c)) {
+      if (!no_feasible_start(sp, st.optimizer.seed, st.context, c)) {
         spaces.push_back(warm_started(sp, ev, searches));
         bs.searched.push_back(sp.family);
       } else {
@@ -383,10 +372,10 @@ json run_tradeoff(const OptimizationStudy& st, const StudyRunOptions& opt) {
   std::vector<const Point*> front_rows, design_rows;
   json jfront = json::array(), jdesigns = json::array(), jpaper = json::array();
   for (std::size_t i : f.front) front_rows.push_back(&f.points[i]);
-  for (const Point* p : front_rows) jfront.push_back(point_json(st, ev, f, *p));
+  for (const Point* p : front_rows) jfront.push_back(point_json(ev, f, *p));
   for (const Point& p : f.points) {
     design_rows.push_back(&p);
-    (p.source == "paper" ? jpaper : jdesigns).push_back(point_json(st, ev, f, p));
+    (p.source == "paper" ? jpaper : jdesigns).push_back(point_json(ev, f, p));
   }
   out["front"] = jfront;
   out["designs"] = jdesigns;

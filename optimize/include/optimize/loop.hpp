@@ -137,4 +137,11 @@ SearchOutcome search(const std::vector<DesignSpace>& spaces, const Context& ctx,
 std::vector<double> start_point(const DesignSpace& space, int k, unsigned seed, const Context& ctx,
                                 const ConstraintSpec& cspec);
 
+// Whether a space can be searched under these constraints: nullopt when its
+// start point, or failing that one of the 200 seeded random points of start
+// 1, is feasible; otherwise the start point's most violated constraint (for
+// the message). The study check and each trade-off budget ask it.
+std::optional<ConstraintValue> no_feasible_start(const DesignSpace& space, unsigned seed, const Context& ctx,
+                                                 const ConstraintSpec& cspec);
+
 }  // namespace optimize
