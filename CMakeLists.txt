@@ -21,7 +21,8 @@ find_package(NLopt REQUIRED)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 if(SLOSH_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  # Undefined behaviour stops the program (a test fails) instead of a line in its output.
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()
 if(SLOSH_FUZZ)

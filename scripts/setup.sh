@@ -3,7 +3,8 @@
 #   scripts/setup.sh run    install what is missing, build slosh, run the main job: a small baffle
 #                           trade-off (studies/optimize/tradeoff_quick.yaml) into out/tradeoff_quick,
 #                           and its HTML report
-#   scripts/setup.sh test   install what is missing, build slosh and the tests, run the whole suite
+#   scripts/setup.sh test   install what is missing, build slosh and the tests, run the whole suite,
+#                           the fast tests again under ASan and UBSan, and fuzz every input reader
 # Each part's wall time is printed at the end.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -65,6 +66,14 @@ case "$mode" in
     # one test at a time: each physics test already uses every core through OpenMP
     ctest --preset release
     took[tests]=$(( $(stamp) - t0 ))
+    # The fast tests again under AddressSanitizer and UBSan: the debug preset,
+    # everything but the [slow] physics and fault runs (docs/faults.md). Two
+    # at a time, waits passive: they are mostly single-threaded.
+    t0=$(stamp)
+    cmake --preset debug >/dev/null
+    cmake --build --preset debug -j "$jobs"
+    OMP_WAIT_POLICY=passive ctest --preset debug -L fast -j "$jobs"
+    took[sanitizers]=$(( $(stamp) - t0 ))
     # Every reader of outside data fuzzed for 20 s from its seeds (docs/fuzzing.md).
     t0=$(stamp)
     bash scripts/fuzz.sh 20
@@ -76,5 +85,5 @@ case "$mode" in
     ;;
 esac
 summary="set-up times:"
-for k in install build run tests fuzz; do [[ -n "${took[$k]:-}" ]] && summary+=" $k ${took[$k]} s,"; done
+for k in install build run tests sanitizers fuzz; do [[ -n "${took[$k]:-}" ]] && summary+=" $k ${took[$k]} s,"; done
 echo "${summary%,}"

@@ -15,3 +15,9 @@ add_dependencies(slosh_tests slosh)
 # at a time, so spinning threads compete with nothing).
 catch_discover_tests(slosh_tests TEST_SPEC "~[slow]" PROPERTIES LABELS fast)
 catch_discover_tests(slosh_tests TEST_SPEC "[slow]" PROPERTIES LABELS slow)
+# The full disk of the fault tests (test_faults.cpp): a library LD_PRELOADed
+# into slosh that fails writes with ENOSPC past a byte budget.
+add_library(slosh_full_disk MODULE faults/full_disk.cpp)
+target_link_libraries(slosh_full_disk PRIVATE ${CMAKE_DL_LIBS})
+target_compile_definitions(slosh_tests PRIVATE SLOSH_FAULT_PRELOAD="$<TARGET_FILE:slosh_full_disk>")
+add_dependencies(slosh_tests slosh_full_disk)

@@ -337,6 +337,25 @@ TEST_CASE("scene: motion", "[scene]") {
   CHECK(parse("fluid: {depth: 0.12}\nmotion: {type: none, amplitude_deg: 10, omega: 0}\n").motion.type == geometry::MotionKind::none);
 }
 
+TEST_CASE("scene: absurd sizes and speeds are refused before anything is allocated, naming the key", "[scene]") {
+  // A dx whose particles (1 KB each) would not fit this machine's memory.
+  expect_error("fluid: {depth: 0.12}\nresolution: {dx: 1.0e-7}\ntime: {dt: adaptive}\n",
+               {"resolution.dx = 1e-07", "particles", "more than this machine's memory"});
+  // More steps than a run can take: a fixed step, and the adaptive step's acoustic bound.
+  expect_error("fluid: {depth: 0.12}\ntime: {dt: 1.0e-300}\n", {"time.dt = 1e-300", "steps", "1e+12"});
+  expect_error("fluid: {depth: 0.12}\ntime: {end: 1.0e20, dt: adaptive}\n", {"time.end = 1e+20", "steps"});
+  // Walls at or above the speed of sound (c0 = 25 m/s): roll, sway, and a table.
+  expect_error("fluid: {depth: 0.12}\nmotion: {type: roll, amplitude_deg: 10, omega: 1.0e4}\ntime: {dt: adaptive}\n",
+               {"motion.omega = 10000", "speed of sound", "physics.c0 = 25"});
+  expect_error("fluid: {depth: 0.12}\nmotion: {type: sway, amplitude: 0.1, omega: 250}\ntime: {dt: adaptive}\n",
+               {"motion.omega = 250", "25 m/s"});
+  CHECK_NOTHROW(parse("fluid: {depth: 0.12}\nmotion: {type: sway, amplitude: 0.1, omega: 249}\ntime: {dt: adaptive}\n"));
+  TempDir dir;
+  dir.write("fast.csv", "t,roll_deg,sway,heave\n0,0,0,0\n0.001,0,0.03,0\n");
+  expect_error("fluid: {depth: 0.12}\nmotion: {type: table, file: fast.csv}\ntime: {dt: adaptive}\n",
+               {"motion.file = '", "fast.csv': the walls would move at up to 30 m/s"}, dir.path);
+}
+
 TEST_CASE("scene: a broken motion table is reported through motion.file", "[scene]") {
   TempDir dir;
   dir.write("m.csv", "t,roll_deg,sway,heave\n0,0,0,0\n0,1,0,0\n");
@@ -412,11 +431,11 @@ TEST_CASE("scene: load_scene reads a file, applies overrides and names the scene
 TEST_CASE("scene: motion table CSV", "[scene][motion]") {
   TempDir dir;
   SECTION("a valid table, roll in radians, columns in any order") {
-    const auto f = dir.write("ok.csv", "t, heave, roll_deg, sway\r\n0, 0, 0, 0\r\n\r\n0.5, 0.01, 90, 0.02\r\n1, 0, -45, 0\r\n");
+    const auto f = dir.write("ok.csv", "t, heave, roll_deg, sway\r\n0, 0, 0, 0\r\n\r\n0.5, 0.01, 60, 0.02\r\n1, 0, -45, 0\r\n");
     const auto tab = geometry::load_motion_table(f);
     REQUIRE(tab.t.size() == 3);
     CHECK(tab.t == std::vector<double>{0, 0.5, 1});
-    CHECK(tab.roll[1] == Approx(std::numbers::pi / 2));
+    CHECK(tab.roll[1] == Approx(std::numbers::pi / 3));
     CHECK(tab.roll[2] == Approx(-std::numbers::pi / 4));
     CHECK(tab.sway[1] == 0.02);
     CHECK(tab.heave[1] == 0.01);
@@ -439,6 +458,10 @@ TEST_CASE("scene: motion table CSV", "[scene][motion]") {
     check("t,roll,sway,heave\n0,0,0,0\n1,0,0,0\n", "bad.csv:1: header = 't,roll,sway,heave'");
     check("t,roll_deg,sway,heave\n0,0,0,0\n", "bad.csv:1: rows = 1");
     check("", "bad.csv:1: header = ''");
+    // A roll of 90 degrees or more is the tank on its side: refused as the scene's amplitude_deg is.
+    check("t,roll_deg,sway,heave\n0,0,0,0\n1,90,0,0\n", "bad.csv:3: roll_deg = 90: must be in (-90, 90)");
+    check("t,roll_deg,sway,heave\n0,0,0,0\n1,-1e300,0,0\n", "bad.csv:3: roll_deg = -1e+300");
+    check("t,roll_deg,sway,heave\n0,0,0,0\n1,0,nan,0\n", "bad.csv:3: sway");
   }
   SECTION("a missing file names the path") {
     const std::string msg = one_line_error([&] { geometry::load_motion_table(dir.path / "none.csv"); });

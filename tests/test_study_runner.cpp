@@ -21,6 +21,7 @@
 #include <vector>
 #include <nlohmann/json.hpp>
 
+#include "studies/run.hpp"
 #include "studies/scene_record.hpp"
 #include "studies/study_file.hpp"
 #include "studies/study_runner.hpp"
@@ -125,7 +126,8 @@ TEST_CASE("study: a study killed mid-case and restarted ends with the summary of
   CHECK_THAT(u.out, Contains("3 ran, 0 skipped"));
 
   // The same study killed while case b runs: its histories exist only as
-  // .part files and it has no summary.json yet.
+  // .part files in its staging folder (the case folder appears whole, when
+  // the run ends).
   const fs::path killed = d / "killed";
   const pid_t pid = ::fork();
   REQUIRE(pid >= 0);
@@ -137,7 +139,7 @@ TEST_CASE("study: a study killed mid-case and restarted ends with the summary of
             "--no-progress", static_cast<char*>(nullptr));
     ::_exit(127);
   }
-  const fs::path part = killed / "b" / "probes.csv.part";
+  const fs::path part = studies::staging_folder(killed / "b") / "probes.csv.part";
   bool mid_case = false;
   const auto t0 = std::chrono::steady_clock::now();
   while (std::chrono::steady_clock::now() - t0 < std::chrono::seconds(60)) {
@@ -155,7 +157,7 @@ TEST_CASE("study: a study killed mid-case and restarted ends with the summary of
   REQUIRE(mid_case);
   REQUIRE(WIFSIGNALED(status));
   CHECK(fs::exists(killed / "a" / "summary.json"));
-  CHECK_FALSE(fs::exists(killed / "b" / "summary.json"));
+  CHECK_FALSE(fs::exists(killed / "b"));
   CHECK_FALSE(fs::exists(killed / "c"));
   // The summary written so far tells the truth: a done, b and c pending.
   const std::string partial = slurp(killed / "summary.csv");
@@ -165,10 +167,13 @@ TEST_CASE("study: a study killed mid-case and restarted ends with the summary of
   INFO(again.out << again.err);
   REQUIRE(again.code == 0);
   CHECK_THAT(again.out, Contains("[1/3] a: skipped"));
-  CHECK_THAT(again.out, Contains("[2/3] b: running (no summary.json)"));
+  CHECK_THAT(again.out, Contains("[2/3] b: running (no case folder)"));
   CHECK_THAT(again.out, Contains("[2/3] b: ran, completed"));
   CHECK_THAT(again.out, Contains("[3/3] c: ran, completed"));
-  for (const auto& e : fs::recursive_directory_iterator(killed)) CHECK(e.path().extension() != ".part");
+  for (const auto& e : fs::recursive_directory_iterator(killed)) {
+    CHECK(e.path().extension() != ".part");
+    CHECK(e.path().extension() != ".partial");  // the killed run's staging folder, removed by the rerun
+  }
   const std::string a = slurp(whole / "summary.csv"), b = slurp(killed / "summary.csv");
   CHECK(without_wall_time(a) == without_wall_time(b));
   CHECK_THAT(a, Contains("P3_filtered_mean_peak") && Contains("right_mean_peak") && Contains("b0_fx_neg_mean_peak") &&
@@ -264,7 +269,9 @@ TEST_CASE("study: an unstable case is a finished result, reported, and the exit 
   Dir d;
   const fs::path study = d.write("s.yaml", std::string(kTiny) + "  wild: {health: {density_band: 1.0e-5}}\n");
   const fs::path out = d / "out";
-  const Cli r = slosh("--threads 1 study " + study.string() + " --case wild --case a --out " + out.string(), d.path);
+  // --quiet: on a slow build (the sanitizers) case a runs long enough for
+  // progress lines, and this counts the error's lines.
+  const Cli r = slosh("--threads 1 study " + study.string() + " --case wild --case a --quiet --out " + out.string(), d.path);
   INFO(r.out << r.err);
   CHECK(r.code == 3);
   CHECK_THAT(r.err, Contains("1 case(s) unstable (wild)"));

@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include <array>
+#include <cmath>
 #include <numbers>
 #include <optional>
 #include <string>
@@ -41,7 +42,9 @@ sph::MotionTable motion_of(const sph::io::CsvTable& table) {
     if (!motion.t.empty() && !(t > motion.t.back()))
       table.fail(table.line(r), fmt::format("t = {}: not strictly increasing (previous t = {})", t, motion.t.back()));
     motion.t.push_back(t);
-    motion.roll.push_back(table.number(r, col[1]) * std::numbers::pi / 180.0);
+    const double roll_deg = table.number(r, col[1]);
+    if (!(std::abs(roll_deg) < 90.0)) table.fail(table.line(r), fmt::format("roll_deg = {}: must be in (-90, 90)", roll_deg));
+    motion.roll.push_back(roll_deg * std::numbers::pi / 180.0);
     motion.sway.push_back(table.number(r, col[2]));
     motion.heave.push_back(table.number(r, col[3]));
   }

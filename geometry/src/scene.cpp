@@ -5,6 +5,8 @@
 // so a user can find the offending line without reading a stack of context.
 #include "geometry/scene.hpp"
 
+#include <unistd.h>
+
 #include <yaml-cpp/yaml.h>
 #include <fmt/format.h>
 
@@ -13,6 +15,7 @@
 #include <charconv>
 #include <cmath>
 #include <initializer_list>
+#include <numbers>
 #include <set>
 #include <string_view>
 #include <system_error>
@@ -235,6 +238,73 @@ void parse_motion(const YAML::Node& n, const fs::path& base_dir, MotionSpec& m) 
     } catch (const SceneError& e) {
       fail(fmt::format("motion.file: {}", e.what()));
     }
+  }
+}
+
+// What one particle may take (docs/performance.md keeps it under 1 KB).
+constexpr double kBytesPerParticle = 1024.0;
+// More steps than this is a run of years, or a clock that no longer moves
+// (t + dt == t in double precision once end/dt nears 1e16).
+constexpr double kMaxSteps = 1e12;
+
+double machine_memory_bytes() {
+  const long pages = ::sysconf(_SC_PHYS_PAGES), page = ::sysconf(_SC_PAGE_SIZE);
+  return pages > 0 && page > 0 ? static_cast<double>(pages) * static_cast<double>(page) : 0.0;
+}
+
+std::string gigabytes(double bytes) { return fmt::format("{:.3g} GB", bytes / 1e9); }
+
+// Absurd sizes refused before anything is allocated: a dx that needs more
+// memory than the machine has, or a step that would take over kMaxSteps
+// steps (its acoustic bound; the adaptive step is never larger).
+void check_run_size(const Scene& sc) {
+  double fluid_area = sc.fluid.depth ? *sc.fluid.depth * sc.tank.length : 0.0;
+  for (const auto& b : sc.fluid.blocks) fluid_area += (b[2] - b[0]) * (b[3] - b[1]);
+  const double wall_layers = 4.0;  // the dummy layers round the tank, at most
+  const double particles =
+      fluid_area / (sc.dx * sc.dx) + wall_layers * 2.0 * (sc.tank.length + sc.tank.height) / sc.dx;
+  const double memory = machine_memory_bytes();
+  if (memory > 0 && particles * kBytesPerParticle > memory)
+    bad_value("resolution.dx", sc.dx,
+              fmt::format("about {:.3g} particles, {} at 1 KB each: more than this machine's memory ({})", particles,
+                          gigabytes(particles * kBytesPerParticle), gigabytes(memory)));
+  const bool fixed = sc.time.dt > 0;
+  const double dt = fixed ? sc.time.dt : sc.time.cfl * sc.physics.h_factor * sc.dx / sc.physics.c0;
+  const double steps = sc.time.end / dt;
+  if (steps > kMaxSteps)
+    bad_value(fixed ? "time.dt" : "time.end", fixed ? sc.time.dt : sc.time.end,
+              fmt::format("{:.3g} steps of {:.3g} s to time.end = {} s: over the {:.0e} steps a run may take", steps,
+                          dt, num(sc.time.end), kMaxSteps));
+}
+
+// The walls' largest speed must stay below the speed of sound c0: a weakly
+// compressible model needs flow speeds of about c0/10 (the paper's rule),
+// and a wall at Mach 1 is an input error, not a sloshing case.
+void check_wall_speed(const Scene& sc) {
+  const MotionSpec& m = sc.motion;
+  if (m.type == MotionKind::none) return;
+  const double L = sc.tank.length, H = sc.tank.height;
+  const double cx = m.centre ? (*m.centre)[0] : 0.5 * L, cy = m.centre ? (*m.centre)[1] : 0.5 * H;
+  double reach = 0.0;  // the farthest tank corner from the roll centre
+  for (const double x : {0.0, L})
+    for (const double y : {0.0, H}) reach = std::max(reach, std::hypot(x - cx, y - cy));
+  double speed = 0.0;
+  if (m.type == MotionKind::roll) speed = std::abs(m.amplitude_deg) * std::numbers::pi / 180.0 * m.omega * reach;
+  if (m.type == MotionKind::sway) speed = std::abs(m.amplitude) * m.omega;
+  if (m.type == MotionKind::table) {
+    const sph::MotionTable t = load_motion_table(m.file);
+    for (std::size_t k = 1; k < t.t.size(); ++k) {
+      const double dt = t.t[k] - t.t[k - 1];
+      speed = std::max(speed, (std::abs(t.roll[k] - t.roll[k - 1]) * reach +
+                               std::hypot(t.sway[k] - t.sway[k - 1], t.heave[k] - t.heave[k - 1])) / dt);
+    }
+  }
+  if (!(speed < sc.physics.c0)) {
+    const std::string why = fmt::format("the walls would move at up to {:.3g} m/s, not below the speed of sound "
+                                        "physics.c0 = {} m/s",
+                                        speed, num(sc.physics.c0));
+    if (m.type == MotionKind::table) fail(fmt::format("motion.file = '{}': {}", m.file.string(), why));
+    bad_value("motion.omega", m.omega, why);
   }
 }
 
@@ -569,6 +639,8 @@ Scene parse_scene(const YAML::Node& root, const std::filesystem::path& base_dir)
     }
   }
   if (top.has("motion")) parse_motion(top.get("motion"), base_dir, sc.motion);
+  check_run_size(sc);
+  check_wall_speed(sc);
   if (top.has("probes")) parse_probes(top.get("probes"), sc.tank, sc.probes);
   if (top.has("gauges")) parse_gauges(top.get("gauges"), sc.tank, sc.gauges);
   check_unique_names(sc);

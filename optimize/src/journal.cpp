@@ -2,6 +2,7 @@
 #include "optimize/journal.hpp"
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -166,7 +167,13 @@ const EvaluationRecord& Journal::append(EvaluationRecord entry) {
   if (fd < 0) throw std::runtime_error(fmt::format("journal {}: cannot open ({})", file_.string(), std::strerror(errno)));
   // One write of the whole line: a reader, or a kill, sees all of it or a
   // prefix without its newline, never a line mixed with another.
+  struct stat before {};
+  const bool sized = ::fstat(fd, &before) == 0;
   if (const int err = sph::io::write_all(fd, line)) {
+    // A full disk takes part of the line: cut it off again, so that the
+    // journal ends with a whole line however the writes go on. Should the
+    // cut fail too, the next load drops the line (it has no newline).
+    [[maybe_unused]] const int cut = sized ? ::ftruncate(fd, before.st_size) : 0;
     ::close(fd);
     throw std::runtime_error(fmt::format("journal {}: write failed ({})", file_.string(), std::strerror(err)));
   }

@@ -1,5 +1,6 @@
 #include "sph/io.hpp"
 
+#include <fcntl.h>
 #include <unistd.h>
 
 #include <fmt/format.h>
@@ -137,20 +138,18 @@ std::string xml_escape(std::string_view s) {
 
 void write_text_atomic(const fs::path& path, const std::string& content) {
   const fs::path part = part_path(path);
-  std::FILE* f = std::fopen(part.c_str(), "wb");
-  if (!f)
+  // POSIX calls rather than stdio: every failure (a full disk among them) is
+  // reported with its errno, at the write or at the close that flushes it.
+  const int fd = ::open(part.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0)
     throw std::runtime_error(fmt::format("cannot open '{}' for writing: {}", part.string(),
                                          errno_message(errno)));
-  const std::size_t written = content.empty() ? 0 : std::fwrite(content.data(), 1, content.size(), f);
-  const int write_err = errno;
-  const bool ok = written == content.size();
-  const int close_rc = std::fclose(f);
-  const int close_err = errno;
-  if (!ok || close_rc != 0) {
+  int err = write_all(fd, content);
+  if (::close(fd) != 0 && err == 0) err = errno;
+  if (err != 0) {
     std::error_code ignored;
     fs::remove(part, ignored);
-    throw std::runtime_error(fmt::format("cannot write '{}': {}", part.string(),
-                                         errno_message(ok ? close_err : write_err)));
+    throw std::runtime_error(fmt::format("cannot write '{}': {}", path.string(), errno_message(err)));
   }
   rename_into_place(part, path);
 }
@@ -194,7 +193,7 @@ void SeriesWriter::row(double t, const std::vector<double>& values) {
   line.push_back('\n');
   out_.write(line.data(), static_cast<std::streamsize>(line.size()));
   if (!out_)
-    throw std::runtime_error(fmt::format("cannot write '{}': {}", part_.string(),
+    throw std::runtime_error(fmt::format("cannot write '{}': {}", path_.string(),
                                          errno ? errno_message(errno) : "stream error"));
 }
 
@@ -204,7 +203,7 @@ void SeriesWriter::commit() {
   out_.flush();
   out_.close();
   if (!out_)
-    throw std::runtime_error(fmt::format("cannot write '{}': {}", part_.string(),
+    throw std::runtime_error(fmt::format("cannot write '{}': {}", path_.string(),
                                          errno ? errno_message(errno) : "stream error"));
   rename_into_place(part_, path_);
   committed_ = true;

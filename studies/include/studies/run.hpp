@@ -99,11 +99,17 @@ double excitation_period(const geometry::Scene& scene);
 
 // Run a scene to its end time (or until it goes unstable) and, when opt.out is
 // set, write probes.csv, gauges.csv, loads.csv, summary.json and snapshots.
+// The folder is replaced whole, in one rename, when the run ends: until then
+// it holds the previous run's complete outputs, or nothing.
 // Throws std::runtime_error (one line) for an output folder that cannot be used.
 RunResult run_scene(const geometry::Scene& scene, const RunOptions& opt);
 
 // A duration for progress lines: "42s", "5m34s", "1h05m"; "?" when unknown.
 std::string hms(double seconds);
+
+// Where a run into `out` writes until it is complete: the hidden sibling
+// ".<name>.partial", renamed into place at the end (docs/faults.md).
+std::filesystem::path staging_folder(const std::filesystem::path& out);
 
 // Check that an output folder can be created and written, before any work.
 void prepare_output_dir(const std::filesystem::path& dir);

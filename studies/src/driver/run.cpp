@@ -1,13 +1,16 @@
 #include "studies/run.hpp"
 
 #include <omp.h>
+#include <fcntl.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <memory>
 #include <optional>
@@ -46,6 +49,97 @@ void prepare_output_dir(const fs::path& dir) {
   }
   fs::remove(probe, ec);
 }
+
+fs::path staging_folder(const fs::path& out) {
+  fs::path abs = fs::absolute(out).lexically_normal();
+  if (abs.filename().empty()) abs = abs.parent_path();
+  return abs.parent_path() / ("." + abs.filename().string() + ".partial");
+}
+
+namespace {
+
+// What a run writes into its folder (and `slosh report DIR` beside it); any
+// of them may also be left as "<name>.part" by a run of an older version.
+bool is_run_output(std::string name) {
+  if (name.size() > 5 && name.ends_with(".part")) name.resize(name.size() - 5);
+  for (const char* n : {"summary.json", "probes.csv", "gauges.csv", "loads.csv", "snapshots", "report"})
+    if (name == n) return true;
+  return false;
+}
+
+// A run's folder as one unit. The run writes into a hidden sibling,
+// ".<name>.partial", and the finished folder takes the place of the old one
+// in one rename (renameat2 RENAME_EXCHANGE, then the old one is removed), so
+// that a kill, a full disk or an error at any moment leaves either the
+// previous run's complete outputs or the new run's, never a mix of the two
+// or a truncated file that a study's resume would trust. A kill leaves at
+// most the hidden folder, which the next run into the same folder removes.
+class StagedFolder {
+ public:
+  explicit StagedFolder(const fs::path& out) {
+    fs::path abs = fs::absolute(out).lexically_normal();
+    if (abs.filename().empty()) abs = abs.parent_path();
+    if (abs == abs.root_path())
+      throw std::runtime_error(fmt::format("output folder {}: a run needs a folder of its own", out.string()));
+    final_ = out;
+    stage_ = staging_folder(out);
+    std::error_code ec;
+    const fs::file_status st = fs::status(final_, ec);
+    if (fs::exists(st)) {
+      if (!fs::is_directory(st))
+        throw std::runtime_error(fmt::format("output folder {}: exists and is not a folder", out.string()));
+      // The folder is replaced whole: refuse one that holds anything but a
+      // run's outputs, and one made read-only, rather than lose what is there.
+      if (::access(final_.c_str(), W_OK) != 0)
+        throw std::runtime_error(fmt::format("output folder {}: not writable", out.string()));
+      if (!fs::exists(final_ / "summary.json", ec))
+        for (const auto& e : fs::directory_iterator(final_, ec))
+          if (!is_run_output(e.path().filename().string()))
+            throw std::runtime_error(fmt::format(
+                "output folder {}: holds '{}', which is not a run's output (a rerun replaces the whole folder; "
+                "give an empty or new folder)",
+                out.string(), e.path().filename().string()));
+    }
+    fs::create_directories(abs.parent_path(), ec);
+    if (ec)
+      throw std::runtime_error(
+          fmt::format("output folder {}: cannot create {} ({})", out.string(), abs.parent_path().string(), ec.message()));
+    fs::remove_all(stage_, ec);  // what a killed run left
+    if (ec) throw std::runtime_error(fmt::format("output folder {}: cannot remove {} ({})", out.string(), stage_.string(), ec.message()));
+    if (!fs::create_directory(stage_, ec) || ec)
+      throw std::runtime_error(fmt::format("output folder {}: cannot create {} beside it to write into ({})",
+                                           out.string(), stage_.string(), ec ? ec.message() : "it exists"));
+  }
+  StagedFolder(const StagedFolder&) = delete;
+  StagedFolder& operator=(const StagedFolder&) = delete;
+  ~StagedFolder() {
+    std::error_code ec;
+    if (!published_) fs::remove_all(stage_, ec);
+  }
+
+  const fs::path& stage() const { return stage_; }
+
+  void publish() {
+    std::error_code ec;
+    if (!fs::exists(final_, ec)) {
+      fs::rename(stage_, final_, ec);
+      if (ec)
+        throw std::runtime_error(
+            fmt::format("output folder {}: cannot rename {} into place ({})", final_.string(), stage_.string(), ec.message()));
+    } else if (::renameat2(AT_FDCWD, stage_.c_str(), AT_FDCWD, final_.c_str(), RENAME_EXCHANGE) != 0) {
+      throw std::runtime_error(fmt::format("output folder {}: cannot exchange it with {} ({})", final_.string(),
+                                           stage_.string(), std::strerror(errno)));
+    }
+    published_ = true;
+    fs::remove_all(stage_, ec);  // the previous run's outputs, if any; a kill here leaves them hidden
+  }
+
+ private:
+  fs::path final_, stage_;
+  bool published_ = false;
+};
+
+}  // namespace
 
 PeakSettings peak_settings(const geometry::Scene& scene) {
   return {scene.peak_filter_hz, scene.peak_min_rise};
@@ -201,15 +295,16 @@ class SceneRun {
     for (History* h : {&r_.probes, &r_.gauges, &r_.loads}) h->values.resize(h->names.size());
   }
 
-  void open_outputs() {
-    if (opt_.out.empty()) return;
-    out_.probes = std::make_unique<sph::io::SeriesWriter>(opt_.out / "probes.csv", r_.probes.names);
-    out_.gauges = std::make_unique<sph::io::SeriesWriter>(opt_.out / "gauges.csv", r_.gauges.names);
-    out_.loads = std::make_unique<sph::io::SeriesWriter>(opt_.out / "loads.csv", r_.loads.names);
-    if (!opt_.snapshot_at.empty()) fs::create_directories(opt_.out / "snapshots");
+  // Opens the histories in dir, the run's (staged) folder.
+  void open_outputs(const fs::path& dir) {
+    dir_ = dir;
+    out_.probes = std::make_unique<sph::io::SeriesWriter>(dir_ / "probes.csv", r_.probes.names);
+    out_.gauges = std::make_unique<sph::io::SeriesWriter>(dir_ / "gauges.csv", r_.gauges.names);
+    out_.loads = std::make_unique<sph::io::SeriesWriter>(dir_ / "loads.csv", r_.loads.names);
+    if (!opt_.snapshot_at.empty()) fs::create_directories(dir_ / "snapshots");
     if (snaps_) {
-      fs::create_directories(opt_.out / "snapshots");
-      out_.pvd = std::make_unique<sph::io::PvdWriter>(opt_.out / "snapshots" / "particles.pvd");
+      fs::create_directories(dir_ / "snapshots");
+      out_.pvd = std::make_unique<sph::io::PvdWriter>(dir_ / "snapshots" / "particles.pvd");
     }
   }
 
@@ -226,7 +321,7 @@ class SceneRun {
  private:
   void snapshot() {
     const std::string stem = fmt::format("snap_{:05d}", snap_index_++);
-    const fs::path dir = opt_.out / "snapshots";
+    const fs::path dir = dir_ / "snapshots";
     if (want_vtp_) {
       sph::io::write_vtp(dir / (stem + ".vtp"), solver_.fluid(), solver_.walls(), kinds_, solver_.time());
       out_.pvd->add(solver_.time(), stem + ".vtp");
@@ -236,7 +331,7 @@ class SceneRun {
 
   // A snapshot at a requested time (RunOptions::snapshot_at), named by that time.
   void phase_snapshot(double at) {
-    const fs::path file = opt_.out / "snapshots" / fmt::format("at_{:.4f}.vtp", at);
+    const fs::path file = dir_ / "snapshots" / fmt::format("at_{:.4f}.vtp", at);
     sph::io::write_vtp(file, solver_.fluid(), solver_.walls(), kinds_, solver_.time());
   }
 
@@ -262,6 +357,7 @@ class SceneRun {
   sph::Solver solver_;
   RunResult r_;
   Outputs out_;
+  fs::path dir_;
   bool want_vtp_ = false, want_csv_ = false, snaps_ = false;
   int snap_index_ = 0;
 };
@@ -459,10 +555,11 @@ RunResult run_scene(const geometry::Scene& scene, const RunOptions& opt) {
   std::map<std::string, ReferenceSeries> reference_series;
   for (const auto& [name, ref] : scene.reference)
     if (!ref.series.empty()) reference_series.emplace(name, read_reference_series(ref.series));
-  if (!opt.out.empty()) prepare_output_dir(opt.out);
+  std::optional<StagedFolder> staged;
+  if (!opt.out.empty()) staged.emplace(opt.out);
 
   run.start_result();
-  run.open_outputs();
+  if (staged) run.open_outputs(staged->stage());
   const auto mass0 = run.solver().total_fluid_mass();
   const std::optional<sph::HealthIssue> issue = run.march();
 
@@ -478,9 +575,10 @@ RunResult run_scene(const geometry::Scene& scene, const RunOptions& opt) {
   const double period = excitation_period(scene);
   r.summary = run_record(scene, solver, r, mass0, period);
   measure_peaks(scene, reference_series, period, r);
-  if (!opt.out.empty()) {
+  if (staged) {
     run.commit_outputs();
-    sph::io::write_text_atomic(opt.out / "summary.json", r.summary.dump(2) + "\n");
+    sph::io::write_text_atomic(staged->stage() / "summary.json", r.summary.dump(2) + "\n");
+    staged->publish();
   }
   return std::move(r);
 }

@@ -176,8 +176,11 @@ CaseState case_state(const fs::path& dir, const std::string& hash) {
 std::vector<int> processes_writing(const fs::path& dir) {
   std::vector<int> pids;
   std::error_code ec;
-  if (!fs::exists(dir, ec)) return pids;
-  const std::string root = fs::weakly_canonical(dir, ec).string() + "/";
+  // A run writes into its staging folder until it ends (run.hpp).
+  std::vector<std::string> roots;
+  for (const fs::path& d : {dir, staging_folder(dir)})
+    if (fs::exists(d, ec)) roots.push_back(fs::weakly_canonical(d, ec).string() + "/");
+  if (roots.empty()) return pids;
   const int self = static_cast<int>(::getpid());
   for (const auto& e : fs::directory_iterator("/proc", fs::directory_options::skip_permission_denied, ec)) {
     const std::string name = e.path().filename().string();
@@ -188,7 +191,10 @@ std::vector<int> processes_writing(const fs::path& dir) {
     for (const auto& fd : fs::directory_iterator(e.path() / "fd", fs::directory_options::skip_permission_denied, ec2)) {
       std::error_code ec3;
       const fs::path target = fs::read_symlink(fd.path(), ec3);
-      if (!ec3 && target.string().rfind(root, 0) == 0) {
+      const bool inside = !ec3 && std::any_of(roots.begin(), roots.end(), [&](const std::string& r) {
+        return target.string().rfind(r, 0) == 0;
+      });
+      if (inside) {
         pids.push_back(pid);
         break;
       }
@@ -524,7 +530,7 @@ class CaseRunner {
     if (failure) std::rethrow_exception(failure);
   }
 
-  // Run the case at position k into its emptied folder, unless another
+  // Run the case at position k into its folder, unless another
   // process has started writing there; the summary is rewritten after it.
   void run_case(std::size_t k, bool serial) {
     const std::size_t i = rc_.order[k];
@@ -547,11 +553,8 @@ class CaseRunner {
       std::lock_guard<std::mutex> g(mu_);
       log_(fmt::format("{}: running ({})", tag(k), outcome_[i].reason));
     }
-    // What an earlier attempt left (partial histories, an old scene's
-    // outputs) must not mix with the new run's files.
-    std::error_code ec;
-    fs::remove_all(dir, ec);
-    if (ec) throw std::runtime_error(fmt::format("case folder {}: cannot remove old outputs ({})", dir.string(), ec.message()));
+    // An old scene's outputs stay until the new run replaces the folder
+    // whole (run_scene), so they never mix with the new run's files.
     RunOptions ro;
     ro.out = dir;
     ro.progress = opt_.progress && serial;
