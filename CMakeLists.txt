@@ -22,7 +22,11 @@ find_package(NLopt REQUIRED)
 add_compile_options(-Wall -Wextra -Wpedantic)
 if(SLOSH_SANITIZE)
   # Undefined behaviour stops the program (a test fails) instead of a line in its output.
-  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  # Not vptr (the dynamic type of polymorphic objects): a third of the test
+  # files' compile time under the sanitizers, for a check this code (one
+  # small class hierarchy, sph::Motion) gains little from.
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize=vptr -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()
 if(SLOSH_FUZZ)
