@@ -357,10 +357,12 @@ TEST_CASE("faults: a full disk at any write fails a run in one line naming the f
     REQUIRE(slosh(fmt::format("run {} --out {} --no-progress", old_scene.string(), out.string()), d.path).code == 0);
     const Tree old = raw_tree(out);
 
-    // Budgets below the new outputs' size: each run must fail somewhere.
-    const long long size = static_cast<long long>(total_bytes(raw_tree(ref)));
-    std::vector<long long> budgets = {0, 1, size - 1};
-    for (int k = 0; k < 6; ++k) budgets.push_back(std::uniform_int_distribution<long long>(0, size - 1)(rng));
+    // Budgets below the new outputs' size: each run must fail somewhere. Not
+    // up to the last byte: summary.json's wall times are a few bytes longer
+    // or shorter from run to run.
+    const long long size = static_cast<long long>(total_bytes(raw_tree(ref))) - 100;
+    std::vector<long long> budgets = {0, 1, size};
+    for (int k = 0; k < 6; ++k) budgets.push_back(std::uniform_int_distribution<long long>(0, size)(rng));
     for (const long long b : budgets) {
       ++disks;
       const Cli c = slosh(fmt::format("run {} --out {} --no-progress", new_scene.string(), out.string()), d.path,
@@ -405,11 +407,11 @@ TEST_CASE("faults: a study and an optimization stopped by a full disk resume to 
   std::mt19937 rng(2021);
   for (const Job& job : jobs) {
     const Tree want = stable_tree(job.whole);
-    const long long size = static_cast<long long>(total_bytes(raw_tree(job.whole)));
+    const long long size = static_cast<long long>(total_bytes(raw_tree(job.whole))) - 100;  // as above
     for (int k = 0; k < 3; ++k) {
       const fs::path disk = d / fmt::format("{}_disk{}", job.name, k), out = disk / "out";
       fs::create_directories(disk);
-      const long long b = std::uniform_int_distribution<long long>(0, size - 1)(rng);
+      const long long b = std::uniform_int_distribution<long long>(0, size)(rng);
       const Cli full = slosh(fmt::format("{} --out {}", job.command, out.string()), d.path, full_disk(disk, b));
       INFO(job.name << ", budget " << b << " of " << size << " bytes: exit " << full.code << ", stderr: " << full.err);
       CHECK(full.code != 0);

@@ -69,3 +69,54 @@ TEST_CASE("motion: spline interpolates its knots and holds its ends", "[motion]"
   CHECK(f == 0.5);
   CHECK_THROWS(sph::CubicSpline({0.0, 0.0}, {1.0, 2.0}));
 }
+
+TEST_CASE("motion: the start-up ramp builds the amplitude up with no jump in velocity or acceleration", "[motion]") {
+  const double T = 3.0;
+  const sph::Ramp ramp{T};
+  // r, r' and r'' against finite differences of r and r', and their ends.
+  for (double t : {0.2, 0.9, 1.5, 2.4, 2.9}) {
+    const double e = 1e-6;
+    const auto [r, dr, d2r] = ramp.at(t);
+    CHECK(dr == Approx((ramp.at(t + e)[0] - ramp.at(t - e)[0]) / (2 * e)).margin(1e-8));
+    CHECK(d2r == Approx((ramp.at(t + e)[1] - ramp.at(t - e)[1]) / (2 * e)).margin(1e-6));
+    CHECK(r > 0);
+    CHECK(r < 1);
+  }
+  for (double t : {0.0, T}) {
+    CHECK(ramp.at(t)[1] == Approx(0).margin(1e-15));
+    CHECK(ramp.at(t)[2] == Approx(0).margin(1e-12));
+  }
+  CHECK(ramp.at(0.0)[0] == 0.0);
+  CHECK(ramp.at(T)[0] == 1.0);
+  CHECK(ramp.at(0.5 * T)[0] == Approx(0.5));
+
+  const double a = 10 * M_PI / 180, w = 2.79;
+  auto ramped = sph::make_roll(a, w, 0.0, {0.6, 0.3}, T);
+  auto impulsive = sph::make_roll(a, w, 0.0, {0.6, 0.3});
+  // From rest: no angle, rate or acceleration at t = 0 (the impulsive start
+  // has the full rate a w there), and consistent kinematics inside the ramp.
+  const auto s0 = ramped->state(0.0);
+  CHECK(s0.theta == 0.0);
+  CHECK(s0.omega == 0.0);
+  CHECK(s0.alpha == 0.0);
+  CHECK(impulsive->state(0.0).omega == Approx(a * w));
+  for (double t : {0.3, 1.7, 2.99}) {
+    fd_check(*ramped, {1.2, 0.0}, t);
+    fd_check(*ramped, {0.0, 0.6}, t);
+  }
+  // Continuous across the ramp's end, and the plain roll after it, bit for bit.
+  const auto before = ramped->state(T - 1e-9), after = ramped->state(T + 1e-9);
+  CHECK(before.omega == Approx(after.omega).margin(1e-7));
+  CHECK(before.alpha == Approx(after.alpha).margin(1e-6));
+  for (double t : {T, 4.0, 7.5}) {
+    const auto r = ramped->state(t), p = impulsive->state(t);
+    CHECK(r.theta == p.theta);
+    CHECK(r.omega == p.omega);
+    CHECK(r.alpha == p.alpha);
+  }
+  // Sway the same way.
+  auto sway = sph::make_sway(0.05, 3.0, 0.0, {0.6, 0.3}, 2.0);
+  fd_check(*sway, {0.3, 0.1}, 0.7);
+  CHECK(sway->state(0.0).dv.x == 0.0);
+  CHECK(sway->state(2.5).d.x == sph::make_sway(0.05, 3.0, 0.0, {0.6, 0.3})->state(2.5).d.x);
+}

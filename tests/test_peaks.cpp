@@ -247,3 +247,61 @@ TEST_CASE("peaks: peak_summary adds the structure and keeps its keys", "[peaks]"
   CHECK(j["mean_secondary"].get<double>() == Approx(1800).epsilon(0.02));
   CHECK(j["filtered"].contains("double_peaks"));
 }
+
+TEST_CASE("peaks: the window starts at measurement.peak_skip_periods or peak_from, whichever is later", "[peaks]") {
+  const auto t = times(10.0, 1e-3);
+  std::vector<double> v(t.size());
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    v[i] = 500;
+    for (int k = 0; k < 5; ++k) v[i] += pulse(t[i], 1.0 + k * kT, 3000 + 100 * k, 0.05);
+  }
+  studies::PeakSettings ps;
+  ps.filter_hz = 0;
+  auto first = [&](const studies::PeakSummary& s) { return s.raw.peaks.empty() ? -1.0 : s.raw.peaks.front().t; };
+  // Default: a quarter period, so the first impact (t = 1) counts.
+  CHECK(studies::summarise_peaks(t, v, kT, ps).raw.peaks.size() == 5);
+  ps.skip_periods = 2.0;  // from t = 4: the impacts at 5, 7 and 9
+  const auto skipped = studies::summarise_peaks(t, v, kT, ps);
+  CHECK(skipped.window_start == 4.0);
+  CHECK(skipped.raw.peaks.size() == 3);
+  CHECK(first(skipped) == Approx(5.0).margin(1e-3));
+  CHECK(skipped.raw.mean_peak == Approx(3300 + 500).margin(1));  // impacts 2-4 of heights 3200-3400
+  ps.from = 6.0;  // later than 2 periods: it wins
+  CHECK(studies::summarise_peaks(t, v, kT, ps).raw.peaks.size() == 2);
+  ps.from = 1.0;  // earlier: the periods win
+  CHECK(studies::summarise_peaks(t, v, kT, ps).window_start == 4.0);
+}
+
+TEST_CASE("peaks: the steady-state indicator tells a build-up from a periodic state", "[peaks]") {
+  // Sample times k dt, not a running sum: the record must end on 24 s exactly.
+  std::vector<double> t(24001);
+  for (std::size_t k = 0; k < t.size(); ++k) t[k] = 1e-3 * static_cast<double>(k);
+  std::vector<double> periodic(t.size()), growing(t.size()), settled(t.size());
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    const double s = std::sin(2 * M_PI * t[i] / kT);
+    periodic[i] = 1000 * s;
+    growing[i] = 1000 * (t[i] / 24.0) * s;                        // still building up at the end
+    settled[i] = 1000 * (1 - std::exp(-t[i] / 2.0)) * s;          // settled after ~10 time constants
+  }
+  const auto p = studies::steady_state(t, periodic, kT);
+  REQUIRE(p.period_max.size() == 12);
+  CHECK(p.period_max[5] == Approx(1000).epsilon(1e-4));
+  REQUIRE(p.change);
+  CHECK(*p.change < 1e-6);
+  CHECK(p.steady());
+  // Growing linearly: the last periods' maxima differ by ~1/11 of their mean.
+  const auto g = studies::steady_state(t, growing, kT);
+  REQUIRE(g.change);
+  // Maxima near (2k + 0.5)/24 of 1000 in periods k = 8..11: steps of 2/24 over a mean of 19.5/24.
+  CHECK(*g.change == Approx(2.0 / 19.5).epsilon(0.02));
+  CHECK_FALSE(g.steady());
+  const auto e = studies::steady_state(t, settled, kT);
+  CHECK(e.steady());
+  // Fewer whole periods than the indicator needs: no verdict.
+  const std::vector<double> short_t(t.begin(), t.begin() + 7001);
+  const std::vector<double> short_v(periodic.begin(), periodic.begin() + 7001);
+  const auto s = studies::steady_state(short_t, short_v, kT);
+  CHECK(s.period_max.size() == 3);
+  CHECK_FALSE(s.change);
+  CHECK_FALSE(s.steady());
+}

@@ -333,6 +333,12 @@ TEST_CASE("scene: motion", "[scene]") {
   expect_error("fluid: {depth: 0.12}\nmotion: {type: table, file: no_such_motion.csv}\n",
                {"motion.file = 'no_such_motion.csv'", "not found"});
   expect_error("fluid: {depth: 0.12}\nmotion: {type: roll, omega: 1, centre: [0.6]}\n", {"motion.centre = [0.6]"});
+  expect_error("fluid: {depth: 0.12}\nmotion: {type: roll, amplitude_deg: 4, omega: 2, ramp: -1}\n",
+               {"motion.ramp = -1", ">= 0"});
+  CHECK(parse("fluid: {depth: 0.12}\nmotion: {type: roll, amplitude_deg: 4, omega: 2, ramp: 3}\n").motion.ramp == 3.0);
+  expect_error("fluid: {depth: 0.12}\nmeasurement: {peak_skip_periods: -0.5}\n", {"measurement.peak_skip_periods = -0.5"});
+  expect_error("fluid: {depth: 0.12}\ntime: {end: 6}\nmeasurement: {peak_from: 6}\n",
+               {"measurement.peak_from = 6", "before time.end = 6"});
   // Type none ignores the other motion keys, so `--set motion.type=none` works on any scene.
   CHECK(parse("fluid: {depth: 0.12}\nmotion: {type: none, amplitude_deg: 10, omega: 0}\n").motion.type == geometry::MotionKind::none);
 }

@@ -1,5 +1,6 @@
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -24,7 +25,7 @@ studies::LinearRollInput table2(double theta, double omega, double t_end) {
   return in;
 }
 
-std::vector<studies::LinearRollProbe> p3() { return {{"P3", 1.2, 0.15, {}, {}, 0.0}}; }
+std::vector<studies::LinearRollProbe> p3() { return {{"P3", 1.2, 0.15, {}, {}, 0.0, {}, 0.0}}; }
 
 }  // namespace
 
@@ -55,7 +56,7 @@ TEST_CASE("theory: linear roll pressure at rest, quasi-static and at resonance",
     CHECK_THROWS_WITH(studies::linear_roll(in, p3()), Catch::Contains("fluid.depth = 0.7"));
     in = table2(4.0, 0.0, 1.0);
     CHECK_THROWS_WITH(studies::linear_roll(in, p3()), Catch::Contains("motion.omega = 0"));
-    CHECK_THROWS_WITH(studies::linear_roll(table2(4.0, 2.0, 1.0), {{"dry", 1.2, 0.3, {}, {}, 0.0}}),
+    CHECK_THROWS_WITH(studies::linear_roll(table2(4.0, 2.0, 1.0), {{"dry", 1.2, 0.3, {}, {}, 0.0, {}, 0.0}}),
                       Catch::Contains("probe dry"));
   }
 }
@@ -96,4 +97,43 @@ TEST_CASE("theory: off resonance the solver's P3 follows linear potential flow",
                    << mean(lin.probes[0].period_max) << " Pa");
     CHECK(mean(sph) == Approx(mean(lin.probes[0].period_max)).epsilon(0.10));
   }
+}
+
+TEST_CASE("theory: with damping the response from rest settles to the steady periodic solution", "[theory]") {
+  const double rho = 1000.0, g = 9.81;
+  // Off resonance (omega = 5, omega_1 = 3.37): two independent computations,
+  // the time integration from rest and the phasor of the particular solution,
+  // agree once zeta = 0.05 has damped the free modes (e^{-zeta omega_1 t} ~ 1e-3
+  // at 40 s).
+  auto in = table2(4.0, 5.0, 40.0);
+  in.damping = 0.05;
+  const auto r = studies::linear_roll(in, p3());
+  const auto& p = r.probes[0];
+  REQUIRE(p.p.size() == r.t.size());
+  REQUIRE(p.p_steady.size() == r.t.size());
+  double dyn = 0, late = 0, early = 0;
+  for (std::size_t k = 0; k < r.t.size(); ++k) {
+    const double d = std::abs(p.p[k] - p.p_steady[k]);
+    if (r.t[k] > 40.0 - r.period) {
+      late = std::max(late, d);
+      dyn = std::max(dyn, std::abs(p.p_steady[k] - rho * g * 0.03));
+    }
+    if (r.t[k] < 2.0) early = std::max(early, d);
+  }
+  INFO("dynamic amplitude " << dyn << " Pa, from rest against steady: " << early << " Pa early, " << late << " Pa late");
+  CHECK(early > 0.1 * dyn);     // the start-up transient is there at first
+  CHECK(late < 0.01 * dyn);     // and gone at the end
+  CHECK(p.steady_max == Approx(*std::max_element(p.p_steady.end() - 4000, p.p_steady.end())).epsilon(1e-3));
+  // Undamped, the from-rest response keeps its free modes: it never settles.
+  in.damping = 0.0;
+  const auto u = studies::linear_roll(in, p3());
+  double undamped_late = 0;
+  for (std::size_t k = 0; k < u.t.size(); ++k)
+    if (u.t[k] > 40.0 - u.period) undamped_late = std::max(undamped_late, std::abs(u.probes[0].p[k] - u.probes[0].p_steady[k]));
+  CHECK(undamped_late > 0.1 * dyn);
+  // A slow roll: the steady state is the quasi-static tilt.
+  const auto slow = studies::linear_roll(table2(8.0, 0.2, 2 * 2 * std::numbers::pi / 0.2), p3());
+  CHECK(slow.probes[0].steady_max == Approx(slow.probes[0].quasi_static).epsilon(0.01));
+  in.damping = 1.5;
+  CHECK_THROWS_WITH(studies::linear_roll(in, p3()), Catch::Contains("damping = 1.5"));
 }

@@ -125,10 +125,12 @@ std::shared_ptr<const sph::Motion> make_motion(const Scene& s) {
   const sph::Vec2 c = s.motion.centre ? sph::Vec2{(*s.motion.centre)[0], (*s.motion.centre)[1]}
                                       : sph::Vec2{0.5 * s.tank.length, 0.5 * s.tank.height};
   const double deg = M_PI / 180.0;
+  const double ramp = s.motion.omega > 0 ? s.motion.ramp * 2.0 * M_PI / s.motion.omega : 0.0;  // periods -> s
   switch (s.motion.type) {
     case MotionKind::none: return sph::make_no_motion(c);
-    case MotionKind::roll: return sph::make_roll(s.motion.amplitude_deg * deg, s.motion.omega, s.motion.phase_deg * deg, c);
-    case MotionKind::sway: return sph::make_sway(s.motion.amplitude, s.motion.omega, s.motion.phase_deg * deg, c);
+    case MotionKind::roll:
+      return sph::make_roll(s.motion.amplitude_deg * deg, s.motion.omega, s.motion.phase_deg * deg, c, ramp);
+    case MotionKind::sway: return sph::make_sway(s.motion.amplitude, s.motion.omega, s.motion.phase_deg * deg, c, ramp);
     case MotionKind::table: return sph::make_table_motion(load_motion_table(s.motion.file), c);
   }
   throw SceneError("scene: motion.type: unknown");

@@ -200,13 +200,14 @@ void parse_physics(const YAML::Node& n, sph::Physics& ph) {
 // Every motion key is accepted whatever the type (so `--set motion.type=none`
 // works on a rolling scene); only the keys the type uses are range-checked.
 void parse_motion(const YAML::Node& n, const fs::path& base_dir, MotionSpec& m) {
-  Section s(n, "motion", {"type", "amplitude_deg", "amplitude", "omega", "phase_deg", "centre", "file"});
+  Section s(n, "motion", {"type", "amplitude_deg", "amplitude", "omega", "phase_deg", "ramp", "centre", "file"});
   std::string type = to_string(m.type);
   s.read("type", type);
   s.read("amplitude_deg", m.amplitude_deg);
   s.read("amplitude", m.amplitude);
   s.read("omega", m.omega);
   s.read("phase_deg", m.phase_deg);
+  s.read("ramp", m.ramp);
   if (s.has("centre")) {
     const YAML::Node c = s.get("centre");
     if (!c.IsSequence() || c.size() != 2) bad_type(s.path("centre"), c, "a list of 2 numbers [x, y]");
@@ -224,6 +225,9 @@ void parse_motion(const YAML::Node& n, const fs::path& base_dir, MotionSpec& m) 
   if (!kind) fail(fmt::format("motion.type = '{}': unknown (none, roll, sway or table)", type));
   m.type = *kind;
   if (m.type == MotionKind::none) return;
+  if (m.ramp < 0) bad_value(s.path("ramp"), m.ramp, "must be >= 0 (periods; 0 = the impulsive start)");
+  if (m.ramp > 0 && m.type == MotionKind::table)
+    bad_value(s.path("ramp"), m.ramp, "applies to roll and sway; a motion table carries its own start");
   if (m.type == MotionKind::roll) {
     if (m.omega <= 0) bad_value(s.path("omega"), m.omega, "must be > 0 for motion type 'roll'");
     if (m.amplitude_deg <= -90 || m.amplitude_deg >= 90)
@@ -408,11 +412,19 @@ void parse_reference(const YAML::Node& n, const fs::path& base_dir, const std::v
 }
 
 void parse_measurement(const YAML::Node& n, Scene& sc) {
-  Section s(n, "measurement", {"probe_min_support", "peak_filter_hz", "peak_min_rise"});
+  Section s(n, "measurement",
+            {"probe_min_support", "peak_filter_hz", "peak_min_rise", "peak_skip_periods", "peak_from"});
   double& min_support = sc.probe_min_support;
   s.read("probe_min_support", min_support);
   s.read("peak_filter_hz", sc.peak_filter_hz);
   s.read("peak_min_rise", sc.peak_min_rise);
+  s.read("peak_skip_periods", sc.peak_skip_periods);
+  s.read("peak_from", sc.peak_from);
+  if (sc.peak_skip_periods < 0)
+    bad_value(s.path("peak_skip_periods"), sc.peak_skip_periods, "must be >= 0 (periods of the excitation)");
+  if (sc.peak_from < 0) bad_value(s.path("peak_from"), sc.peak_from, "must be >= 0 (s)");
+  if (sc.peak_from >= sc.time.end)
+    bad_value(s.path("peak_from"), sc.peak_from, fmt::format("must be before time.end = {} s", num(sc.time.end)));
   if (min_support <= 0 || min_support >= 1) bad_value(s.path("probe_min_support"), min_support, "must be in (0, 1)");
   if (sc.peak_filter_hz < 0) bad_value(s.path("peak_filter_hz"), sc.peak_filter_hz, "must be >= 0 (0 = no filter)");
   if (sc.peak_min_rise <= 0 || sc.peak_min_rise >= 1) bad_value(s.path("peak_min_rise"), sc.peak_min_rise, "must be in (0, 1)");

@@ -44,6 +44,14 @@ Vec2 Motion::acceleration(const RigidState& s, Vec2 x) const {
   return s.alpha * perp(r) - (s.omega * s.omega) * r + s.da;
 }
 
+std::array<double, 3> Ramp::at(double t) const {
+  if (duration <= 0 || t >= duration) return {1.0, 0.0, 0.0};
+  if (t <= 0) return {0.0, 0.0, 0.0};
+  const double tau = t / duration, k = 2.0 * M_PI;
+  return {tau - std::sin(k * tau) / k, (1.0 - std::cos(k * tau)) / duration,
+          k * std::sin(k * tau) / (duration * duration)};
+}
+
 namespace {
 
 class NoMotion final : public Motion {
@@ -54,42 +62,57 @@ class NoMotion final : public Motion {
   std::string describe() const override { return "none"; }
 };
 
+// The harmonic a sin(w t + ph), its rate and acceleration, under the
+// start-up envelope r(t): (r f)' = r' f + r f', (r f)'' = r'' f + 2 r' f' + r f''.
+// Past the ramp (and without one) the plain harmonic, in the same arithmetic
+// as before ramps existed, so unramped results are bit for bit unchanged.
+struct Harmonic {
+  double a, w, ph;
+  Ramp ramp;
+  void eval(double t, double& f, double& df, double& d2f) const {
+    const double arg = w * t + ph;
+    f = a * std::sin(arg);
+    df = a * w * std::cos(arg);
+    d2f = -a * w * w * std::sin(arg);
+    if (t >= ramp.duration) return;
+    const auto [r, dr, d2r] = ramp.at(t);
+    d2f = d2r * f + 2.0 * dr * df + r * d2f;
+    df = dr * f + r * df;
+    f = r * f;
+  }
+  std::string ramped() const {
+    return ramp.duration > 0 ? fmt::format(", ramped up over {:.4g} s", ramp.duration) : std::string();
+  }
+};
+
 class Roll final : public Motion {
  public:
-  Roll(double amp, double omega, double phase, Vec2 c) : Motion(c), a_(amp), w_(omega), ph_(phase) {}
+  Roll(double amp, double omega, double phase, double ramp, Vec2 c) : Motion(c), h_{amp, omega, phase, Ramp{ramp}} {}
   RigidState state(double t) const override {
     RigidState s;
-    const double arg = w_ * t + ph_;
-    s.theta = a_ * std::sin(arg);
-    s.omega = a_ * w_ * std::cos(arg);
-    s.alpha = -a_ * w_ * w_ * std::sin(arg);
+    h_.eval(t, s.theta, s.omega, s.alpha);
     return s;
   }
   std::string describe() const override {
-    return fmt::format("roll {:.4g} deg at {:.4g} rad/s", a_ * 180.0 / M_PI, w_);
+    return fmt::format("roll {:.4g} deg at {:.4g} rad/s{}", h_.a * 180.0 / M_PI, h_.w, h_.ramped());
   }
 
  private:
-  double a_, w_, ph_;
+  Harmonic h_;
 };
 
 class Sway final : public Motion {
  public:
-  Sway(double amp, double omega, double phase, Vec2 c) : Motion(c), a_(amp), w_(omega), ph_(phase) {}
+  Sway(double amp, double omega, double phase, double ramp, Vec2 c) : Motion(c), h_{amp, omega, phase, Ramp{ramp}} {}
   RigidState state(double t) const override {
     RigidState s;
-    const double arg = w_ * t + ph_;
-    s.d = {a_ * std::sin(arg), 0.0};
-    s.dv = {a_ * w_ * std::cos(arg), 0.0};
-    s.da = {-a_ * w_ * w_ * std::sin(arg), 0.0};
+    h_.eval(t, s.d.x, s.dv.x, s.da.x);
     return s;
   }
-  std::string describe() const override {
-    return fmt::format("sway {:.4g} m at {:.4g} rad/s", a_, w_);
-  }
+  std::string describe() const override { return fmt::format("sway {:.4g} m at {:.4g} rad/s{}", h_.a, h_.w, h_.ramped()); }
 
  private:
-  double a_, w_, ph_;
+  Harmonic h_;
 };
 
 class TableMotion final : public Motion {
@@ -153,8 +176,12 @@ void CubicSpline::eval(double t, double& f, double& df, double& d2f) const {
 }
 
 std::unique_ptr<Motion> make_no_motion(Vec2 c) { return std::make_unique<NoMotion>(c); }
-std::unique_ptr<Motion> make_roll(double a, double w, double ph, Vec2 c) { return std::make_unique<Roll>(a, w, ph, c); }
-std::unique_ptr<Motion> make_sway(double a, double w, double ph, Vec2 c) { return std::make_unique<Sway>(a, w, ph, c); }
+std::unique_ptr<Motion> make_roll(double a, double w, double ph, Vec2 c, double ramp) {
+  return std::make_unique<Roll>(a, w, ph, ramp, c);
+}
+std::unique_ptr<Motion> make_sway(double a, double w, double ph, Vec2 c, double ramp) {
+  return std::make_unique<Sway>(a, w, ph, ramp, c);
+}
 std::unique_ptr<Motion> make_table_motion(const MotionTable& t, Vec2 c) { return std::make_unique<TableMotion>(t, c); }
 
 }  // namespace sph

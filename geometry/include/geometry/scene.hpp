@@ -36,12 +36,17 @@ enum class MotionKind { none, roll, sway, table };
 const char* to_string(MotionKind kind);
 std::optional<MotionKind> parse_motion_kind(const std::string& text);
 
+// The peak window's default start, in periods of the excitation: a quarter
+// period, so that the first crest counts (docs/peaks.md).
+inline constexpr double kDefaultPeakSkipPeriods = 0.25;
+
 struct MotionSpec {
   MotionKind type = MotionKind::none;
   double amplitude_deg = 0.0;            // roll
   double amplitude = 0.0;                // sway, m
   double omega = 0.0;                    // rad/s
   double phase_deg = 0.0;
+  double ramp = 0.0;                     // roll, sway: periods over which the amplitude builds up; 0 = none
   std::optional<std::array<double, 2>> centre;  // roll centre, tank frame; default tank centre
   std::filesystem::path file;            // table: CSV t, roll_deg, sway, heave (absolute after loading)
 };
@@ -113,6 +118,8 @@ struct Scene {
   double probe_min_support = 0.1;
   double peak_filter_hz = 10.0;          // measurement.peak_filter_hz: low-pass cut-off for filtered peaks (0 = none)
   double peak_min_rise = 0.25;           // measurement.peak_min_rise (docs/peaks.md)
+  double peak_skip_periods = kDefaultPeakSkipPeriods;  // measurement.peak_skip_periods: no peak before this many periods
+  double peak_from = 0.0;                // measurement.peak_from: nor before this time, s
   int health_every = 20;
   bool guard_solids = true;              // health.guard_solids: put fluid found inside a solid back (docs/solver.md)
   double leak_tolerance = 1.0;           // health.leak_tolerance: dx beyond a wall surface that counts as a leak (docs/solver.md)

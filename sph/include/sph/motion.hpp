@@ -1,4 +1,5 @@
 #pragma once
+#include <array>
 #include <memory>
 #include <string>
 #include <vector>
@@ -63,11 +64,23 @@ class Motion {
   Vec2 centre_;
 };
 
+// A smooth start: the envelope r(t) that takes a harmonic motion's amplitude
+// from 0 to 1 over `duration` seconds, r(tau) = tau - sin(2 pi tau)/(2 pi)
+// with tau = t/duration. Its rate and acceleration vanish at both ends, so
+// the walls' velocity and acceleration never jump (an impulsive start from
+// rest, duration 0, jumps the velocity to a omega at t = 0 and excites the
+// free sloshing modes that a periodic state would not have).
+struct Ramp {
+  double duration = 0.0;  // s; 0 = no ramp
+  // r, dr/dt and d2r/dt2 at t.
+  std::array<double, 3> at(double t) const;
+};
+
 std::unique_ptr<Motion> make_no_motion(Vec2 centre);
-// theta(t) = amplitude * sin(omega t + phase)
-std::unique_ptr<Motion> make_roll(double amplitude_rad, double omega, double phase, Vec2 centre);
-// x offset = amplitude * sin(omega t + phase)
-std::unique_ptr<Motion> make_sway(double amplitude, double omega, double phase, Vec2 centre);
+// theta(t) = r(t) amplitude sin(omega t + phase), r the ramp's envelope
+std::unique_ptr<Motion> make_roll(double amplitude_rad, double omega, double phase, Vec2 centre, double ramp = 0.0);
+// x offset = r(t) amplitude sin(omega t + phase)
+std::unique_ptr<Motion> make_sway(double amplitude, double omega, double phase, Vec2 centre, double ramp = 0.0);
 
 // A measured motion: samples of t (strictly increasing), roll angle (rad), sway and
 // heave (m). Each channel is a natural cubic spline through the samples, so

@@ -1,6 +1,7 @@
 #pragma once
 // Linear potential-flow sloshing of a rectangular tank under forced roll: the
-// pressure at tank-fixed points, from rest, with no damping. A reference the
+// pressure at tank-fixed points, from rest and in the steady periodic state,
+// with an optional modal damping ratio zeta (0: none). A reference the
 // solver is tested against off resonance, where the liquid answers linearly,
 // and that docs/paper-reproduction.md sets beside the paper's Table 3.
 //
@@ -11,8 +12,14 @@
 //    unit theta' on walls and bottom, and zero on z = 0: -(x - xc)(z - zc)
 //    plus a cosine series;
 //  - psi_n = cosh(k_n (z + D)) / cosh(k_n D) cos(k_n (x + L/2)), k_n = n pi/L,
-//    the natural modes, with a_n'' + sigma_n^2 a_n = -g theta' C_n from the
-//    linearised free-surface condition phi_tt + g phi_z = 0 on z = 0.
+//    the natural modes, with a_n'' + 2 zeta sigma_n a_n' + sigma_n^2 a_n =
+//    -g theta' C_n from the linearised free-surface condition
+//    phi_tt + g phi_z = 0 on z = 0 (plus the damping term).
+// From rest: a_n = a_n' = 0 at t = 0, integrated in time; the free modes it
+// excites never decay without damping. Steady periodic: the particular
+// solution a_n = Re(A_n e^{i(omega t + phase)}),
+// A_n = -g C_n theta0 omega / (sigma_n^2 - omega^2 + 2 i zeta sigma_n omega),
+// what a long forcing settles to once damping has removed the free modes.
 // Pressure at a tank-fixed point r0: p = -rho phi_t(r0) - rho g z(t) with
 // z(t) = z0 + theta (x0 - xc), both to first order in theta.
 #include <string>
@@ -25,6 +32,7 @@ struct LinearRollInput {
   double theta0_deg = 0, omega = 0, phase_deg = 0;  // roll
   double centre_x = 0.6, centre_y = 0.3;            // roll centre, tank frame (x from the left wall, y from the bottom)
   double g = 9.81, rho = 1000.0;
+  double damping = 0.0;  // modal damping ratio zeta, every mode; 0: none
   double t_end = 10.0;
   int modes = 60;     // natural modes kept (only odd ones answer a roll about the centreline)
   double dt = 0.0;    // integration step; 0: 1/200 of the shortest natural period kept, at most T/2000
@@ -36,6 +44,8 @@ struct LinearRollProbe {
   std::vector<double> p;         // pressure at t[k], Pa
   std::vector<double> period_max;  // the largest pressure of each whole excitation period
   double quasi_static = 0;       // hydrostatic pressure with the surface level at the roll amplitude
+  std::vector<double> p_steady;  // the steady periodic pressure at t[k], Pa
+  double steady_max = 0;         // its largest value over a period, Pa (infinite: undamped at resonance)
 };
 
 struct LinearRollResult {
@@ -52,7 +62,5 @@ LinearRollResult linear_roll(const LinearRollInput& in, std::vector<LinearRollPr
 // sqrt(g (n pi / L) tanh(n pi D / L)).
 double natural_frequency(const LinearRollInput& in, int n = 1);
 
-// The largest value of v in each whole period [k T, (k + 1) T) within [0, t_end].
-std::vector<double> period_maxima(const std::vector<double>& t, const std::vector<double>& v, double period);
 
 }  // namespace studies

@@ -84,4 +84,7 @@ double max_of(const std::vector<Peak>& peaks);
 // fc <= 0.
 std::vector<double> lowpass(const std::vector<double>& v, double dt, double fc);
 
+// The largest value of v in each whole period [k T, (k + 1) T) within [0, t.back()].
+std::vector<double> period_maxima(const std::vector<double>& t, const std::vector<double>& v, double period);
+
 }  // namespace studies

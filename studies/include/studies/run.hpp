@@ -32,6 +32,11 @@ struct History {
 struct PeakSettings {
   double filter_hz = 10.0;
   double min_rise = 0.25;
+  // The window: peaks from max(skip_periods x period, from) on
+  // (measurement.peak_skip_periods, measurement.peak_from).
+  double skip_periods = geometry::kDefaultPeakSkipPeriods;
+  double from = 0.0;
+  double window_start(double period) const;
   // Not scene keys: the scene hash would then have to change for every
   // finished run; fixed definitions (docs/peaks.md) keep old runs comparable.
   StructureOptions structure{};
@@ -54,11 +59,26 @@ struct PeakStats {
 // Peak statistics of one history column: the raw impact peaks and the same
 // on the zero-phase low-pass filtered history. Not measured when the scene
 // has no excitation period or the column is not there.
+// Whether a record has reached a periodic state: the largest value of each
+// whole excitation period, and the largest change between consecutive ones
+// over the last kSteadyPeriods periods, relative to their mean
+// (docs/peaks.md). Of the filtered history when the scene filters.
+struct SteadyState {
+  static constexpr int kSteadyPeriods = 4;
+  static constexpr double kSteadyChange = 0.05;  // "steady" below 5 %
+  std::vector<double> period_max;                // every whole period, from t = 0
+  std::optional<double> change;                  // none with fewer than kSteadyPeriods whole periods
+  bool steady() const { return change && *change < kSteadyChange; }
+};
+SteadyState steady_state(const std::vector<double>& t, const std::vector<double>& v, double period);
+
 struct PeakSummary {
   bool measured = false;
   PeakStats raw;
   std::optional<PeakStats> filtered;   // when the scene filters (measurement.peak_filter_hz > 0)
   double filter_hz = 0.0;
+  double window_start = 0.0;           // s: the first time a peak may come from
+  SteadyState steady;
   // The filtered statistics when asked for and there, else the raw ones;
   // nullptr when not measured.
   const PeakStats* stats(bool want_filtered) const;

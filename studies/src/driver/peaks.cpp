@@ -148,4 +148,16 @@ std::vector<double> lowpass(const std::vector<double>& v, double dt, double fc) 
   return f;
 }
 
+std::vector<double> period_maxima(const std::vector<double>& t, const std::vector<double>& v, double period) {
+  std::vector<double> out;
+  if (t.empty() || period <= 0) return out;
+  const long whole = static_cast<long>(std::floor(t.back() / period + 1e-9));
+  out.assign(static_cast<std::size_t>(std::max(0L, whole)), -std::numeric_limits<double>::infinity());
+  for (std::size_t k = 0; k < t.size() && k < v.size(); ++k) {
+    const long j = static_cast<long>(std::floor(t[k] / period));
+    if (j >= 0 && j < whole) out[static_cast<std::size_t>(j)] = std::max(out[static_cast<std::size_t>(j)], v[k]);
+  }
+  return out;
+}
+
 }  // namespace studies

@@ -142,7 +142,29 @@ class StagedFolder {
 }  // namespace
 
 PeakSettings peak_settings(const geometry::Scene& scene) {
-  return {scene.peak_filter_hz, scene.peak_min_rise};
+  PeakSettings ps;
+  ps.filter_hz = scene.peak_filter_hz;
+  ps.min_rise = scene.peak_min_rise;
+  ps.skip_periods = scene.peak_skip_periods;
+  ps.from = scene.peak_from;
+  return ps;
+}
+
+double PeakSettings::window_start(double period) const { return std::max(from, skip_periods * period); }
+
+SteadyState steady_state(const std::vector<double>& t, const std::vector<double>& v, double period) {
+  SteadyState st;
+  if (!(period > 0) || t.empty() || t.size() != v.size()) return st;
+  st.period_max = period_maxima(t, v, period);
+  const std::size_t whole = st.period_max.size();
+  const int n = SteadyState::kSteadyPeriods;
+  if (whole < static_cast<std::size_t>(n)) return st;
+  double mean = 0.0, change = 0.0;
+  for (std::size_t k = whole - n; k < whole; ++k) mean += st.period_max[k] / n;
+  for (std::size_t k = whole - n + 1; k < whole; ++k)
+    change = std::max(change, std::abs(st.period_max[k] - st.period_max[k - 1]));
+  st.change = std::abs(mean) > 0 ? change / std::abs(mean) : (change > 0 ? std::numeric_limits<double>::infinity() : 0.0);
+  return st;
 }
 
 const PeakStats* PeakSummary::stats(bool want_filtered) const {
@@ -201,14 +223,19 @@ PeakSummary summarise_peaks(const std::vector<double>& t, const std::vector<doub
   if (period <= 0 || t.size() != v.size()) return s;
   PeakOptions opt;
   opt.period = period;
-  opt.t_min = 0.25 * period;
+  opt.t_min = ps.window_start(period);
   opt.min_rise = ps.min_rise;
   s.measured = true;
+  s.window_start = opt.t_min;
   s.raw = peak_stats(t, v, opt, ps.structure);
   if (ps.filter_hz > 0 && t.size() > 2) {
     const double dt = (t.back() - t.front()) / static_cast<double>(t.size() - 1);
     s.filter_hz = ps.filter_hz;
-    s.filtered = peak_stats(t, lowpass(v, dt, ps.filter_hz), opt, ps.structure);
+    const std::vector<double> f = lowpass(v, dt, ps.filter_hz);
+    s.filtered = peak_stats(t, f, opt, ps.structure);
+    s.steady = steady_state(t, f, period);
+  } else {
+    s.steady = steady_state(t, v, period);
   }
   return s;
 }
@@ -229,6 +256,12 @@ nlohmann::json to_json(const PeakSummary& s) {
     put(f, *s.filtered);
     j["filtered"] = f;
   }
+  j["window_start"] = s.window_start;
+  j["steady_state"] = {{"period_max", s.steady.period_max},
+                       {"last_periods", SteadyState::kSteadyPeriods},
+                       {"change", s.steady.change ? nlohmann::json(*s.steady.change) : nlohmann::json(nullptr)},
+                       {"steady", s.steady.steady()},
+                       {"of", s.filtered ? "filtered" : "raw"}};
   return j;
 }
 

@@ -61,6 +61,8 @@ nlohmann::json scene_record(const geometry::Scene& s) {
             {"omega", s.motion.omega},
             {"phase_deg", s.motion.phase_deg}};
   m["centre"] = s.motion.centre ? json(*s.motion.centre) : json(nullptr);
+  // Only when set: the scenes without a ramp keep the hashes of their finished runs.
+  if (s.motion.ramp > 0) m["ramp"] = s.motion.ramp;
   if (s.motion.type == geometry::MotionKind::table) m["table_hash"] = file_hash(s.motion.file);
   r["motion"] = m;
   json probes = json::array();
@@ -82,6 +84,9 @@ nlohmann::json scene_record(const geometry::Scene& s) {
   r["measurement"] = {{"probe_min_support", s.probe_min_support},
                       {"peak_filter_hz", s.peak_filter_hz},
                       {"peak_min_rise", s.peak_min_rise}};
+  // Only when set: the scenes with the default window keep their hashes.
+  if (s.peak_skip_periods != geometry::kDefaultPeakSkipPeriods) r["measurement"]["peak_skip_periods"] = s.peak_skip_periods;
+  if (s.peak_from > 0) r["measurement"]["peak_from"] = s.peak_from;
   r["health"] = {{"every", s.health_every}, {"leak_tolerance", s.leak_tolerance}, {"density_band", s.density_band}};
   // The guard moves nothing in a run the health check would not have stopped,
   // so a completed run is the same with it as without: only turning it off

@@ -1,25 +1,15 @@
 #include "studies/linear_roll.hpp"
+#include "studies/peaks.hpp"
 
 #include <algorithm>
 #include <cmath>
+#include <complex>
 #include <limits>
 #include <numbers>
 #include <stdexcept>
 #include <fmt/format.h>
 
 namespace studies {
-
-std::vector<double> period_maxima(const std::vector<double>& t, const std::vector<double>& v, double period) {
-  std::vector<double> out;
-  if (t.empty() || period <= 0) return out;
-  const long whole = static_cast<long>(std::floor(t.back() / period + 1e-9));
-  out.assign(static_cast<std::size_t>(std::max(0L, whole)), -std::numeric_limits<double>::infinity());
-  for (std::size_t k = 0; k < t.size() && k < v.size(); ++k) {
-    const long j = static_cast<long>(std::floor(t[k] / period));
-    if (j >= 0 && j < whole) out[static_cast<std::size_t>(j)] = std::max(out[static_cast<std::size_t>(j)], v[k]);
-  }
-  return out;
-}
 
 LinearRollResult linear_roll(const LinearRollInput& in, std::vector<LinearRollProbe> probes) {
   const double L = in.length, D = in.depth, g = in.g, rho = in.rho;
@@ -28,6 +18,8 @@ LinearRollResult linear_roll(const LinearRollInput& in, std::vector<LinearRollPr
     throw std::invalid_argument(fmt::format("fluid.depth = {}: must lie in (0, tank.height = {})", D, in.height));
   if (!(in.omega > 0)) throw std::invalid_argument(fmt::format("motion.omega = {}: must be > 0", in.omega));
   if (in.modes < 1) throw std::invalid_argument(fmt::format("modes = {}: must be >= 1", in.modes));
+  if (!(in.damping >= 0 && in.damping < 1))
+    throw std::invalid_argument(fmt::format("damping = {}: must be in [0, 1)", in.damping));
   const double th0 = in.theta0_deg * std::numbers::pi / 180.0, ph = in.phase_deg * std::numbers::pi / 180.0;
   const double w = in.omega;
   const double xc = in.centre_x - L / 2, zc = in.centre_y - D;  // centred coordinates
@@ -66,6 +58,7 @@ LinearRollResult linear_roll(const LinearRollInput& in, std::vector<LinearRollPr
     // Hydrostatic pressure with the surface tilted by theta0 about the centreline.
     p.quasi_static = rho * g * (-z0 + std::abs(x0 - xc) * std::sin(std::abs(th0)));
     p.p.clear();
+    p.p_steady.clear();
   }
 
   LinearRollResult r;
@@ -75,10 +68,33 @@ LinearRollResult linear_roll(const LinearRollInput& in, std::vector<LinearRollPr
   auto thd = [&](double t) { return th0 * w * std::cos(w * t + ph); };
   auto thdd = [&](double t) { return -th0 * w * w * std::sin(w * t + ph); };
   auto th = [&](double t) { return th0 * std::sin(w * t + ph); };
-  // From rest: a_n = a_n' = 0; velocity Verlet on a_n'' = -sigma_n^2 a_n - g C_n theta'.
+  // From rest: a_n = a_n' = 0; velocity Verlet on
+  // a_n'' = -sigma_n^2 a_n - 2 zeta sigma_n a_n' - g C_n theta'. The damping
+  // term takes the half-step velocity (first order in zeta dt; exact, and
+  // the undamped integration unchanged, at zeta = 0).
+  const double zeta = in.damping;
   std::vector<double> a(N, 0.0), v(N, 0.0), f(N);
   auto force = [&](double t) {
-    for (int n = 0; n < N; ++n) f[n] = -sig2[n] * a[n] - g * C[n] * thd(t);
+    for (int n = 0; n < N; ++n) f[n] = -sig2[n] * a[n] - 2.0 * zeta * std::sqrt(sig2[n]) * v[n] - g * C[n] * thd(t);
+  };
+  // Steady periodic: a_n' = Re(i omega A_n E), E = e^{i(omega t + phase)}; at
+  // a probe, sum_n a_n' psi_n = Re(S E) with S = sum_n i omega A_n psi_n.
+  // Undamped at resonance the amplitude is infinite, and says so.
+  std::vector<std::complex<double>> S(probes.size());
+  bool unbounded = false;
+  for (int n = 0; n < N; ++n) {
+    const std::complex<double> den(sig2[n] - w * w, 2.0 * zeta * std::sqrt(sig2[n]) * w);
+    if (C[n] == 0.0) continue;
+    if (std::abs(den) == 0.0) {
+      unbounded = true;
+      continue;
+    }
+    const std::complex<double> An = -g * C[n] * th0 * w / den;
+    for (std::size_t q = 0; q < probes.size(); ++q) S[q] += std::complex<double>(0.0, w) * An * at[q].psi[n];
+  }
+  auto steady = [&](std::size_t q, double t) {
+    const std::complex<double> E = std::polar(1.0, w * t + ph);
+    return -rho * (thdd(t) * at[q].Psi + (S[q] * E).real()) - rho * g * (at[q].z0 + th(t) * (at[q].x0 - xc));
   };
   force(0.0);
   const long steps = static_cast<long>(std::ceil(in.t_end / dt));
@@ -89,13 +105,21 @@ LinearRollResult linear_roll(const LinearRollInput& in, std::vector<LinearRollPr
       double phi_t = thdd(t) * at[q].Psi;
       for (int n = 0; n < N; ++n) phi_t += v[n] * at[q].psi[n];
       probes[q].p.push_back(-rho * phi_t - rho * g * (at[q].z0 + th(t) * (at[q].x0 - xc)));
+      probes[q].p_steady.push_back(steady(q, t));
     }
     for (int n = 0; n < N; ++n) v[n] += 0.5 * dt * f[n];
     for (int n = 0; n < N; ++n) a[n] += dt * v[n];
     force(t + dt);
     for (int n = 0; n < N; ++n) v[n] += 0.5 * dt * f[n];
   }
-  for (auto& p : probes) p.period_max = period_maxima(r.t, p.p, r.period);
+  for (std::size_t q = 0; q < probes.size(); ++q) {
+    auto& p = probes[q];
+    p.period_max = period_maxima(r.t, p.p, r.period);
+    // Over one period, 4000 samples: the maximum to well under 1e-5 relative.
+    p.steady_max = -std::numeric_limits<double>::infinity();
+    for (int s = 0; s < 4000; ++s) p.steady_max = std::max(p.steady_max, steady(q, r.period * s / 4000.0));
+    if (unbounded) p.steady_max = std::numeric_limits<double>::infinity();
+  }
   r.probes = std::move(probes);
   return r;
 }

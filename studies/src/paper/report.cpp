@@ -290,7 +290,7 @@ std::pair<std::string, std::string> linear_theory_cells(double theta, double ome
   in.omega = omega;
   in.t_end = t_end;
   if (!(std::abs(omega / natural_frequency(in) - 1.0) > 0.15)) return {"(resonance)", "-"};
-  const auto lr = linear_roll(in, {{"P3", 1.2, 0.15, {}, {}, 0.0}});
+  const auto lr = linear_roll(in, {{"P3", 1.2, 0.15, {}, {}, 0.0, {}, 0.0}});
   const auto& maxima = lr.probes[0].period_max;
   if (maxima.empty()) return {"-", "-"};
   double mean = 0;
