@@ -54,21 +54,8 @@ output: {{probe_every: 0.005, snapshot_every: {}}}
                      end, snapshot_every);
 }
 
-// Three tiny cases, about 0.3 s each (as in test_study_runner.cpp).
-const char* kStudy = R"(study: faults
-base:
-  tank: {length: 0.6, height: 0.4}
-  fluid: {depth: 0.12}
-  resolution: {dx: 0.03}
-  time: {end: 1.2, dt: 2.5e-4}
-  motion: {type: roll, amplitude_deg: 8, omega: 8.0}
-  probes: [{name: P1, x: 0.57, y: 0.0}, {name: P3, x: 0.6, y: 0.06}]
-  output: {probe_every: 0.005}
-cases:
-  a: {}
-  b: {motion: {amplitude_deg: 4}}
-  c: {baffles: [{type: vertical, x: 0.3, height: 0.09, thickness: 0.09}]}
-)";
+// Three tiny cases, about 0.3 s each (test_support::kTinyStudy).
+const char* const kStudy = test_support::kTinyStudy;
 
 const fs::path kOptimization = kSource / "tests" / "data" / "optimize_tiny.yaml";
 

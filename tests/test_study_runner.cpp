@@ -31,22 +31,7 @@ using Catch::Matchers::Contains;
 
 namespace {
 
-// Three tiny cases (about 0.5 s each): two peaks per record at omega = 8,
-// one with a baffle so that baffle loads and material enter the summary.
-const char* kTiny = R"(study: tiny
-base:
-  tank: {length: 0.6, height: 0.4}
-  fluid: {depth: 0.12}
-  resolution: {dx: 0.03}
-  time: {end: 1.2, dt: 2.5e-4}
-  motion: {type: roll, amplitude_deg: 8, omega: 8.0}
-  probes: [{name: P1, x: 0.57, y: 0.0}, {name: P3, x: 0.6, y: 0.06}]
-  output: {probe_every: 0.005}
-cases:
-  a: {}
-  b: {motion: {amplitude_deg: 4}}
-  c: {baffles: [{type: vertical, x: 0.3, height: 0.09, thickness: 0.09}]}
-)";
+const char* const kTiny = test_support::kTinyStudy;
 
 struct Dir : test_support::TempDir {
   Dir() : test_support::TempDir("slosh_study_run_") {}
