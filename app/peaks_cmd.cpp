@@ -38,11 +38,19 @@ int cmd_peaks(const PeaksArgs& a) {
   const nlohmann::json summary = nlohmann::json::parse(sf);
   const double period = summary.value("excitation_period", 0.0);
   if (!(period > 0)) throw std::runtime_error(fmt::format("{}: excitation_period = {}: no periodic excitation", a.run, period));
+  // The run's own window (measurement.peak_skip_periods / peak_from), as its
+  // summary.json gives it; runs from before the window keys: a quarter period.
+  double window_start = geometry::kDefaultPeakSkipPeriods * period;
+  if (summary.contains("probes") && summary["probes"].is_object())
+    for (const auto& [name, pj] : summary["probes"].items())
+      if (pj.is_object() && pj.contains("window_start") && pj["window_start"].is_number())
+        window_start = pj["window_start"].get<double>();
   for (double f : a.filters)
     if (f < 0) throw std::invalid_argument(fmt::format("--filter-hz {}: must be >= 0", f));
   const studies::History probes = studies::read_history(dir / "probes.csv");
   const studies::History loads = studies::read_history(dir / "loads.csv");
-  fmt::print("impact peaks of {} (period {:.4f} s; definitions docs/peaks.md)\n\n", a.run, period);
+  fmt::print("impact peaks of {} (period {:.4f} s, from t = {:.4g} s; definitions docs/peaks.md)\n\n", a.run, period,
+             window_start);
   fmt::print("| column | filter | mean impact peak | peaks |\n|---|---|---|---|\n");
   for (const std::string& col : a.columns) {
     const studies::History* h = probes.column(col) ? &probes : loads.column(col) ? &loads : nullptr;
@@ -50,6 +58,8 @@ int cmd_peaks(const PeaksArgs& a) {
     for (double fc : a.filters) {
       studies::PeakSettings ps;
       ps.filter_hz = 0.0;
+      ps.skip_periods = 0.0;
+      ps.from = window_start;
       const double dt = (h->t.back() - h->t.front()) / static_cast<double>(h->t.size() - 1);
       const std::vector<double> v = fc > 0 ? studies::lowpass(*h->column(col), dt, fc) : *h->column(col);
       const auto j = studies::peak_summary(h->t, v, period, ps);

@@ -14,6 +14,7 @@
 #include <numbers>
 #include <string>
 
+#include "geometry/build.hpp"
 #include "geometry/motion_table.hpp"
 #include "geometry/scene.hpp"
 
@@ -360,6 +361,17 @@ TEST_CASE("scene: absurd sizes and speeds are refused before anything is allocat
   dir.write("fast.csv", "t,roll_deg,sway,heave\n0,0,0,0\n0.001,0,0.03,0\n");
   expect_error("fluid: {depth: 0.12}\nmotion: {type: table, file: fast.csv}\ntime: {dt: adaptive}\n",
                {"motion.file = '", "fast.csv': the walls would move at up to 30 m/s"}, dir.path);
+}
+
+TEST_CASE("scene: motion.ramp reaches the solver as that many excitation periods", "[scene][motion]") {
+  const auto ramped = geometry::build_problem(parse("fluid: {depth: 0.12}\nmotion: {type: roll, amplitude_deg: 4, omega: 2, ramp: 2}\n"));
+  const auto plain = geometry::build_problem(parse("fluid: {depth: 0.12}\nmotion: {type: roll, amplitude_deg: 4, omega: 2}\n"));
+  const double T = 2 * std::numbers::pi / 2.0;
+  CHECK(ramped.motion->state(0.0).omega == 0.0);
+  CHECK(plain.motion->state(0.0).omega == Approx(4 * std::numbers::pi / 180 * 2.0));
+  CHECK(ramped.motion->state(1.5 * T).theta != plain.motion->state(1.5 * T).theta);  // still ramping
+  CHECK(ramped.motion->state(2 * T + 0.1).theta == plain.motion->state(2 * T + 0.1).theta);
+  CHECK_THAT(ramped.motion->describe(), Catch::Contains("ramped up over 6.283 s"));
 }
 
 TEST_CASE("scene: a broken motion table is reported through motion.file", "[scene]") {
