@@ -42,9 +42,11 @@ int cmd_peaks(const PeaksArgs& a) {
   // summary.json gives it; runs from before the window keys: a quarter period.
   double window_start = geometry::kDefaultPeakSkipPeriods * period;
   if (summary.contains("probes") && summary["probes"].is_object())
-    for (const auto& [name, pj] : summary["probes"].items())
-      if (pj.is_object() && pj.contains("window_start") && pj["window_start"].is_number())
+    for (const auto& [name, pj] : summary["probes"].items())  // one window for the whole run
+      if (pj.is_object() && pj.contains("window_start") && pj["window_start"].is_number()) {
         window_start = pj["window_start"].get<double>();
+        break;
+      }
   for (double f : a.filters)
     if (f < 0) throw std::invalid_argument(fmt::format("--filter-hz {}: must be >= 0", f));
   const studies::History probes = studies::read_history(dir / "probes.csv");

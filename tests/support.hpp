@@ -3,11 +3,13 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
 #include <vector>
+#include <sys/wait.h>
 #include <unistd.h>
 
 namespace test_support {
@@ -72,6 +74,21 @@ inline std::string slurp(const std::filesystem::path& p) {
   std::ostringstream ss;
   ss << in.rdbuf();
   return ss.str();
+}
+
+// What the slosh program did: its exit status (-1: killed by a signal) and output.
+struct Cli {
+  int code = -1;
+  std::string out, err;
+};
+
+// The slosh program with arguments, stdout and stderr captured in logs/;
+// prefix goes before the program (environment assignments, or setpriv).
+inline Cli slosh_cli(const std::string& args, const std::filesystem::path& logs, const std::string& prefix = "") {
+  const std::filesystem::path o = logs / "stdout.txt", e = logs / "stderr.txt";
+  const std::string cmd = prefix + " " + SLOSH_BINARY + " " + args + " >" + o.string() + " 2>" + e.string();
+  const int rc = std::system(cmd.c_str());
+  return {WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, slurp(o), slurp(e)};
 }
 
 // The names in a folder, sorted: what a writer left behind.

@@ -59,19 +59,12 @@ const char* const kStudy = test_support::kTinyStudy;
 
 const fs::path kOptimization = kSource / "tests" / "data" / "optimize_tiny.yaml";
 
-struct Cli {
-  int code = -1;
-  std::string out, err;
-};
+using test_support::Cli;
 
 // slosh at one thread, stdout and stderr captured; prefix goes before the
 // program (environment assignments, or setpriv to drop root).
 Cli slosh(const std::string& args, const fs::path& logs, const std::string& prefix = "") {
-  const fs::path o = logs / "stdout.txt", e = logs / "stderr.txt";
-  const std::string cmd =
-      fmt::format("{} {} --threads 1 {} >{} 2>{}", prefix, SLOSH_BINARY, args, o.string(), e.string());
-  const int rc = std::system(cmd.c_str());
-  return {WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, slurp(o), slurp(e)};
+  return test_support::slosh_cli("--threads 1 " + args, logs, prefix);
 }
 
 // The environment that gives slosh a disk of `bytes` under dir. ASan (the

@@ -37,24 +37,11 @@ struct Dir : test_support::TempDir {
   Dir() : test_support::TempDir("slosh_study_run_") {}
 };
 
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
-
-struct Cli {
-  int code;
-  std::string out, err;
-};
+using test_support::Cli;
+using test_support::slurp;
 
 // slosh with arguments, stdout and stderr captured.
-Cli slosh(const std::string& args, const fs::path& dir) {
-  const fs::path o = dir / "stdout.txt", e = dir / "stderr.txt";
-  const int rc = std::system((std::string(SLOSH_BINARY) + " " + args + " >" + o.string() + " 2>" + e.string()).c_str());
-  return {WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, slurp(o), slurp(e)};
-}
+Cli slosh(const std::string& args, const fs::path& dir) { return test_support::slosh_cli(args, dir); }
 
 // summary.csv without the wall time column: what two runs of the same study
 // must agree on exactly.

@@ -1,4 +1,3 @@
-#include <algorithm>
 #include "optimize/journal.hpp"
 
 #include <fcntl.h>

@@ -50,9 +50,19 @@ void prepare_output_dir(const fs::path& dir) {
   fs::remove(probe, ec);
 }
 
-fs::path staging_folder(const fs::path& out) {
+namespace {
+
+// out as an absolute path without a trailing separator ("a/b/" -> "/cwd/a/b").
+fs::path absolute_folder(const fs::path& out) {
   fs::path abs = fs::absolute(out).lexically_normal();
   if (abs.filename().empty()) abs = abs.parent_path();
+  return abs;
+}
+
+}  // namespace
+
+fs::path staging_folder(const fs::path& out) {
+  const fs::path abs = absolute_folder(out);
   return abs.parent_path() / ("." + abs.filename().string() + ".partial");
 }
 
@@ -77,8 +87,7 @@ bool is_run_output(std::string name) {
 class StagedFolder {
  public:
   explicit StagedFolder(const fs::path& out) {
-    fs::path abs = fs::absolute(out).lexically_normal();
-    if (abs.filename().empty()) abs = abs.parent_path();
+    const fs::path abs = absolute_folder(out);
     if (abs == abs.root_path())
       throw std::runtime_error(fmt::format("output folder {}: a run needs a folder of its own", out.string()));
     final_ = out;

@@ -92,9 +92,11 @@ LinearRollResult linear_roll(const LinearRollInput& in, std::vector<LinearRollPr
     const std::complex<double> An = -g * C[n] * th0 * w / den;
     for (std::size_t q = 0; q < probes.size(); ++q) S[q] += std::complex<double>(0.0, w) * An * at[q].psi[n];
   }
+  // The hydrostatic part at a probe, its height z(t) to first order in theta.
+  auto hydrostatic = [&](std::size_t q, double t) { return -rho * g * (at[q].z0 + th(t) * (at[q].x0 - xc)); };
   auto steady = [&](std::size_t q, double t) {
     const std::complex<double> E = std::polar(1.0, w * t + ph);
-    return -rho * (thdd(t) * at[q].Psi + (S[q] * E).real()) - rho * g * (at[q].z0 + th(t) * (at[q].x0 - xc));
+    return -rho * (thdd(t) * at[q].Psi + (S[q] * E).real()) + hydrostatic(q, t);
   };
   force(0.0);
   const long steps = static_cast<long>(std::ceil(in.t_end / dt));
@@ -104,7 +106,7 @@ LinearRollResult linear_roll(const LinearRollInput& in, std::vector<LinearRollPr
     for (std::size_t q = 0; q < probes.size(); ++q) {
       double phi_t = thdd(t) * at[q].Psi;
       for (int n = 0; n < N; ++n) phi_t += v[n] * at[q].psi[n];
-      probes[q].p.push_back(-rho * phi_t - rho * g * (at[q].z0 + th(t) * (at[q].x0 - xc)));
+      probes[q].p.push_back(-rho * phi_t + hydrostatic(q, t));
       probes[q].p_steady.push_back(steady(q, t));
     }
     for (int n = 0; n < N; ++n) v[n] += 0.5 * dt * f[n];
