@@ -18,6 +18,7 @@
 #include "studies/plot.hpp"
 #include "studies/run.hpp"
 #include "studies/study_file.hpp"
+#include "studies/study_runner.hpp"
 
 namespace fs = std::filesystem;
 
@@ -65,8 +66,61 @@ void print_peaks(const studies::RunResult& r) {
 
 }  // namespace
 
+std::vector<std::string> with_replicas(std::vector<std::string> overrides, int replicas) {
+  if (replicas > 0) overrides.push_back(fmt::format("ensemble.replicas={}", replicas));
+  return overrides;
+}
+
+namespace {
+
+// A scene's ensemble: its members run as the cases of a one-case study into
+// the folder (resumable, each member cached), then each probe's replica mean
+// and 95 % interval printed from ensemble.json.
+int run_ensemble(const RunArgs& a, const geometry::Scene& scene, const std::vector<std::string>& overrides) {
+  const studies::Study st =
+      studies::is_study_file(a.scene) ? studies::load_study(a.scene) : studies::scene_as_study(a.scene, scene.name);
+  studies::StudyRunOptions opt;
+  opt.out = a.out;
+  opt.cases = {a.case_name.empty() ? scene.name : a.case_name};
+  opt.overrides = overrides;
+  opt.progress = !a.no_progress;
+  const studies::StudyRunResult r = studies::run_cases(st, opt);
+  std::printf("%s: ensemble of %d: %d ran, %d skipped, %d busy, %d unstable; %s\n", scene.name.c_str(),
+              scene.ensemble.replicas, r.ran, r.skipped, r.busy, r.unstable, (fs::path(a.out) / "ensemble.csv").c_str());
+  std::ifstream f(fs::path(a.out) / "ensemble.json");
+  const nlohmann::json j = nlohmann::json::parse(f);
+  for (const auto& e : j["ensembles"]) {
+    for (const auto& [col, both] : e["peaks_by_index"].items()) {
+      const bool filtered = both.contains("filtered");
+      const auto& list = filtered ? both["filtered"] : both["raw"];
+      if (list.empty()) continue;
+      std::string cells;
+      for (const auto& p : list) {
+        if (p["mean"].is_null()) continue;
+        cells += p["ci95"].is_null() ? fmt::format(" {:.0f}", p["mean"].get<double>())
+                                     : fmt::format(" {:.0f}±{:.0f}", p["mean"].get<double>(), p["ci95"].get<double>());
+      }
+      const std::string key = col + (filtered ? "_filtered" : "") + "_mean_peak";
+      std::string mean;
+      if (e.contains(key) && e[key].is_number())
+        mean = e[key + "_ci95"].is_number()
+                   ? fmt::format("   mean {:.0f} ± {:.0f} (n = {})", e[key].get<double>(), e[key + "_ci95"].get<double>(),
+                                 e[key + "_n"].get<int>())
+                   : fmt::format("   mean {:.0f} (n = {})", e[key].get<double>(), e[key + "_n"].get<int>());
+      std::printf("  %s %speaks [Pa], replica mean ± 95%%:%s%s\n", col.c_str(), filtered ? "filtered " : "",
+                  cells.c_str(), mean.c_str());
+    }
+  }
+  if (r.busy) return 4;
+  return r.unstable ? 3 : 0;
+}
+
+}  // namespace
+
 int cmd_run(const RunArgs& a) {
-  const geometry::Scene scene = load_scene_or_case(a.scene, a.case_name, a.overrides);
+  const std::vector<std::string> overrides = with_replicas(a.overrides, a.replicas);
+  const geometry::Scene scene = load_scene_or_case(a.scene, a.case_name, overrides);
+  if (scene.ensemble.replicas > 1 && !scene.ensemble.perturbed()) return run_ensemble(a, scene, overrides);
   studies::RunOptions opt;
   opt.out = a.out;
   opt.progress = !a.no_progress;

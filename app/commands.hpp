@@ -10,6 +10,7 @@ namespace slosh {
 struct RunArgs {
   std::string scene, out, case_name;
   std::vector<std::string> overrides;
+  int replicas = 0;  // 0: as the scene says (ensemble.replicas)
   bool no_progress = false;
 };
 int cmd_run(const RunArgs& a);
@@ -24,6 +25,9 @@ int cmd_validate(const ValidateArgs& a);
 // A scene file, or one case of a study file, with key=value overrides applied.
 geometry::Scene load_scene_or_case(const std::string& file, const std::string& case_name,
                                    const std::vector<std::string>& overrides);
+
+// --replicas N, as the scene key it stands for (ensemble.replicas; none for 0).
+std::vector<std::string> with_replicas(std::vector<std::string> overrides, int replicas);
 
 // Pictures for reports (slosh draw's two kinds): a scene's layout to scale,
 // and a particle snapshot (.vtp or particle .csv) coloured by pressure

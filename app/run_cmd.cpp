@@ -12,6 +12,7 @@ void add_run_options(CLI::App& sub, RunArgs& a) {
   add_out_option(sub, a.out, "output folder");
   add_case_option(sub, a.case_name, "case of a study file to run");
   add_set_option(sub, a.overrides);
+  add_replicas_option(sub, a.replicas);
   add_no_progress_flag(sub, a.no_progress);
 }
 

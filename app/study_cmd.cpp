@@ -7,21 +7,26 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <stdexcept>
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 #include "studies/study_file.hpp"
 #include "studies/study_runner.hpp"
+#include "commands.hpp"
 #include "subcommand.hpp"
 
 namespace slosh {
 
 namespace {
 
+namespace fs = std::filesystem;
+
 struct StudyArgs {
   std::string study, out;
   std::vector<std::string> cases, overrides;
   int parallel_cases = 1;
+  int replicas = 0;
   bool dry_run = false, no_progress = false;
 };
 
@@ -33,6 +38,7 @@ void add_study_options(CLI::App& sub, StudyArgs& a) {
   sub.add_option("--parallel-cases", a.parallel_cases,
                  "cases run at the same time, each with max(1, threads / N) OpenMP threads")
       ->check(CLI::PositiveNumber);
+  add_replicas_option(sub, a.replicas);
   sub.add_flag("--dry-run", a.dry_run, "say which cases would be skipped or run; write nothing");
   add_no_progress_flag(sub, a.no_progress, "no progress line within a case");
 }
@@ -46,7 +52,7 @@ int cmd_study(const StudyArgs& a) {
   studies::StudyRunOptions opt;
   opt.out = a.out;
   opt.cases = a.cases;
-  opt.overrides = a.overrides;
+  opt.overrides = with_replicas(a.overrides, a.replicas);
   opt.parallel_cases = a.parallel_cases;
   // Cases side by side share the cores; one case alone keeps --threads as given.
   if (a.parallel_cases > 1) opt.threads_per_case = std::max(1, omp_get_max_threads() / a.parallel_cases);
@@ -58,6 +64,8 @@ int cmd_study(const StudyArgs& a) {
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::printf("study %s: %zu case(s): %d ran, %d skipped, %d busy, %d unstable in %.1f s; summary %s\n",
               st.name.c_str(), r.cases.size(), r.ran, r.skipped, r.busy, r.unstable, wall, r.summary_csv.c_str());
+  if (fs::exists(r.summary_csv.parent_path() / "ensemble.csv"))
+    std::printf("ensembles: %s (replica means and 95%% intervals)\n", (r.summary_csv.parent_path() / "ensemble.csv").c_str());
   std::vector<std::string> unstable, busy;
   for (const auto& c : r.cases) {
     if (c.status == "unstable") unstable.push_back(c.name);

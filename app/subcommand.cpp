@@ -22,6 +22,14 @@ CLI::Option* add_no_progress_flag(CLI::App& sub, bool& no_progress, const std::s
   return sub.add_flag("--no-progress,--quiet", no_progress, help);
 }
 
+CLI::Option* add_replicas_option(CLI::App& sub, int& replicas) {
+  return sub
+      .add_option("--replicas", replicas,
+                  "run each scene as an ensemble of N members, initial positions jittered by a seeded "
+                  "1e-4 dx (ensemble.replicas; docs/ensembles.md)")
+      ->check(CLI::Range(1, 1000));
+}
+
 CLI::Option* add_scene_argument(CLI::App& sub, std::string& scene, const std::string& help) {
   return sub.add_option("scene", scene, help)->required()->check(CLI::ExistingFile);
 }

@@ -60,6 +60,8 @@ CLI::Option* add_set_option(CLI::App& sub, std::vector<std::string>& overrides,
                             const std::string& help = "override a scene key: key.path=value (repeatable)");
 CLI::Option* add_case_option(CLI::App& sub, std::string& case_name, const std::string& help = "case of a study file");
 CLI::Option* add_no_progress_flag(CLI::App& sub, bool& no_progress, const std::string& help = "no progress lines");
+// --replicas N: the scene key ensemble.replicas (docs/ensembles.md).
+CLI::Option* add_replicas_option(CLI::App& sub, int& replicas);
 // The positional scene (or study) file, required and existing.
 CLI::Option* add_scene_argument(CLI::App& sub, std::string& scene,
                                 const std::string& help = "scene or study YAML file");

@@ -33,6 +33,34 @@ void add_fluid_block(sph::Problem& p, const std::array<double, 4>& b, const Scen
   }
 }
 
+// A uniform number in [-1, 1) from a counter: splitmix64 of (seed, replica,
+// particle, axis). Counter-based rather than a stream so that a particle's
+// jitter depends on nothing but its index in the built lattice, whatever
+// order or thread computes it.
+double jitter_unit(std::uint64_t seed, int replica, std::size_t i, int axis) {
+  std::uint64_t z = seed * 0x9e3779b97f4a7c15ull ^ (static_cast<std::uint64_t>(replica) << 40) ^ (i << 1 | axis);
+  for (int r = 0; r < 2; ++r) {  // two rounds: the inputs differ in few bits
+    z += 0x9e3779b97f4a7c15ull;
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+    z ^= z >> 31;
+  }
+  return static_cast<double>(z >> 11) * 0x1.0p-52 - 1.0;
+}
+
+// An ensemble member's perturbation (docs/ensembles.md): every fluid particle
+// moved by at most jitter x dx in x and in y. Densities stay as built: the
+// hydrostatic pressure error this leaves is rho0 g jitter dx, some 1e-6 Pa
+// at the paper's dx, where impacts are kPa.
+void jitter_fluid(sph::Problem& p, const Scene& s) {
+  if (!s.ensemble.perturbed()) return;
+  const double a = s.ensemble.jitter * s.dx;
+  for (std::size_t i = 0; i < p.fluid.size(); ++i) {
+    p.fluid[i].x += a * jitter_unit(s.ensemble.seed, s.ensemble.replica, i, 0);
+    p.fluid[i].y += a * jitter_unit(s.ensemble.seed, s.ensemble.replica, i, 1);
+  }
+}
+
 // Dummy particles of a closed rectangular tank: `layers` rows outside each
 // wall on the same lattice as the fluid, corners filled.
 void add_tank_walls(sph::Problem& p, const Scene& s, std::uint16_t body) {
@@ -157,6 +185,7 @@ sph::Problem build_problem(const Scene& s) {
   for (const auto& b : s.fluid.blocks) add_fluid_block(p, b, s);
 
   remove_fluid_in_plates(p, s);
+  jitter_fluid(p, s);
 
   p.body_names.push_back("tank");
   add_tank_walls(p, s, 0);

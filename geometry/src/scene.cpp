@@ -434,6 +434,24 @@ void parse_measurement(const YAML::Node& n, Scene& sc) {
   if (sc.peak_min_rise <= 0 || sc.peak_min_rise >= 1) bad_value(s.path("peak_min_rise"), sc.peak_min_rise, "must be in (0, 1)");
 }
 
+void parse_ensemble(const YAML::Node& n, Scene& sc) {
+  Section s(n, "ensemble", {"replicas", "seed", "jitter", "replica"});
+  EnsembleSpec& e = sc.ensemble;
+  s.read("replicas", e.replicas);
+  int seed = static_cast<int>(e.seed);
+  s.read("seed", seed);
+  s.read("jitter", e.jitter);
+  s.read("replica", e.replica);
+  if (e.replicas < 1 || e.replicas > 1000) bad_value(s.path("replicas"), e.replicas, "must be in [1, 1000]");
+  if (seed < 0) bad_value(s.path("seed"), seed, "must be >= 0");
+  e.seed = static_cast<std::uint64_t>(seed);
+  // Below 1e-8 dx the jitter is lost in the round-off of a position; above
+  // 0.1 dx it is no longer far below the lattice it perturbs.
+  if (!(e.jitter >= 1e-8 && e.jitter <= 0.1)) bad_value(s.path("jitter"), e.jitter, "must be in [1e-8, 0.1] (particle spacings)");
+  if (s.has("replica") && (e.replica < 0 || e.replica >= e.replicas))
+    bad_value(s.path("replica"), e.replica, fmt::format("must be in [0, replicas - 1 = {}]", e.replicas - 1));
+}
+
 void parse_health(const YAML::Node& n, Scene& sc) {
   Section s(n, "health", {"every", "leak_tolerance", "density_band", "guard_solids"});
   s.read("every", sc.health_every);
@@ -625,7 +643,7 @@ Scene parse_scene(const YAML::Node& root, const std::filesystem::path& base_dir)
   if (!root || root.IsNull()) fail("the document is empty; expected a map of scene keys (at least 'fluid')");
   Section top(root, "", {"name", "tank", "fluid", "resolution", "time", "physics", "motion", "probes", "gauges",
                          "output", "reference", "measurement", "health",
-                         "baffles"});
+                         "ensemble", "baffles"});
   Scene sc;
   if (top.has("name")) {
     sc.name = as_name(top.get("name"), "name");
@@ -663,6 +681,7 @@ Scene parse_scene(const YAML::Node& root, const std::filesystem::path& base_dir)
   if (top.has("reference")) parse_reference(top.get("reference"), base_dir, sc.probes, sc.reference);
   if (top.has("measurement")) parse_measurement(top.get("measurement"), sc);
   if (top.has("health")) parse_health(top.get("health"), sc);
+  if (top.has("ensemble")) parse_ensemble(top.get("ensemble"), sc);
   // Last: baffle defaults and checks use the tank, fluid, dx, h and probes.
   return with_baffles(std::move(sc), top.has("baffles") ? read_baffles(top.get("baffles")) : std::vector<BaffleSpec>{});
 }

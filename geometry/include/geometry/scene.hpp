@@ -1,4 +1,5 @@
 #pragma once
+#include <cstdint>
 #include <array>
 #include <filesystem>
 #include <map>
@@ -39,6 +40,18 @@ std::optional<MotionKind> parse_motion_kind(const std::string& text);
 // The peak window's default start, in periods of the excitation: a quarter
 // period, so that the first crest counts (docs/peaks.md).
 inline constexpr double kDefaultPeakSkipPeriods = 0.25;
+
+// An ensemble: replicas of one scene that differ only by a seeded jitter of
+// the initial fluid positions, far below any physical scale, so that the
+// spread of chaotic impact peaks can be measured (docs/ensembles.md).
+// `replica` picks one member; a scene without it is the unperturbed run.
+struct EnsembleSpec {
+  int replicas = 1;                      // ensemble.replicas: members a study or run expands the scene into
+  std::uint64_t seed = 1;                // ensemble.seed
+  double jitter = 1.0e-4;                // ensemble.jitter: largest displacement, in dx, per coordinate
+  int replica = -1;                      // ensemble.replica: this member (0 .. replicas-1); -1 = not perturbed
+  bool perturbed() const { return replica >= 0; }
+};
 
 struct MotionSpec {
   MotionKind type = MotionKind::none;
@@ -124,6 +137,7 @@ struct Scene {
   bool guard_solids = true;              // health.guard_solids: put fluid found inside a solid back (docs/solver.md)
   double leak_tolerance = 1.0;           // health.leak_tolerance: dx beyond a wall surface that counts as a leak (docs/solver.md)
   double density_band = 0.2;             // health.density_band: |rho/rho0 - 1| that stops the run
+  EnsembleSpec ensemble;
   std::vector<Baffle> baffles;           // body i + 1 of the built problem (the tank is body 0)
 };
 

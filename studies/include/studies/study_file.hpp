@@ -55,6 +55,10 @@ geometry::Scene load_study_case(const std::filesystem::path& file, const std::st
 geometry::Scene load_study_case(const Study& study, const std::string& case_name,
                                 const std::vector<std::string>& overrides = {});
 
+// A scene file as a study of one case, `name`, the scene as it is: how a
+// scene's ensemble runs as the members of a study (docs/ensembles.md).
+Study scene_as_study(const std::filesystem::path& scene_file, const std::string& name);
+
 // Whether a YAML file is a study (a map with the top-level key 'study')
 // rather than a scene. False for a file that cannot be read or parsed.
 bool is_study_file(const std::filesystem::path& file);

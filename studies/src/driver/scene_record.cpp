@@ -93,6 +93,11 @@ nlohmann::json scene_record(const geometry::Scene& s) {
   // (where runs then stop) enters the hash, and hashes from before the guard
   // stay valid for completed runs.
   if (!s.guard_solids) r["health"]["guard_solids"] = false;
+  // A member of an ensemble is its own run; the ensemble's size is not part
+  // of it (member k of 5 is member k of 8), and an unperturbed scene keeps
+  // the hash it had before ensembles.
+  if (s.ensemble.perturbed())
+    r["ensemble"] = {{"seed", s.ensemble.seed}, {"jitter", s.ensemble.jitter}, {"replica", s.ensemble.replica}};
   json baffles = json::array();
   for (const auto& b : s.baffles) {
     json plates = json::array();

@@ -103,6 +103,16 @@ geometry::Scene load_study_case(const fs::path& file, const std::string& case_na
   return load_study_case(load_study(file), case_name, overrides);
 }
 
+Study scene_as_study(const fs::path& scene_file, const std::string& name) {
+  Study st;
+  st.file = scene_file;
+  st.name = name;
+  st.base = geometry::YamlReader("study", raise_study_error).load_file(scene_file);
+  st.case_names = {name};
+  st.cases = {YAML::Node(YAML::NodeType::Map)};
+  return st;
+}
+
 bool is_study_file(const fs::path& file) {
   try {
     const YAML::Node root = YAML::LoadFile(file.string());

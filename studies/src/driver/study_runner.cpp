@@ -1,4 +1,5 @@
 #include "studies/study_runner.hpp"
+#include "studies/ensemble.hpp"
 
 #include <fcntl.h>
 #include <omp.h>
@@ -300,6 +301,12 @@ ojson case_row(const std::string& case_name, const geometry::Scene& scene, const
   const double period = excitation_period(scene);
   put_scene_facts(row, scene, period);
   row["diagnosis"] = done && s.contains("diagnosis") ? s["diagnosis"].get<std::string>() : std::string();
+  if (scene.ensemble.perturbed()) {
+    // A member "<case>.r<kk>" of <case>'s ensemble (expand_replicas).
+    const std::size_t dot = case_name.rfind(".r");
+    row["ensemble"] = dot == std::string::npos ? case_name : case_name.substr(0, dot);
+    row["replica"] = scene.ensemble.replica;
+  }
   if (done) put_peak_columns(row, scene, dir, period);
   return row;
 }
@@ -416,7 +423,7 @@ class CaseRunner {
     prepare_output_dir(opt_.out);
     const StudyLock lock(opt_.out);
     const std::vector<std::size_t> to_run = take_stock();
-    write_study_summary(opt_.out, st_, opt_.overrides, rows_);
+    write_summaries();
     run_all(to_run);
     StudyRunResult res = tally();
     res.summary_csv = opt_.out / "summary.csv";
@@ -425,6 +432,14 @@ class CaseRunner {
   }
 
  private:
+  // summary.csv/json, and ensemble.csv/json when the study has ensembles.
+  // Called with mu_ held where cases run in parallel.
+  void write_summaries() {
+    write_study_summary(opt_.out, st_, opt_.overrides, rows_);
+    if (std::any_of(rows_.begin(), rows_.end(), [](const ojson& r) { return r.contains("ensemble"); }))
+      write_ensemble_summary(opt_.out, st_, rows_, rc_.scenes);
+  }
+
   std::string tag(std::size_t k) const {
     return fmt::format("[{}/{}] {}", k + 1, rc_.order.size(), st_.case_names[rc_.order[k]]);
   }
@@ -545,7 +560,7 @@ class CaseRunner {
       o.action = "busy";
       o.reason = busy_reason(busy);
       rows_[i]["status"] = "busy";
-      write_study_summary(opt_.out, st_, opt_.overrides, rows_);
+      write_summaries();
       log_(fmt::format("{}: busy, {}; left alone", tag(k), o.reason));
       return;
     }
@@ -566,7 +581,7 @@ class CaseRunner {
     o.diagnosis = r.diagnosis;
     o.seconds = r.wall_seconds;
     rows_[i] = case_row(name, rc_.scenes[i], dir, to_string(r.status));
-    write_study_summary(opt_.out, st_, opt_.overrides, rows_);
+    write_summaries();
     log_(fmt::format("{}: ran, {} in {}{}", tag(k), to_string(r.status), duration(r.wall_seconds),
                      r.status == RunStatus::completed ? "" : ": " + r.diagnosis));
   }
@@ -603,9 +618,13 @@ StudyRunResult run_cases(const Study& st, const StudyRunOptions& opt) {
   if (opt.out.empty()) throw std::runtime_error("study: no output folder");
   if (opt.parallel_cases < 1)
     throw std::runtime_error(fmt::format("--parallel-cases = {}: must be >= 1", opt.parallel_cases));
-  const ResolvedCases rc = resolve_cases(st, opt);
-  CaseRunner runner(st, opt, rc, std::move(log));
-  return opt.dry_run ? runner.dry_run() : runner.run();
+  // Each case that asks for replicas runs as its members (docs/ensembles.md).
+  const ExpandedStudy ex = expand_replicas(st, opt.cases, opt.overrides);
+  StudyRunOptions o = opt;
+  o.cases = ex.selection;
+  const ResolvedCases rc = resolve_cases(ex.study, o);
+  CaseRunner runner(ex.study, o, rc, std::move(log));
+  return o.dry_run ? runner.dry_run() : runner.run();
 }
 
 }  // namespace studies
