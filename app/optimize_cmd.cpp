@@ -18,6 +18,7 @@ void add_optimize_options(CLI::App& cmd, OptimizeArgs& a) {
   cmd.add_option("--out", a.out, "output folder: journal.jsonl, best.yaml, summary.json, summary.csv; an existing journal is resumed")
       ->required();
   cmd.add_option("--set", a.overrides, "override a study key: key.path=value (repeatable), e.g. optimizer.max_evals=8");
+  add_replicas_option(cmd, a.replicas);
   cmd.add_flag("--no-progress,--quiet", a.no_progress, "no progress line on the terminal");
 }
 
@@ -45,13 +46,21 @@ void StudyConsole::attach(optimize::StudyRunOptions& opt) {
     };
 }
 
+std::vector<std::string> study_replicas(std::vector<std::string> overrides, int replicas) {
+  // Every scene of the study is the base scene with its study keys merged
+  // on: the ensemble's size set there reaches every design, compared case
+  // and bare-tank run (docs/ensembles.md).
+  if (replicas > 0) overrides.push_back(fmt::format("base.ensemble.replicas={}", replicas));
+  return overrides;
+}
+
 int cmd_optimize(const OptimizeArgs& a) {
   // Everything that can refuse the input is checked here, before the output
   // folder is touched.
   if (optimize::is_tradeoff_file(a.study))
     throw std::runtime_error(fmt::format("{}: a trade-off study (it has a 'tradeoff' key): run slosh tradeoff {} --out DIR",
                                          a.study, a.study));
-  const optimize::OptimizationStudy study = optimize::load_optimization_study(a.study, a.overrides);
+  const optimize::OptimizationStudy study = optimize::load_optimization_study(a.study, study_replicas(a.overrides, a.replicas));
   optimize::StudyRunOptions opt;
   opt.out = a.out;
   StudyConsole console(a.no_progress);

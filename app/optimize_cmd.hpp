@@ -11,10 +11,13 @@ namespace slosh {
 struct OptimizeArgs {
   std::string study, out;
   std::vector<std::string> overrides;
+  int replicas = 0;  // 0: as the study's base scene says
   bool no_progress = false;
 };
 void add_optimize_options(CLI::App& cmd, OptimizeArgs& a);
 int cmd_optimize(const OptimizeArgs& a);
+// --replicas N of optimize and tradeoff, as the study override it stands for.
+std::vector<std::string> study_replicas(std::vector<std::string> overrides, int replicas);
 
 // The console of slosh optimize and slosh tradeoff: a line per evaluation and
 // stage on stdout, and on a terminal (unless --quiet) the one status line,

@@ -16,6 +16,7 @@ namespace {
 struct TradeoffArgs {
   std::string study, out;
   std::vector<std::string> overrides;
+  int replicas = 0;  // 0: as the study's base scene says
   bool no_progress = false;
 };
 
@@ -23,6 +24,7 @@ void add_tradeoff_options(CLI::App& cmd, TradeoffArgs& a) {
   cmd.add_option("study", a.study, "trade-off study YAML (studies/optimize/tradeoff_*.yaml)")->required()->check(CLI::ExistingFile);
   add_out_option(cmd, a.out, "output folder: journal.jsonl, front.csv, front.json, designs.csv; an existing journal is resumed");
   add_set_option(cmd, a.overrides, "override a study key: key.path=value (repeatable), e.g. optimizer.max_evals=8");
+  add_replicas_option(cmd, a.replicas);
   add_no_progress_flag(cmd, a.no_progress);
 }
 
@@ -31,7 +33,7 @@ int cmd_tradeoff(const TradeoffArgs& a) {
     throw std::runtime_error(fmt::format("{}: not a trade-off study (an optimization study with a 'tradeoff' key, "
                                          "docs/tradeoff.md); for an optimization use slosh optimize",
                                          a.study));
-  const optimize::OptimizationStudy study = optimize::load_optimization_study(a.study, a.overrides);
+  const optimize::OptimizationStudy study = optimize::load_optimization_study(a.study, study_replicas(a.overrides, a.replicas));
   optimize::StudyRunOptions opt;
   opt.out = a.out;
   StudyConsole console(a.no_progress);

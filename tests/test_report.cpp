@@ -6,6 +6,7 @@
 
 #include <sys/wait.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -13,6 +14,7 @@
 #include <string>
 #include <nlohmann/json.hpp>
 
+#include "studies/ensemble.hpp"
 #include "studies/report.hpp"
 
 namespace fs = std::filesystem;
@@ -248,4 +250,82 @@ TEST_CASE("report: a history with no impact peak ranks on its largest value, not
   notes.clear();
   const auto scores2 = studies::table4_scores(studies::load_study_summary(fine2), nullptr, o, notes);
   for (const auto& s : scores2) CHECK(s.name != "case14");
+}
+
+namespace {
+
+// Members of an ensemble as run_cases writes them: each a row with its
+// ensemble's name, the three measures scaled by its factor.
+std::vector<json> members(const std::string& name, double right, double p3, double bottom,
+                          const std::vector<double>& factors) {
+  std::vector<json> out;
+  for (std::size_t k = 0; k < factors.size(); ++k) {
+    json r = row(name + ".r0" + std::to_string(k), 0.008, right * factors[k], p3 * factors[k], bottom * factors[k]);
+    r["ensemble"] = name;
+    r["replica"] = k;
+    out.push_back(r);
+  }
+  return out;
+}
+
+// A study folder with an ensemble.json made by the study runner's own
+// ensemble_rows from the member rows.
+fs::path write_ensemble_study(const fs::path& dir, const std::vector<json>& rows) {
+  write_summary(dir, "table4", rows);
+  std::vector<nlohmann::ordered_json> ordered;
+  for (const auto& r : rows) ordered.push_back(nlohmann::ordered_json::parse(r.dump()));
+  nlohmann::ordered_json e;
+  e["ensembles"] = studies::ensemble_rows(ordered);
+  std::ofstream(dir / "ensemble.json") << e.dump(2);
+  return dir;
+}
+
+}  // namespace
+
+TEST_CASE("report: Table 4 of ensembles ranks replica means, and the replica interval decides ties",
+          "[study][report][ensemble]") {
+  Dir d;
+  // case10's members score 0.50 x (0.96, 1.00, 1.04), case11's 0.52 x (0.96,
+  // 1.00, 1.04): intervals of 0.02 x 4.30 / sqrt(3) = 0.050 and 0.052, more
+  // than the 0.02 between them: tied. case12's (0.9) is clear of both.
+  std::vector<json> rows = {row("case06", 0.008, 1000, 4000, 2000)};
+  for (const auto& m : members("case10", 500, 2000, 1000, {0.96, 1.0, 1.04})) rows.push_back(m);
+  for (const auto& m : members("case11", 520, 2080, 1040, {0.96, 1.0, 1.04})) rows.push_back(m);
+  for (const auto& m : members("case12", 900, 3600, 1800, {0.99, 1.0, 1.01})) rows.push_back(m);
+  const auto fine = write_ensemble_study(d / "wide", rows);
+  studies::ReportOptions o;
+  o.table4 = fine;
+  o.out = d / "report";
+  o.plots = false;
+  std::vector<std::string> notes;
+  const studies::StudySummary f = studies::load_study_summary(fine);
+  CHECK(f.rows.size() == 4);        // the members give way to their ensembles
+  CHECK(f.members.at("case11").size() == 3);
+  const auto scores = studies::table4_scores(f, nullptr, o, notes);
+  REQUIRE(scores.size() == 4);
+  CHECK(scores[1].name == "case10");
+  CHECK(scores[1].score == Approx(0.5));
+  CHECK(scores[1].replicas == 3);
+  REQUIRE(scores[1].score_ci95);
+  CHECK(*scores[1].score_ci95 == Approx(4.302653 * 0.02 / std::sqrt(3.0)).epsilon(1e-6));
+  CHECK(scores[1].score_uncertainty() == Approx(*scores[1].score_ci95));
+  CHECK_FALSE(scores[0].score_ci95);
+  const std::string md = slurp(studies::write_report(o).markdown);
+  CHECK_THAT(md, Contains("| 1= | case10 |") && Contains("| 1= | case11 |") && Contains("| 3 | case12 |"));
+  CHECK_THAT(md, Contains("combined uncertainty u = sqrt(e² + ci²)"));
+  CHECK_THAT(md, Contains("**0.500** ± 0.050"));
+  const std::string csv = slurp(d / "report" / "table4.csv");
+  CHECK_THAT(csv, Contains(",replicas,right_ratio_ci95,"));
+
+  // The same means with a tight spread: the two separate.
+  std::vector<json> tight = {row("case06", 0.008, 1000, 4000, 2000)};
+  for (const auto& m : members("case10", 500, 2000, 1000, {0.999, 1.0, 1.001})) tight.push_back(m);
+  for (const auto& m : members("case11", 520, 2080, 1040, {0.999, 1.0, 1.001})) tight.push_back(m);
+  o.table4 = write_ensemble_study(d / "tight", tight);
+  const std::string md2 = slurp(studies::write_report(o).markdown);
+  CHECK_THAT(md2, Contains("| 1 | case10 |") && Contains("| 2 | case11 |"));
+
+  // One-run designs say that the spread is not in their ±.
+  o.table4 = write_summary(d / "single", "table4", {row("case06", 0.008, 1000, 4000, 2000), row("case10", 0.008, 500, 2000, 1000)});
+  CHECK_THAT(slurp(studies::write_report(o).markdown), Contains("Each design is one run (no ensemble)"));
 }

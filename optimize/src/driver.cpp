@@ -383,6 +383,12 @@ std::string summary_csv(const OptimizationStudy& st, const Journal& journal, con
   return csv.str();
 }
 
+// How many runs each design's numbers rest on (docs/ensembles.md).
+std::string replicas_text(const ScenePlan& plan) {
+  const int n = plan.scene({}, Fidelity::search, 0).ensemble.replicas;
+  return n > 1 ? fmt::format("the mean of {} replicas per design", n) : std::string("one run per design");
+}
+
 // The answer in an engineer's words: the design, and what it does to each
 // load against the bare tank (the objective's parts are each a ratio to the
 // bare tank's, so 1 - ratio is the reduction).
@@ -390,10 +396,10 @@ void log_recommendation(const OptimizationStudy& st, const Evaluations& ev, cons
   const Score sc = *ev.score_of(best);
   const double objective = sc.value;
   tr.log(fmt::format("recommended: {} {} ({:.5f} m^2/m of plate): objective {:.3f} (the bare tank 1), a {:.0f} % load "
-                     "{} at the search dx {} (one run per design)",
+                     "{} at the search dx {} ({})",
                      best.family, params_text(best), best.material.area,
                      objective, 100.0 * std::abs(1.0 - objective), objective <= 1.0 ? "reduction" : "increase",
-                     st.plan.dx(Fidelity::search)));
+                     st.plan.dx(Fidelity::search), replicas_text(st.plan)));
   std::string parts;
   for (const auto& [name, ratio] : sc.ratios) parts += fmt::format("{}{} {:.2f}", parts.empty() ? "" : ", ", name, ratio);
   if (!parts.empty()) tr.log("  each load against the bare tank's: " + parts);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
+#include "studies/ensemble.hpp"
 #include "studies/peaks.hpp"
 #include "studies/scene_record.hpp"
 
@@ -33,6 +34,15 @@ studies::PeakSummary baffle_load_peaks(const studies::History& loads, const std:
   std::vector<double> magnitude(v->size());
   std::transform(v->begin(), v->end(), magnitude.begin(), [](double x) { return std::abs(x); });
   return studies::summarise_peaks(loads.t, magnitude, 0.5 * T, ps);
+}
+
+// The runs behind one excitation's scene: its members when it asks for an
+// ensemble (docs/ensembles.md), else the scene itself.
+std::vector<geometry::Scene> members_of(const geometry::Scene& s) {
+  if (s.ensemble.replicas <= 1 || s.ensemble.perturbed()) return {s};
+  std::vector<geometry::Scene> m(static_cast<std::size_t>(s.ensemble.replicas), s);
+  for (int k = 0; k < s.ensemble.replicas; ++k) m[static_cast<std::size_t>(k)].ensemble.replica = k;
+  return m;
 }
 
 }  // namespace
@@ -110,39 +120,59 @@ const std::vector<geometry::Scene>& SphEvaluator::scenes(const Layout& layout, F
 std::string SphEvaluator::resolve(const Layout& layout, Fidelity f) {
   const auto& sc = scenes(layout, f);
   std::string joined;
-  for (const auto& s : sc) {
-    if (!joined.empty()) joined.push_back(',');
-    joined.append(studies::scene_hash(s));
-  }
-  return sc.size() == 1 ? joined : studies::fnv1a_hex(joined);
+  std::size_t runs = 0;
+  for (const auto& s : sc)
+    for (const auto& m : members_of(s)) {
+      if (!joined.empty()) joined.push_back(',');
+      joined.append(studies::scene_hash(m));
+      ++runs;
+    }
+  return runs == 1 ? joined : studies::fnv1a_hex(joined);
 }
 
 Outcome SphEvaluator::evaluate(const Layout& layout, Fidelity f) {
   const std::vector<geometry::Scene> sc = scenes(layout, f);
   Outcome o;
   for (std::size_t e = 0; e < sc.size(); ++e) {
-    const std::string hash = studies::scene_hash(sc[e]);
-    o.scene_hashes.push_back(hash);
-    studies::RunOptions ro;
-    ro.progress = false;
-    ro.snapshots = false;
-    if (!runs_dir_.empty() && (keep_ == "all" || (keep_ == "fine" && f == Fidelity::fine))) {
-      ro.out = runs_dir_ / fmt::format("{}_{}", to_string(f), hash);
-      if (const double t = phase_snapshot_time(sc[e]); t > 0) ro.snapshot_at = {t};
+    // An ensemble's parts are the replica means; each part's 95 % interval
+    // goes beside it as "<part>_ci95" (the objective reads only its terms).
+    const std::vector<geometry::Scene> members = members_of(sc[e]);
+    std::map<std::string, std::vector<double>> samples;
+    for (const geometry::Scene& m : members) {
+      const std::string hash = studies::scene_hash(m);
+      o.scene_hashes.push_back(hash);
+      studies::RunOptions ro;
+      ro.progress = false;
+      ro.snapshots = false;
+      if (!runs_dir_.empty() && (keep_ == "all" || (keep_ == "fine" && f == Fidelity::fine))) {
+        ro.out = runs_dir_ / fmt::format("{}_{}", to_string(f), hash);
+        if (const double t = phase_snapshot_time(m); t > 0) ro.snapshot_at = {t};
+      }
+      ++solver_calls_;
+      const studies::RunResult r = runner_(m, ro);
+      o.seconds += r.wall_seconds;
+      if (r.status != studies::RunStatus::completed) {
+        // One unstable member makes the design unstable: its mean would
+        // rest on the members that happened to survive.
+        o.status = Status::unstable;
+        o.reason = members.size() == 1 ? fmt::format("excitation {}: {}", plan_.excitation_names[e], r.diagnosis)
+                                       : fmt::format("excitation {}, replica {}: {}", plan_.excitation_names[e],
+                                                     m.ensemble.replica, r.diagnosis);
+        o.parts.clear();
+        return o;
+      }
+      if (r.summary.contains("health") && r.summary["health"].contains("guarded"))
+        o.guarded = o.guarded.value_or(0) + r.summary["health"]["guarded"].get<long>();
+      std::vector<std::string> notes;
+      for (const auto& [k, v] : measure_run(r, m, plan_.excitation_names[e], filtered_, notes)) samples[k].push_back(v);
+      for (auto& n : notes)
+        if (std::find(o.notes.begin(), o.notes.end(), n) == o.notes.end()) o.notes.push_back(std::move(n));
     }
-    ++solver_calls_;
-    const studies::RunResult r = runner_(sc[e], ro);
-    o.seconds += r.wall_seconds;
-    if (r.status != studies::RunStatus::completed) {
-      o.status = Status::unstable;
-      o.reason = fmt::format("excitation {}: {}", plan_.excitation_names[e], r.diagnosis);
-      o.parts.clear();
-      return o;
+    for (const auto& [k, v] : samples) {
+      const studies::Spread s = studies::spread(v);
+      o.parts[k] = s.mean;
+      if (members.size() > 1) o.parts[k + "_ci95"] = s.ci95;
     }
-    if (r.summary.contains("health") && r.summary["health"].contains("guarded"))
-      o.guarded = o.guarded.value_or(0) + r.summary["health"]["guarded"].get<long>();
-    const Parts p = measure_run(r, sc[e], plan_.excitation_names[e], filtered_, o.notes);
-    o.parts.insert(p.begin(), p.end());
   }
   return o;
 }

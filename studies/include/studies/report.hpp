@@ -17,6 +17,10 @@ struct StudySummary {
   std::filesystem::path dir;
   std::string study;
   std::vector<nlohmann::json> rows;  // one per case, in study order
+  // A case run as an ensemble (docs/ensembles.md) has one row in `rows`,
+  // its ensemble row (replica means) from DIR/ensemble.json, and its
+  // members' rows here.
+  std::map<std::string, std::vector<nlohmann::json>> members;
   const nlohmann::json* row(const std::string& case_name) const;
 };
 // Throws std::runtime_error (one line, naming what and the folder) when the
@@ -51,6 +55,10 @@ struct Measure {
   double value = 0.0;        // mean impact peak (Pa or N/m)
   double ratio = 0.0;        // value / the reference's value
   std::optional<double> error;  // resolution error of ratio, when a coarse study is given
+  std::optional<double> ci95;   // 95 % interval of ratio over the replicas, when an ensemble
+  // What ties are judged by: the resolution error and the replica interval
+  // in quadrature (combined_uncertainty), 0 when neither is known.
+  double uncertainty() const;
 };
 struct DesignScore {
   std::string name;
@@ -58,6 +66,9 @@ struct DesignScore {
   Measure right, p3, bottom;
   double score = 0.0;        // mean of the three ratios
   std::optional<double> score_error;
+  std::optional<double> score_ci95;   // over the replicas: the spread of each member's own score
+  int replicas = 1;
+  double score_uncertainty() const;
   double dx = 0.0, dx_coarse = 0.0;
   std::optional<double> guarded;  // particles the solid guard moved (docs/solver.md), when known
 };

@@ -132,7 +132,8 @@ std::vector<ojson> ensemble_rows(const std::vector<ojson>& member_rows) {
     ojson row;
     row["case"] = name;
     int finished = 0, unstable = 0;
-    double wall = 0;
+    double wall = 0, guarded = 0;
+    bool guard_known = true;
     std::vector<const ojson*> completed;
     for (const ojson* m : members) {
       const std::string st = m->value("status", std::string());
@@ -140,6 +141,8 @@ std::vector<ojson> ensemble_rows(const std::vector<ojson>& member_rows) {
       if (st == "unstable") ++unstable;
       if (st == "completed") completed.push_back(m);
       if (m->contains("wall_seconds") && (*m)["wall_seconds"].is_number()) wall += (*m)["wall_seconds"].get<double>();
+      if (m->contains("guarded") && (*m)["guarded"].is_number()) guarded += (*m)["guarded"].get<double>();
+      else guard_known = false;
     }
     const int n = static_cast<int>(members.size());
     row["status"] = finished == 0 ? "pending" : finished < n ? "partial" : unstable ? "unstable" : "completed";
@@ -147,6 +150,7 @@ std::vector<ojson> ensemble_rows(const std::vector<ojson>& member_rows) {
     row["finished"] = finished;
     row["unstable"] = unstable;
     row["wall_seconds"] = wall;
+    row["guarded"] = guard_known ? ojson(guarded) : ojson(nullptr);  // all members together
     // The scene's facts are the same in every member: the first member's.
     const ojson& first = *members.front();
     for (const char* k : {"dx", "particles", "steps", "t_end", "motion", "amplitude_deg", "omega", "depth", "filling",

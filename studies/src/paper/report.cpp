@@ -1,5 +1,7 @@
 #include "studies/report.hpp"
 
+#include "studies/ensemble.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cctype>
@@ -48,7 +50,41 @@ StudySummary load_study_summary(const fs::path& dir, const std::string& what) {
   s.dir = dir;
   s.study = j.value("study", std::string());
   for (const auto& r : j["cases"]) s.rows.push_back(r);
+  // An ensemble's members give way to its row of replica means.
+  const fs::path ep = dir / "ensemble.json";
+  if (fs::exists(ep)) {
+    std::ifstream ef(ep);
+    json e;
+    try {
+      e = json::parse(ef);
+    } catch (const json::exception&) {
+      throw std::runtime_error(fmt::format("report: {} {}: ensemble.json does not parse", what, ep.string()));
+    }
+    std::vector<json> rows;
+    std::set<std::string> placed;
+    std::map<std::string, json> ens;
+    for (const auto& r : e.value("ensembles", json::array())) ens[r.value("case", std::string())] = r;
+    for (const auto& r : s.rows) {
+      const std::string of = r.contains("ensemble") && r["ensemble"].is_string() ? r["ensemble"].get<std::string>() : "";
+      if (of.empty() || !ens.count(of)) {
+        rows.push_back(r);
+        continue;
+      }
+      s.members[of].push_back(r);
+      if (placed.insert(of).second) {
+        json er = ens[of];
+        er.erase("peaks_by_index");
+        rows.push_back(er);
+      }
+    }
+    s.rows = std::move(rows);
+  }
   return s;
+}
+
+double Measure::uncertainty() const { return combined_uncertainty(error.value_or(0.0), ci95.value_or(0.0)); }
+double DesignScore::score_uncertainty() const {
+  return combined_uncertainty(score_error.value_or(0.0), score_ci95.value_or(0.0));
 }
 
 double resolution_error(double fine, double coarse, double r, double p) {
@@ -476,10 +512,7 @@ std::string table3_section(Writer& w, const StudySummary& s, const StudySummary*
 
 const Measure& measure_of(const DesignScore& d, int m) { return m == 0 ? d.right : m == 1 ? d.p3 : d.bottom; }
 double value_of(const DesignScore& d, int m) { return m < 3 ? measure_of(d, m).ratio : d.score; }
-double error_of(const DesignScore& d, int m) {
-  if (m < 3) return measure_of(d, m).error.value_or(0.0);
-  return d.score_error.value_or(0.0);
-}
+double error_of(const DesignScore& d, int m) { return m < 3 ? measure_of(d, m).uncertainty() : d.score_uncertainty(); }
 const char* kMeasureNames[] = {"right-wall force", "P3 pressure", "bottom force", "combined score"};
 
 bool any_score_error(const std::vector<DesignScore>& d) {
@@ -501,9 +534,26 @@ std::string table4_intro(const StudySummary& s, const StudySummary* coarse, cons
       "the bottom force (`bottom`), each divided by the same measure of {} (no baffle); the combined score is the "
       "mean of the three ratios. Lower is better.\n\n",
       s.dir.string(), kind_long, opt.reference);
+  int replicas = 0;
+  for (const auto& x : d)
+    if (x.score_ci95) replicas = std::max(replicas, x.replicas);
+  const std::string replica_text =
+      replicas > 0
+          ? fmt::format("Designs run as ensembles (up to {} replicas each, docs/ensembles.md) are their replica means, "
+                        "with a 95 % interval ci of the mean from the spread of the members' own ratios and scores "
+                        "(Student t). Every ± below is the combined uncertainty u = sqrt(e² + ci²) of the resolution "
+                        "error e and the replica interval ci, and ties are judged by it: two designs are **tied** when "
+                        "their values differ by less than sqrt(u_a² + u_b²).\n\n",
+                        replicas)
+          : std::string("Each design is one run (no ensemble): the run-to-run spread of chaotic impacts is not in "
+                        "the ± below (`slosh study --replicas N`, docs/ensembles.md).\n\n");
   if (!coarse)
-    return md + "No coarser study given (`--table4-coarse`): no resolution error, so only equal scores tie; the "
-                "ranks below may order designs that the resolution cannot tell apart.\n\n";
+    return md + replica_text +
+           (replicas > 0 ? std::string("No coarser study given (`--table4-coarse`): no resolution error; ties come "
+                                       "from the replica intervals alone.\n\n")
+                         : std::string("No coarser study given (`--table4-coarse`): no resolution error, so only equal "
+                                       "scores tie; the ranks below may order designs that the resolution cannot "
+                                       "tell apart.\n\n"));
   std::set<std::string> spacings;
   for (const auto& x : d)
     if (x.dx_coarse > 0)
@@ -514,7 +564,7 @@ std::string table4_intro(const StudySummary& s, const StudySummary* coarse, cons
       "than sqrt(e_a² + e_b²); tied designs share a rank (\"3=\"), and a group of ties extends until nothing "
       "outside it is tied with anything inside it.\n\n",
       coarse->dir.string(), fmt::join(spacings, ", "), opt.order);
-  return md;
+  return md + replica_text;
 }
 
 // The designs ranked by the combined score, and each one's rank label by
@@ -529,7 +579,7 @@ Ranking rank_designs(const std::vector<DesignScore>& d) {
   std::vector<double> score, error;
   for (const auto& x : d) {
     score.push_back(x.score);
-    error.push_back(x.score_error.value_or(0.0));
+    error.push_back(x.score_uncertainty());
   }
   r.overall = rank_with_ties(score, error);
   r.labels.assign(4, std::vector<std::string>(d.size()));
@@ -545,7 +595,8 @@ Ranking rank_designs(const std::vector<DesignScore>& d) {
 }
 
 std::string ratio_cell(const Measure& m) {
-  return m.error ? fmt::format("{} ± {}", three_decimals(m.ratio), three_decimals(*m.error)) : three_decimals(m.ratio);
+  return m.error || m.ci95 ? fmt::format("{} ± {}", three_decimals(m.ratio), three_decimals(m.uncertainty()))
+                           : three_decimals(m.ratio);
 }
 
 std::string shortest_or_empty(const std::optional<double>& v) { return v ? fmt::format("{}", *v) : std::string(); }
@@ -554,7 +605,8 @@ const std::vector<std::string> kTable4CsvHead = {
     "rank",          "rank_label",   "case",           "baffle",           "H_b",          "baffle_area",
     "status",        "dx",           "dx_coarse",      "right_mean_peak",  "right_ratio",  "right_ratio_error",
     "right_rank",    "P3_mean_peak", "P3_ratio",       "P3_ratio_error",   "P3_rank",      "bottom_mean_peak",
-    "bottom_ratio",  "bottom_ratio_error", "bottom_rank", "score",         "score_error",  "guarded"};
+    "bottom_ratio",  "bottom_ratio_error", "bottom_rank", "score",         "score_error",  "guarded",
+    "replicas",      "right_ratio_ci95", "P3_ratio_ci95", "bottom_ratio_ci95", "score_ci95", "score_uncertainty"};
 
 std::vector<std::string> table4_csv_row(const Ranked& r, const DesignScore& x, const json* row, double area,
                                         const Ranking& ranking) {
@@ -564,7 +616,9 @@ std::vector<std::string> table4_csv_row(const Ranked& r, const DesignScore& x, c
           shortest(x.right.ratio), shortest_or_empty(x.right.error), labels[0][r.index], shortest(x.p3.value),
           shortest(x.p3.ratio), shortest_or_empty(x.p3.error), labels[1][r.index], shortest(x.bottom.value),
           shortest(x.bottom.ratio), shortest_or_empty(x.bottom.error), labels[2][r.index], shortest(x.score),
-          shortest_or_empty(x.score_error), shortest_or_empty(x.guarded)};
+          shortest_or_empty(x.score_error), shortest_or_empty(x.guarded), std::to_string(x.replicas),
+          shortest_or_empty(x.right.ci95), shortest_or_empty(x.p3.ci95), shortest_or_empty(x.bottom.ci95),
+          shortest_or_empty(x.score_ci95), shortest(x.score_uncertainty())};
 }
 
 // The ranking table, in rank order; writes table4.csv and the ranking bars'
@@ -589,11 +643,12 @@ std::string ranking_table(Writer& w, const StudySummary& s, const std::vector<De
     md += md_row({r.label, x.name + (unstable ? " †" : ""), design_type(x.name, row), design_hb(x.name),
                   fmt::format("{:.5f}", area), no_decimals(x.right.value), ratio_cell(x.right),
                   no_decimals(x.p3.value), ratio_cell(x.p3), no_decimals(x.bottom.value), ratio_cell(x.bottom),
-                  x.score_error ? fmt::format("**{}** ± {}", three_decimals(x.score), three_decimals(*x.score_error))
-                                : fmt::format("**{}**", three_decimals(x.score)),
+                  x.score_error || x.score_ci95
+                      ? fmt::format("**{}** ± {}", three_decimals(x.score), three_decimals(x.score_uncertainty()))
+                      : fmt::format("**{}**", three_decimals(x.score)),
                   x.guarded ? fmt::format("{:.0f}", *x.guarded) : std::string("-")});
     csv.push_back(table4_csv_row(r, x, row, area, ranking));
-    bars += fmt::format("{},{},{},{}\n", place++, case_number(x.name), x.score, x.score_error.value_or(0.0));
+    bars += fmt::format("{},{},{},{}\n", place++, case_number(x.name), x.score, x.score_uncertainty());
   }
   if (any_unstable) md += "\n† the run went unstable before its end: its peaks are those of the part it ran.\n";
   md += "\nGuard moves: fluid particles the solid guard put back out of a plate over the run (docs/solver.md); 0 "
@@ -841,9 +896,8 @@ using Values = std::array<double, 3>;  // right, P3, bottom
 // A case's three mean impact peaks, when it has a finished run with all
 // three. No impact peak at all (a bottom force that barely moves): its
 // largest value after T/4 stands in, the optimizer's rule, not a mean of 0.
-bool design_values(const StudySummary& s, const std::string& name, bool filtered, std::vector<std::string>& notes,
-                   Values& v) {
-  const json* r = s.row(name);
+bool row_values(const json* r, const StudySummary& s, const std::string& name, bool filtered,
+                std::vector<std::string>& notes, Values& v) {
   if (!r || !finished(*r)) return false;
   for (int m = 0; m < 3; ++m) {
     const std::string key = peak_key(kSeries[m], filtered);
@@ -861,6 +915,39 @@ bool design_values(const StudySummary& s, const std::string& name, bool filtered
     v[static_cast<std::size_t>(m)] = *x;
   }
   return true;
+}
+
+bool design_values(const StudySummary& s, const std::string& name, bool filtered, std::vector<std::string>& notes,
+                   Values& v) {
+  return row_values(s.row(name), s, name, filtered, notes, v);
+}
+
+// The replica intervals of an ensemble design's ratios and score: each
+// completed member's own ratios (to the reference's values) and score, and
+// their spread. The reference's own spread scales every design's ratios
+// alike, so it moves no design against another and is left out.
+void add_replica_intervals(DesignScore& d, const StudySummary& s, const Values& ref, bool filtered) {
+  const auto it = s.members.find(d.name);
+  if (it == s.members.end()) return;
+  std::array<std::vector<double>, 3> ratios;
+  std::vector<double> scores;
+  for (const json& m : it->second) {
+    if (m.value("status", std::string()) != "completed") continue;
+    Values v{};
+    std::vector<std::string> scratch;
+    if (!row_values(&m, s, d.name, filtered, scratch, v)) continue;
+    double sc = 0;
+    for (std::size_t k = 0; k < 3; ++k) {
+      ratios[k].push_back(v[k] / ref[k]);
+      sc += v[k] / ref[k] / 3.0;
+    }
+    scores.push_back(sc);
+  }
+  d.replicas = static_cast<int>(scores.size());
+  if (scores.size() < 2) return;
+  Measure* ms[3] = {&d.right, &d.p3, &d.bottom};
+  for (std::size_t k = 0; k < 3; ++k) ms[k]->ci95 = spread(ratios[k]).ci95;
+  d.score_ci95 = spread(scores).ci95;
 }
 
 // The reference's values, which every ratio divides by; throws when it has
@@ -937,6 +1024,7 @@ std::vector<DesignScore> table4_scores(const StudySummary& fine, const StudySumm
       continue;
     }
     DesignScore d = design_score(r, name, v, ref);
+    add_replica_intervals(d, fine, ref, opt.filtered);
     Values vc{};
     if (coarse_ref && design_values(*coarse, name, opt.filtered, notes, vc))
       add_resolution_errors(d, r, *coarse->row(name), vc, ref_c, opt.order);
