@@ -267,7 +267,9 @@ studies::RunResult pulse_run(const geometry::Scene& s) {
   studies::RunResult r;
   const double T = studies::excitation_period(s);
   const double hb = s.baffles.empty() ? 0.0 : s.baffles[0].plates[0].y1;
-  const double amp = 1000.0 * s.motion.amplitude_deg * (1.0 - hb);
+  // An ensemble member's impacts differ a little from its siblings'.
+  const double member = s.ensemble.perturbed() ? 1.0 + 0.01 * (s.ensemble.replica - 1) : 1.0;
+  const double amp = 1000.0 * s.motion.amplitude_deg * (1.0 - hb) * member;
   studies::History* hs[] = {&r.probes, &r.loads};
   r.probes.names = {"P1"};
   r.loads.names = {"left", "right", "bottom", "top"};
@@ -331,6 +333,47 @@ probes: [{name: P1, x: 1.17, y: 0.0}]
   CHECK(sa.time.end == 4.0);
   REQUIRE(sa.baffles.size() == 1);
   CHECK(sa.baffles[0].plates[0].y1 == Approx(ha));
+}
+
+TEST_CASE("optimize: with replicas the SPH evaluator runs every member and scores their mean", "[optimize][ensemble]") {
+  ScenePlan plan;
+  plan.name = "t";
+  plan.base = YAML::Load(R"(
+tank: {length: 1.2, height: 0.6}
+fluid: {depth: 0.18}
+time: {end: 4.0, dt: 5.0e-5}
+motion: {type: roll, amplitude_deg: 8, omega: 3.357}
+probes: [{name: P1, x: 1.17, y: 0.0}]
+ensemble: {replicas: 3}
+)");
+  plan.search_dx = 0.008;
+  plan.excitation_names = {"res8"};
+  plan.excitation_motion = {YAML::Node()};
+  std::vector<int> replicas;
+  auto fake = [&](const geometry::Scene& s, const studies::RunOptions&) {
+    replicas.push_back(s.ensemble.replica);
+    return pulse_run(s);
+  };
+  SphEvaluator sph(plan, true, {}, "none", fake);
+  const DesignSpace sp = vertical_space();
+  Context ctx = tank();
+  ctx.dx = 0.008;
+  const Layout a = layout(sp, {0.5, 0.6}, ctx);
+  const Outcome o = sph.evaluate(a, Fidelity::search);
+  REQUIRE(o.status == Status::ok);
+  CHECK(replicas == std::vector<int>{0, 1, 2});
+  CHECK(o.scene_hashes.size() == 3);
+  CHECK(o.seconds == 3.0);
+  // Members at 0.99, 1.00 and 1.01 of the pulse: the mean is the pulse, the
+  // interval t(0.975, 2) x 0.01 / sqrt(3) of it.
+  const double ha = 0.5 * 0.18, p = 8000.0 * (1 - ha);
+  CHECK(o.parts.at("res8/P1") == Approx(p).epsilon(0.03));
+  CHECK(o.parts.at("res8/P1_ci95") / o.parts.at("res8/P1") == Approx(4.302653 * 0.01 / std::sqrt(3.0)).epsilon(0.02));
+  // The identity of the evaluation is its members: 3 replicas are not 2.
+  ScenePlan two = plan;
+  two.base["ensemble"]["replicas"] = 2;
+  SphEvaluator sph2(two, true, {}, "none", fake);
+  CHECK(sph2.resolve(a, Fidelity::search) != sph.resolve(a, Fidelity::search));
 }
 
 TEST_CASE("optimize: a feasible design is a valid scene, and its journal text gives that scene back bit for bit",
