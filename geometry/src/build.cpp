@@ -199,7 +199,7 @@ sph::Problem build_problem(const Scene& s) {
     else if (std::abs(pd.y - H) < eps) n = {0.0, -1.0};
     else if (std::abs(pd.x) < eps) n = {1.0, 0.0};
     else if (std::abs(pd.x - L) < eps) n = {-1.0, 0.0};
-    p.probes.push_back({pd.name, {pd.x, pd.y}, n});
+    p.probes.push_back({pd.name, {pd.x, pd.y}, n, pd.diameter, pd.rate_hz > 0 ? 1.0 / pd.rate_hz : 0.0});
   }
   for (const auto& gd : s.gauges) p.gauges.push_back({gd.name, gd.x, 0.0, H});
 

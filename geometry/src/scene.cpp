@@ -321,7 +321,7 @@ void parse_probes(const YAML::Node& n, const TankSpec& tank, std::vector<ProbeDe
   probes.clear();
   for (std::size_t i = 0; i < list.size(); ++i) {
     const std::string path = item("probes", i);
-    Section s(list[i], path, {"name", "x", "y"});
+    Section s(list[i], path, {"name", "x", "y", "diameter", "rate_hz"});
     for (const char* k : {"name", "x", "y"})
       if (!s.has(k)) fail(fmt::format("{}: missing '{}'", path, k));
     ProbeDef p;
@@ -332,6 +332,23 @@ void parse_probes(const YAML::Node& n, const TankSpec& tank, std::vector<ProbeDe
       bad_value(s.path("x"), p.x, fmt::format("outside the tank (0 .. {})", num(tank.length)));
     if (p.y < 0 || p.y > tank.height)
       bad_value(s.path("y"), p.y, fmt::format("outside the tank (0 .. {})", num(tank.height)));
+    s.read("diameter", p.diameter);
+    s.read("rate_hz", p.rate_hz);
+    if (s.has("diameter")) {
+      // The same test as the probe's normal (build.cpp): within 1e-9 m of a wall.
+      auto at_edge = [](double v, double edge) { return std::abs(v - edge) < 1e-9; };
+      const bool horizontal = at_edge(p.y, 0) || at_edge(p.y, tank.height);
+      const bool on_wall = horizontal || at_edge(p.x, 0) || at_edge(p.x, tank.length);
+      if (!(p.diameter >= 0)) bad_value(s.path("diameter"), p.diameter, "must be >= 0 (m; 0 = a point)");
+      if (p.diameter > 0 && !on_wall)
+        bad_value(s.path("diameter"), p.diameter, "a sensing face needs a probe on a wall (x or y on the tank's edge)");
+      const double along = horizontal ? tank.length : tank.height;
+      const double at = horizontal ? p.x : p.y;
+      if (p.diameter > 0 && (at - p.diameter / 2 < 0 || at + p.diameter / 2 > along))
+        bad_value(s.path("diameter"), p.diameter, "the sensing face runs past the end of its wall");
+    }
+    if (s.has("rate_hz") && !(p.rate_hz > 0))
+      bad_value(s.path("rate_hz"), p.rate_hz, "must be > 0 (Hz; leave it out for instantaneous samples)");
     probes.push_back(p);
   }
 }

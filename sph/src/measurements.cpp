@@ -1,6 +1,7 @@
 #include "sph/measurements.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include "sph/walls.hpp"
 
 namespace sph {
@@ -31,10 +32,62 @@ double surface_pressure(const ParticleState& s, Vec2 X, Vec2 n) {
   return clamp_wall_pressure(num / den, prob.physics);
 }
 
+double probe_pressure(const ParticleState& s, const ProbeSpec& p) {
+  if (p.diameter <= 0.0) return surface_pressure(s, p.X, p.n);
+  const Vec2 t{-p.n.y, p.n.x};  // along the wall
+  const int n = std::max(2, static_cast<int>(std::ceil(p.diameter / (0.25 * s.problem.dx))));
+  double sum = 0.0;
+  for (int i = 0; i < n; ++i) {
+    const double a = p.diameter * ((i + 0.5) / n - 0.5);
+    sum += surface_pressure(s, {p.X.x + a * t.x, p.X.y + a * t.y}, p.n);
+  }
+  return sum / n;
+}
+
 std::vector<double> probe_pressures(const ParticleState& s) {
   std::vector<double> out;
   out.reserve(s.problem.probes.size());
-  for (const auto& p : s.problem.probes) out.push_back(surface_pressure(s, p.X, p.n));
+  for (const auto& p : s.problem.probes) out.push_back(probe_pressure(s, p));
+  return out;
+}
+
+SensorAverage::SensorAverage(const std::vector<ProbeSpec>& probes)
+    : probes_(probes), ring_(probes.size()), head_(probes.size(), 0), span_(probes.size(), 0.0) {
+  for (const auto& p : probes) any_ = any_ || p.window > 0.0;
+}
+
+void SensorAverage::add(const ParticleState& s, double dt) {
+  for (std::size_t k = 0; k < probes_.size(); ++k) {
+    const ProbeSpec& p = probes_[k];
+    if (p.window <= 0.0) continue;
+    auto& ring = ring_[k];
+    ring.push_back({dt, probe_pressure(s, p)});
+    span_[k] += dt;
+    // Drop the oldest while the rest still cover the window.
+    while (head_[k] + 1 < ring.size() && span_[k] - ring[head_[k]].dt >= p.window) span_[k] -= ring[head_[k]++].dt;
+    if (head_[k] > 4096 && head_[k] * 2 > ring.size()) {  // compact now and then: memory stays ~ the window
+      ring.erase(ring.begin(), ring.begin() + static_cast<std::ptrdiff_t>(head_[k]));
+      head_[k] = 0;
+    }
+  }
+}
+
+std::vector<double> SensorAverage::values(const ParticleState& s) const {
+  std::vector<double> out;
+  out.reserve(probes_.size());
+  for (std::size_t k = 0; k < probes_.size(); ++k) {
+    const auto& ring = ring_[k];
+    if (probes_[k].window <= 0.0 || head_[k] >= ring.size()) {
+      out.push_back(probe_pressure(s, probes_[k]));  // no window, or no step yet (t = 0)
+      continue;
+    }
+    double num = 0.0, den = 0.0;
+    for (std::size_t i = head_[k]; i < ring.size(); ++i) {
+      num += ring[i].dt * ring[i].p;
+      den += ring[i].dt;
+    }
+    out.push_back(num / den);
+  }
   return out;
 }
 

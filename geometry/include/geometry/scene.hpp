@@ -67,6 +67,8 @@ struct MotionSpec {
 struct ProbeDef {
   std::string name;
   double x = 0.0, y = 0.0;
+  double diameter = 0.0;   // probes[].diameter: sensing face, m (0: a point; docs/peaks.md, "Sensors")
+  double rate_hz = 0.0;    // probes[].rate_hz: sampling rate of an integrating sensor (0: instantaneous samples)
 };
 
 struct GaugeDef {

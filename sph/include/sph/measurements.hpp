@@ -31,6 +31,37 @@ struct ParticleState {
 // an interior point) extrapolated from fluid particles on the fluid side.
 double surface_pressure(const ParticleState& s, Vec2 X, Vec2 n);
 
+// A probe's reading now: surface_pressure at its point, or the mean over
+// its sensing face (midpoint rule, points at most dx/4 apart; a dry point
+// reads 0, as the dry part of a real face does).
+double probe_pressure(const ParticleState& s, const ProbeSpec& p);
+
+// The time average of the probes with a window: each step's reading
+// weighted by its step, over the trailing window of simulated time (the
+// oldest step is dropped once the rest cover the window). Probes without a
+// window pass their reading through.
+class SensorAverage {
+ public:
+  explicit SensorAverage(const std::vector<ProbeSpec>& probes);
+  bool any() const { return any_; }
+  // After each step: the windowed probes' readings now.
+  void add(const ParticleState& s, double dt);
+  // The value of every probe for a sample now: the windowed ones' means
+  // (summed afresh in time order, so a result does not carry the round-off
+  // of a running sum), the others' readings.
+  std::vector<double> values(const ParticleState& s) const;
+
+ private:
+  struct Entry {
+    double dt, p;
+  };
+  std::vector<ProbeSpec> probes_;
+  std::vector<std::vector<Entry>> ring_;   // per probe, oldest first
+  std::vector<std::size_t> head_;          // index of the oldest entry
+  std::vector<double> span_;               // time the kept entries cover
+  bool any_ = false;
+};
+
 // One value per Problem::probes, gauges, and load column.
 std::vector<double> probe_pressures(const ParticleState& s);
 std::vector<double> gauge_levels(const ParticleState& s);

@@ -27,9 +27,16 @@ struct LoadGroup {
 
 // A pressure probe at a tank-fixed point. n != 0: the probe sits on a surface
 // with that normal and reads only fluid on its side (docs/solver.md).
+// A probe may model a pressure transducer (docs/peaks.md, "Sensors"): its
+// sensing face of `diameter` averages the pressure over the wall segment it
+// covers, and its `window` (1 / its sampling rate) averages it over the
+// last window of simulated time, every step, as an integrating transducer
+// delivers it; 0 for either: a point, sampled instantaneously.
 struct ProbeSpec {
   std::string name;
   Vec2 X, n;
+  double diameter = 0.0;  // m
+  double window = 0.0;    // s
 };
 
 // A wave gauge: free-surface elevation along the tank-fixed vertical line x,

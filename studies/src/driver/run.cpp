@@ -397,6 +397,7 @@ class SceneRun {
   const RunOptions& opt_;
   std::vector<std::string> kinds_;
   sph::Solver solver_;
+  sph::SensorAverage sensors_{solver_.problem().probes};
   RunResult r_;
   Outputs out_;
   fs::path dir_;
@@ -406,7 +407,7 @@ class SceneRun {
 
 std::optional<sph::HealthIssue> SceneRun::sample() {
   const sph::Problem& P = solver_.problem();
-  std::vector<double> pv = !P.probes.empty() ? sph::probe_pressures(solver_.state()) : std::vector<double>{};
+  std::vector<double> pv = !P.probes.empty() ? sensors_.values(solver_.state()) : std::vector<double>{};
   std::vector<double> gv = !P.gauges.empty() ? sph::gauge_levels(solver_.state()) : std::vector<double>{};
   std::vector<double> lv = sph::loads(solver_.state());
   if (!all_finite(pv) || !all_finite(gv) || !all_finite(lv)) {
@@ -473,6 +474,7 @@ std::optional<sph::HealthIssue> SceneRun::march() {
   const int health_every = std::max(1, solver_.problem().health_every);
   while (solver_.time() < t_end - tiny) {
     solver_.step();
+    if (sensors_.any()) sensors_.add(solver_.state(), solver_.dt());
     if (solver_.steps() % health_every == 0) {
       issue = solver_.guard_and_check_health();
       if (issue) break;

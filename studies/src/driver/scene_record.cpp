@@ -66,7 +66,13 @@ nlohmann::json scene_record(const geometry::Scene& s) {
   if (s.motion.type == geometry::MotionKind::table) m["table_hash"] = file_hash(s.motion.file);
   r["motion"] = m;
   json probes = json::array();
-  for (const auto& q : s.probes) probes.push_back({{"name", q.name}, {"x", q.x}, {"y", q.y}});
+  for (const auto& q : s.probes) {
+    json e = {{"name", q.name}, {"x", q.x}, {"y", q.y}};
+    // Only when set: point probes keep the hashes of their finished runs.
+    if (q.diameter > 0) e["diameter"] = q.diameter;
+    if (q.rate_hz > 0) e["rate_hz"] = q.rate_hz;
+    probes.push_back(e);
+  }
   r["probes"] = probes;
   json gauges = json::array();
   for (const auto& g : s.gauges) gauges.push_back({{"name", g.name}, {"x", g.x}});
