@@ -21,6 +21,7 @@ struct PeaksArgs {
   std::string run;  // a run's output folder
   std::vector<std::string> columns = {"P3"};
   std::vector<double> filters = {0, 5, 10, 20, 50};
+  bool per_period = false;
 };
 
 void add_peaks_options(CLI::App& sub, PeaksArgs& a) {
@@ -29,6 +30,36 @@ void add_peaks_options(CLI::App& sub, PeaksArgs& a) {
       ->check(CLI::ExistingDirectory);
   sub.add_option("--column", a.columns, "history columns (probes.csv or loads.csv), default P3");
   sub.add_option("--filter-hz", a.filters, "low-pass cut-offs to compare, Hz; 0 = raw (default 0 5 10 20 50)");
+  sub.add_flag("--per-period", a.per_period,
+               "also a table of each whole excitation period's largest value, per column and cut-off (from t = 0)");
+}
+
+// One row per whole period [kT, (k+1)T): each column's largest value in it,
+// at each cut-off. How a start-up reaches (or does not reach) its periodic state.
+void print_per_period(const std::vector<std::string>& columns, const std::vector<double>& filters,
+                      const studies::History& probes, const studies::History& loads, double period) {
+  std::vector<std::string> head = {"period", "t / s"};
+  std::vector<std::vector<double>> cols;
+  for (const std::string& col : columns) {
+    const studies::History* h = probes.column(col) ? &probes : &loads;
+    const double dt = (h->t.back() - h->t.front()) / static_cast<double>(h->t.size() - 1);
+    for (double fc : filters) {
+      const std::vector<double> v = fc > 0 ? studies::lowpass(*h->column(col), dt, fc) : *h->column(col);
+      cols.push_back(studies::period_maxima(h->t, v, period));
+      head.push_back(fmt::format("{} {}", col, fc > 0 ? fmt::format("{:g} Hz", fc) : "raw"));
+    }
+  }
+  fmt::print("\nlargest value of each whole period (the periodic state is where a column stops changing)\n\n|");
+  for (const auto& h : head) fmt::print(" {} |", h);
+  fmt::print("\n|");
+  for (std::size_t k = 0; k < head.size(); ++k) fmt::print("---|");
+  fmt::print("\n");
+  const std::size_t n = cols.empty() ? 0 : cols[0].size();
+  for (std::size_t k = 0; k < n; ++k) {
+    fmt::print("| {} | {:.2f}-{:.2f} |", k + 1, k * period, (k + 1) * period);
+    for (const auto& c : cols) fmt::print(" {:.0f} |", k < c.size() ? c[k] : 0.0);
+    fmt::print("\n");
+  }
 }
 
 int cmd_peaks(const PeaksArgs& a) {
@@ -71,6 +102,7 @@ int cmd_peaks(const PeaksArgs& a) {
                  j.value("mean_peak", 0.0), list);
     }
   }
+  if (a.per_period) print_per_period(a.columns, a.filters, probes, loads, period);
   return 0;
 }
 
