@@ -9,6 +9,7 @@
 #include <utility>
 #include <vector>
 #include <CLI/CLI.hpp>
+#include "studies/cluster.hpp"
 #include "subcommand.hpp"
 
 namespace {
@@ -24,7 +25,31 @@ std::vector<slosh::Subcommand> subcommands() {
 
 }  // namespace
 
+namespace {
+
+// Under MPI every rank parses the same command line (so that --threads and
+// bad options act alike everywhere); rank 0 runs the command, the others
+// serve it the runs it farms out (docs/cluster.md), and all finalize.
+int run_command(const std::vector<std::pair<const CLI::App*, std::function<int()>>>& commands) {
+  namespace cluster = studies::cluster;
+  if (cluster::rank() > 0) {
+    cluster::serve();
+    return 0;
+  }
+  try {
+    for (const auto& [sub, run] : commands)
+      if (*sub) return run();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "slosh: error: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
+  studies::cluster::init(&argc, &argv);
   slosh::set_command_line(argc, argv);
   CLI::App app{"slosh: 2D SPH sloshing in rolling tanks, and baffle design"};
   app.require_subcommand(1);
@@ -38,15 +63,14 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    const int rc = studies::cluster::rank() == 0 ? app.exit(e) : e.get_exit_code();
+    studies::cluster::finalize();
+    return rc;
   }
+  // Under MPI each rank runs one case at a time: one thread unless told.
   if (threads > 0) omp_set_num_threads(threads);
-  try {
-    for (const auto& [sub, run] : commands)
-      if (*sub) return run();
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "slosh: error: %s\n", e.what());
-    return 1;
-  }
-  return 0;
+  else if (studies::cluster::size() > 1) omp_set_num_threads(1);
+  const int rc = run_command(commands);
+  studies::cluster::finalize();
+  return rc;
 }

@@ -9,6 +9,7 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 #include "optimize/study.hpp"
+#include "studies/cluster.hpp"
 #include "subcommand.hpp"
 
 namespace slosh {
@@ -46,6 +47,14 @@ void StudyConsole::attach(optimize::StudyRunOptions& opt) {
     };
 }
 
+void note_serial_under_mpi(const char* command) {
+  if (studies::cluster::farming())
+    std::fprintf(stderr,
+                 "slosh: note: %s runs on rank 0 alone; the other %d rank(s) wait (docs/cluster.md: only studies and "
+                 "ensembles fan out over ranks so far)\n",
+                 command, studies::cluster::size() - 1);
+}
+
 std::vector<std::string> study_replicas(std::vector<std::string> overrides, int replicas) {
   // Every scene of the study is the base scene with its study keys merged
   // on: the ensemble's size set there reaches every design, compared case
@@ -61,6 +70,7 @@ int cmd_optimize(const OptimizeArgs& a) {
     throw std::runtime_error(fmt::format("{}: a trade-off study (it has a 'tradeoff' key): run slosh tradeoff {} --out DIR",
                                          a.study, a.study));
   const optimize::OptimizationStudy study = optimize::load_optimization_study(a.study, study_replicas(a.overrides, a.replicas));
+  note_serial_under_mpi("optimize");
   optimize::StudyRunOptions opt;
   opt.out = a.out;
   StudyConsole console(a.no_progress);

@@ -34,6 +34,7 @@ int cmd_tradeoff(const TradeoffArgs& a) {
                                          "docs/tradeoff.md); for an optimization use slosh optimize",
                                          a.study));
   const optimize::OptimizationStudy study = optimize::load_optimization_study(a.study, study_replicas(a.overrides, a.replicas));
+  note_serial_under_mpi("tradeoff");
   optimize::StudyRunOptions opt;
   opt.out = a.out;
   StudyConsole console(a.no_progress);

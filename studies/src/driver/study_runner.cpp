@@ -1,4 +1,5 @@
 #include "studies/study_runner.hpp"
+#include "studies/cluster.hpp"
 #include "studies/ensemble.hpp"
 
 #include <fcntl.h>
@@ -16,11 +17,13 @@
 #include <exception>
 #include <fstream>
 #include <mutex>
+#include <optional>
 #include <set>
 #include <stdexcept>
 #include <thread>
 #include <utility>
 #include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
 #include "geometry/build.hpp"
 #include "geometry/layout.hpp"
 #include "sph/csv.hpp"
@@ -356,6 +359,9 @@ struct ResolvedCases {
   std::vector<geometry::Scene> scenes;
   std::vector<std::string> invalid;    // why an unselected case cannot be resolved; empty when it can
   std::vector<std::string> hashes;     // empty for an invalid case
+  // Of the selected cases, for ranks that run them elsewhere (cluster.hpp):
+  std::vector<std::string> documents;  // the scene document, overrides applied, as YAML text
+  std::vector<double> cost;            // particles x steps, the farm's longest-first order
 };
 
 ResolvedCases resolve_cases(const Study& st, const StudyRunOptions& opt) {
@@ -374,10 +380,22 @@ ResolvedCases resolve_cases(const Study& st, const StudyRunOptions& opt) {
   // override meant for some cases may not suit the others).
   rc.scenes.resize(ncase);
   rc.invalid.resize(ncase);
+  rc.documents.resize(ncase);
+  rc.cost.resize(ncase);
   for (std::size_t i = 0; i < ncase; ++i) {
     try {
       rc.scenes[i] = load_study_case(st, st.case_names[i], opt.overrides);
-      if (rc.selected[i]) (void)geometry::build_problem(rc.scenes[i]);
+      if (rc.selected[i]) {
+        const sph::Problem p = geometry::build_problem(rc.scenes[i]);
+        const geometry::Scene& sc = rc.scenes[i];
+        const double dt = sc.time.dt > 0 ? sc.time.dt : sc.time.cfl * sc.physics.h_factor * sc.dx / sc.physics.c0;
+        rc.cost[i] = static_cast<double>(p.fluid.size() + p.wall.size()) * sc.time.end / dt;
+        if (cluster::farming()) {
+          YAML::Node doc = case_document(st, st.case_names[i]);
+          geometry::apply_overrides(doc, opt.overrides);
+          rc.documents[i] = YAML::Dump(doc);
+        }
+      }
     } catch (const std::exception& e) {
       if (rc.selected[i]) throw;
       rc.invalid[i] = one_line(e.what());
@@ -509,6 +527,10 @@ class CaseRunner {
   // opt.parallel_cases side by side; the first failure stops the rest and is
   // rethrown.
   void run_all(const std::vector<std::size_t>& to_run) {
+    if (cluster::farming() && !to_run.empty()) {
+      farm_all(to_run);
+      return;
+    }
     std::atomic<std::size_t> next{0};
     std::exception_ptr failure;
     const bool serial = opt_.parallel_cases == 1 || to_run.size() <= 1;
@@ -545,45 +567,101 @@ class CaseRunner {
     if (failure) std::rethrow_exception(failure);
   }
 
+  // Under MPI (cluster.hpp): the cases over this rank's local slot and the
+  // other ranks, costliest first; the bookkeeping stays here, on rank 0.
+  void farm_all(const std::vector<std::size_t>& to_run) {
+    const int threads = opt_.threads_per_case > 0 ? opt_.threads_per_case : omp_get_max_threads();
+    const fs::path base_dir = fs::absolute(st_.file).parent_path();
+    std::vector<cluster::Job> jobs(to_run.size());
+    std::vector<std::size_t> order(to_run.size());
+    for (std::size_t q = 0; q < to_run.size(); ++q) {
+      const std::size_t i = rc_.order[to_run[q]];
+      jobs[q] = {rc_.documents[i], base_dir.string(), (opt_.out / st_.case_names[i]).string(), rc_.hashes[i], threads};
+      order[q] = q;
+    }
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+      return rc_.cost[rc_.order[to_run[a]]] > rc_.cost[rc_.order[to_run[b]]];
+    });
+    std::optional<std::string> failure;
+    cluster::farm(
+        jobs, order, [&](std::size_t q) { return begin_case(to_run[q]); },
+        [&](std::size_t q) {
+          cluster::JobResult res;
+          try {
+            omp_set_num_threads(threads);
+            RunOptions ro;
+            ro.out = jobs[q].out;
+            ro.progress = false;
+            const RunResult r = run_scene(rc_.scenes[rc_.order[to_run[q]]], ro);
+            res.status = to_string(r.status);
+            res.diagnosis = r.diagnosis;
+            res.wall_seconds = r.wall_seconds;
+          } catch (const std::exception& e) {
+            res.error = one_line(e.what());
+          }
+          return res;
+        },
+        [&](std::size_t q, const cluster::JobResult& res) {
+          if (!res.error.empty()) {
+            if (!failure) failure = res.error;
+            return;
+          }
+          end_case(to_run[q], res.status == "completed" ? RunStatus::completed : RunStatus::unstable, res.diagnosis,
+                   res.wall_seconds, fmt::format(" on rank {}", res.rank));
+        });
+    if (failure) throw std::runtime_error(*failure);
+  }
+
   // Run the case at position k into its folder, unless another
   // process has started writing there; the summary is rewritten after it.
   void run_case(std::size_t k, bool serial) {
+    if (!begin_case(k)) return;
+    // An old scene's outputs stay until the new run replaces the folder
+    // whole (run_scene), so they never mix with the new run's files.
+    RunOptions ro;
+    ro.out = opt_.out / st_.case_names[rc_.order[k]];
+    ro.progress = opt_.progress && serial;
+    const RunResult r = run_scene(rc_.scenes[rc_.order[k]], ro);
+    end_case(k, r.status, r.diagnosis, r.wall_seconds, "");
+  }
+
+  // Before the case at position k runs: false (and reported busy) when
+  // another process has started writing its folder since the stock-taking,
+  // e.g. a slosh run started by hand while earlier cases ran.
+  bool begin_case(std::size_t k) {
     const std::size_t i = rc_.order[k];
-    const std::string& name = st_.case_names[i];
-    const fs::path dir = opt_.out / name;
-    // Checked again here: a slosh run may have been started by hand into
-    // this folder while earlier cases ran.
+    const fs::path dir = opt_.out / st_.case_names[i];
     const std::vector<int> busy = processes_writing(dir);
+    std::lock_guard<std::mutex> g(mu_);
     if (!busy.empty()) {
-      std::lock_guard<std::mutex> g(mu_);
       CaseOutcome& o = outcome_[i];
       o.action = "busy";
       o.reason = busy_reason(busy);
       rows_[i]["status"] = "busy";
       write_summaries();
       log_(fmt::format("{}: busy, {}; left alone", tag(k), o.reason));
-      return;
+      return false;
     }
-    {
-      std::lock_guard<std::mutex> g(mu_);
-      log_(fmt::format("{}: running ({})", tag(k), outcome_[i].reason));
-    }
-    // An old scene's outputs stay until the new run replaces the folder
-    // whole (run_scene), so they never mix with the new run's files.
-    RunOptions ro;
-    ro.out = dir;
-    ro.progress = opt_.progress && serial;
-    const RunResult r = run_scene(rc_.scenes[i], ro);
+    log_(fmt::format("{}: running ({})", tag(k), outcome_[i].reason));
+    return true;
+  }
+
+  // After it ran (where: " on rank N" under MPI, else empty): its row from
+  // its folder, the summaries rewritten.
+  void end_case(std::size_t k, RunStatus status, const std::string& diagnosis, double seconds,
+                const std::string& where) {
+    const std::size_t i = rc_.order[k];
+    const std::string& name = st_.case_names[i];
     std::lock_guard<std::mutex> g(mu_);
     CaseOutcome& o = outcome_[i];
     o.action = "ran";
-    o.status = to_string(r.status);
-    o.diagnosis = r.diagnosis;
-    o.seconds = r.wall_seconds;
-    rows_[i] = case_row(name, rc_.scenes[i], dir, to_string(r.status));
+    o.status = to_string(status);
+    o.diagnosis = diagnosis;
+    o.seconds = seconds;
+    rows_[i] = case_row(name, rc_.scenes[i], opt_.out / name, to_string(status));
     write_summaries();
-    log_(fmt::format("{}: ran, {} in {}{}", tag(k), to_string(r.status), duration(r.wall_seconds),
-                     r.status == RunStatus::completed ? "" : ": " + r.diagnosis));
+    log_(fmt::format("{}: ran{}, {} in {}{}", tag(k), where, to_string(status), duration(seconds),
+                     status == RunStatus::completed ? "" : ": " + diagnosis));
   }
 
   StudyRunResult tally() const {

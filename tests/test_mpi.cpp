@@ -1,0 +1,211 @@
+// Studies over MPI ranks (studies/cluster.hpp, docs/cluster.md): the same
+// answers as serial at any rank count, and a rank killed mid-study resumed
+// with nothing finished rerun. Skipped, with a warning, when slosh is built
+// without MPI or mpirun is not on the PATH.
+#include <catch2/catch.hpp>
+
+#include "support.hpp"
+
+#include <signal.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <thread>
+#include <fmt/format.h>
+
+#include "studies/cluster.hpp"
+#include "studies/ensemble.hpp"
+
+namespace fs = std::filesystem;
+using Catch::Matchers::Contains;
+
+namespace {
+
+// Eight tiny cases, 0.5 to 3 s each at one thread.
+const char* const kEightCases = R"(study: eight
+base:
+  tank: {length: 0.6, height: 0.4}
+  fluid: {depth: 0.12}
+  resolution: {dx: 0.03}
+  time: {end: 2.4, dt: 2.5e-4}
+  motion: {type: roll, amplitude_deg: 8, omega: 8.0}
+  probes: [{name: P1, x: 0.57, y: 0.0}, {name: P3, x: 0.6, y: 0.06}]
+  output: {probe_every: 0.005}
+cases:
+  a: {}
+  b: {motion: {amplitude_deg: 4}}
+  c: {baffles: [{type: vertical, x: 0.3, height: 0.09, thickness: 0.09}]}
+  d: {time: {end: 3.6}}
+  e: {resolution: {dx: 0.02}, time: {dt: 1.5e-4}}
+  f: {motion: {omega: 6.0}}
+  g: {fluid: {depth: 0.16}}
+  h: {motion: {amplitude_deg: 6}, time: {end: 1.2}}
+)";
+
+bool mpi_ready() {
+  if (!studies::cluster::built_with_mpi()) {
+    WARN("slosh is built without MPI (SLOSH_MPI=OFF or no MPI found): the MPI tests are skipped");
+    return false;
+  }
+  if (std::system("command -v mpirun >/dev/null 2>&1") != 0) {
+    WARN("mpirun is not on the PATH (Debian: openmpi-bin): the MPI tests are skipped");
+    return false;
+  }
+  return true;
+}
+
+std::string mpirun(int np) {
+  // Root in CI needs --allow-run-as-root; more ranks than cores, --oversubscribe.
+  return fmt::format("mpirun --allow-run-as-root --oversubscribe -np {} ", np);
+}
+
+test_support::Cli run(const std::string& cmd, const fs::path& logs) {
+  const fs::path o = logs / "out.txt", e = logs / "err.txt";
+  const int rc = std::system((cmd + " >" + o.string() + " 2>" + e.string()).c_str());
+  return {WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, test_support::slurp(o), test_support::slurp(e)};
+}
+
+// A CSV without its wall_seconds column: the one thing that differs
+// between runs of the same scenes.
+std::string without_wall_times(const fs::path& csv) {
+  std::istringstream in(test_support::slurp(csv));
+  std::string line, out;
+  int drop = -1;
+  bool head = true;
+  while (std::getline(in, line)) {
+    std::vector<std::string> cells;
+    std::stringstream ls(line);
+    std::string c;
+    while (std::getline(ls, c, ',')) cells.push_back(c);
+    if (head) {
+      for (std::size_t k = 0; k < cells.size(); ++k)
+        if (cells[k] == "wall_seconds") drop = static_cast<int>(k);
+      head = false;
+    }
+    for (std::size_t k = 0; k < cells.size(); ++k)
+      if (static_cast<int>(k) != drop) out += cells[k] + ",";
+    out += "\n";
+  }
+  return out;
+}
+
+void same_cases(const fs::path& a, const fs::path& b, const std::vector<std::string>& cases) {
+  CHECK(without_wall_times(a / "summary.csv") == without_wall_times(b / "summary.csv"));
+  for (const auto& c : cases)
+    for (const char* f : {"probes.csv", "loads.csv", "gauges.csv"}) {
+      CAPTURE(c, f);
+      CHECK(test_support::slurp(a / c / f) == test_support::slurp(b / c / f));
+    }
+}
+
+// The pid of rank r of a job writing into `out`, 0 while there is none.
+pid_t rank_pid(int r, const fs::path& out) {
+  for (const auto& e : fs::directory_iterator("/proc")) {
+    const std::string name = e.path().filename().string();
+    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    const std::string cmd = test_support::slurp(e.path() / "cmdline");
+    if (cmd.find(out.string()) == std::string::npos || cmd.rfind("mpirun", 0) == 0) continue;
+    std::string env = test_support::slurp(e.path() / "environ");
+    for (char& ch : env)
+      if (ch == '\0') ch = '\n';
+    if (env.find(fmt::format("\nOMPI_COMM_WORLD_RANK={}\n", r)) != std::string::npos ||
+        env.rfind(fmt::format("OMPI_COMM_WORLD_RANK={}\n", r), 0) == 0)
+      return static_cast<pid_t>(std::stol(name));
+  }
+  return 0;
+}
+
+}  // namespace
+
+TEST_CASE("mpi: a study and an ensemble give the same outputs serially and at 1, 2 and 4 ranks",
+          "[mpi][slow]") {
+  if (!mpi_ready()) return;
+  test_support::TempDir tmp;
+  const fs::path study = tmp.write("eight.yaml", kEightCases);
+  const std::vector<std::string> cases = {"a", "b", "c", "d", "e", "f", "g", "h"};
+  const std::string args = fmt::format("{} study {} --quiet --out ", SLOSH_BINARY, study.string());
+  const auto serial = run(fmt::format("{} --threads 1 study {} --quiet --out {}", SLOSH_BINARY, study.string(),
+                                      (tmp / "serial").string()),
+                          tmp.path);
+  REQUIRE(serial.code == 0);
+  for (int np : {1, 2, 4}) {
+    const fs::path out = tmp / fmt::format("np{}", np);
+    const auto r = run(mpirun(np) + args + out.string(), tmp.path);
+    INFO(r.out << r.err);
+    REQUIRE(r.code == 0);
+    CHECK_THAT(r.out, Contains("8 ran, 0 skipped"));
+    if (np > 1) CHECK_THAT(r.out, Contains(fmt::format("on rank {}", np - 1)));  // every rank took a case
+    same_cases(tmp / "serial", out, cases);
+  }
+  // An ensemble is a study of its members: the same at 3 ranks as serially.
+  const fs::path scene = tmp.write("small.yaml", test_support::kSmallRollingScene);
+  const std::string ens = fmt::format("run {} --replicas 3 --quiet --out ", scene.string());
+  REQUIRE(run(fmt::format("{} --threads 1 {}{}", SLOSH_BINARY, ens, (tmp / "ens1").string()), tmp.path).code == 0);
+  REQUIRE(run(mpirun(3) + SLOSH_BINARY + " " + ens + (tmp / "ens3").string(), tmp.path).code == 0);
+  CHECK(without_wall_times(tmp / "ens1" / "ensemble.csv") == without_wall_times(tmp / "ens3" / "ensemble.csv"));
+  same_cases(tmp / "ens1", tmp / "ens3",
+             {studies::member_name("small", 0, 3), studies::member_name("small", 1, 3), studies::member_name("small", 2, 3)});
+}
+
+TEST_CASE("mpi: a rank killed mid-study, the command rerun: identical final outputs, nothing finished rerun",
+          "[mpi][slow][faults]") {
+  if (!mpi_ready()) return;
+  test_support::TempDir tmp;
+  const fs::path study = tmp.write("eight.yaml", kEightCases);
+  const std::vector<std::string> cases = {"a", "b", "c", "d", "e", "f", "g", "h"};
+  REQUIRE(run(fmt::format("{} --threads 1 study {} --quiet --out {}", SLOSH_BINARY, study.string(),
+                          (tmp / "serial").string()),
+              tmp.path)
+              .code == 0);
+  const fs::path out = tmp / "killed";
+  const std::string cmd = mpirun(3) + fmt::format("{} study {} --quiet --out {}", SLOSH_BINARY, study.string(), out.string());
+  const pid_t job = ::fork();
+  if (job == 0) {
+    const std::string line = "exec " + cmd + " >" + (tmp / "kill.log").string() + " 2>&1";
+    ::execl("/bin/sh", "sh", "-c", line.c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  // Kill rank 1 once the first case is finished and others are running.
+  pid_t victim = 0;
+  const auto t0 = std::chrono::steady_clock::now();
+  while (std::chrono::steady_clock::now() - t0 < std::chrono::seconds(60)) {
+    int finished = 0;
+    for (const auto& c : cases) finished += fs::exists(out / c / "summary.json");
+    victim = rank_pid(1, out);
+    if (finished >= 1 && victim) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  REQUIRE(victim > 0);
+  ::kill(victim, SIGKILL);
+  int status = 0;
+  ::waitpid(job, &status, 0);
+  INFO(test_support::slurp(tmp / "kill.log"));
+  CHECK_FALSE((WIFEXITED(status) && WEXITSTATUS(status) == 0));  // the job died with its rank
+  // What was finished before the rerun, and when its folder was written.
+  std::map<std::string, long> done;
+  for (const auto& c : cases) {
+    struct stat st {};
+    if (::stat((out / c / "summary.json").c_str(), &st) == 0) done[c] = st.st_mtim.tv_sec * 1000000000L + st.st_mtim.tv_nsec;
+  }
+  REQUIRE(!done.empty());
+  REQUIRE(done.size() < cases.size());
+  const auto again = run(mpirun(2) + fmt::format("{} study {} --quiet --out {}", SLOSH_BINARY, study.string(), out.string()),
+                         tmp.path);
+  INFO(again.out << again.err);
+  REQUIRE(again.code == 0);
+  CHECK_THAT(again.out, Contains(fmt::format("{} ran, {} skipped", cases.size() - done.size(), done.size())));
+  for (const auto& [c, mtime] : done) {
+    struct stat st {};
+    REQUIRE(::stat((out / c / "summary.json").c_str(), &st) == 0);
+    CAPTURE(c);
+    CHECK(st.st_mtim.tv_sec * 1000000000L + st.st_mtim.tv_nsec == mtime);  // not rerun
+  }
+  same_cases(tmp / "serial", out, cases);
+  // No staging folder is left behind.
+  for (const auto& e : fs::directory_iterator(out)) CHECK(e.path().filename().string().find(".partial") == std::string::npos);
+}
