@@ -50,8 +50,8 @@ void StudyConsole::attach(optimize::StudyRunOptions& opt) {
 void note_serial_under_mpi(const char* command) {
   if (studies::cluster::farming())
     std::fprintf(stderr,
-                 "slosh: note: %s runs on rank 0 alone; the other %d rank(s) wait (docs/cluster.md: only studies and "
-                 "ensembles fan out over ranks so far)\n",
+                 "slosh: note: %s searches in order on rank 0; only the runs of one evaluation (its excitations "
+                 "and replicas) go out to the other %d rank(s) together (docs/cluster.md)\n",
                  command, studies::cluster::size() - 1);
 }
 

@@ -16,7 +16,7 @@ struct OptimizeArgs {
 };
 void add_optimize_options(CLI::App& cmd, OptimizeArgs& a);
 int cmd_optimize(const OptimizeArgs& a);
-// Under MPI, that this command does not fan out (yet): one line on stderr.
+// Under MPI, how little of this command fans out (yet): one line on stderr.
 void note_serial_under_mpi(const char* command);
 // --replicas N of optimize and tradeoff, as the study override it stands for.
 std::vector<std::string> study_replicas(std::vector<std::string> overrides, int replicas);

@@ -14,6 +14,8 @@
 #include <chrono>
 #include <fstream>
 #include <map>
+#include <set>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <thread>
 #include <fmt/format.h>
@@ -208,4 +210,50 @@ TEST_CASE("mpi: a rank killed mid-study, the command rerun: identical final outp
   same_cases(tmp / "serial", out, cases);
   // No staging folder is left behind.
   for (const auto& e : fs::directory_iterator(out)) CHECK(e.path().filename().string().find(".partial") == std::string::npos);
+}
+
+TEST_CASE("mpi: an optimization with replicas gives the same journal and best design at 1 and 3 ranks",
+          "[mpi][slow][optimize]") {
+  if (!mpi_ready()) return;
+  test_support::TempDir tmp;
+  const fs::path study = fs::path(SLOSH_SOURCE_DIR) / "tests" / "data" / "optimize_tiny.yaml";
+  const std::string args = fmt::format("{} optimize {} --replicas 3 --quiet --out ", SLOSH_BINARY, study.string());
+  const auto serial = run(fmt::format("{} --threads 1 optimize {} --replicas 3 --quiet --out {}", SLOSH_BINARY,
+                                      study.string(), (tmp / "serial").string()),
+                          tmp.path);
+  REQUIRE(serial.code == 0);
+  const auto three = run(mpirun(3) + args + (tmp / "np3").string(), tmp.path);
+  INFO(three.out << three.err);
+  REQUIRE(three.code == 0);
+  CHECK_THAT(three.err, Contains("only the runs of one evaluation"));
+  CHECK(test_support::slurp(tmp / "serial" / "best.yaml") == test_support::slurp(tmp / "np3" / "best.yaml"));
+  // The journals as sets of entries, without the times each took.
+  auto entries = [](const fs::path& p) {
+    std::multiset<std::string> out;
+    std::istringstream in(test_support::slurp(p));
+    std::string line;
+    while (std::getline(in, line)) {
+      nlohmann::json j = nlohmann::json::parse(line);
+      for (const char* k : {"seconds", "finished", "started"}) j.erase(k);
+      out.insert(j.dump());
+    }
+    return out;
+  };
+  const auto a = entries(tmp / "serial" / "journal.jsonl"), b = entries(tmp / "np3" / "journal.jsonl");
+  CHECK(a.size() >= 4);
+  CHECK(a == b);
+  // Runs that are not kept go through scratch folders, removed once read.
+  const std::string none = " --set output.keep_runs=none";
+  REQUIRE(run(fmt::format("{} --threads 1 optimize {} --replicas 3 --quiet{} --out {}", SLOSH_BINARY, study.string(),
+                          none, (tmp / "serial_none").string()),
+              tmp.path)
+              .code == 0);
+  REQUIRE(run(mpirun(3) + fmt::format("{} optimize {} --replicas 3 --quiet{} --out {}", SLOSH_BINARY, study.string(),
+                                      none, (tmp / "np3_none").string()),
+              tmp.path)
+              .code == 0);
+  CHECK(entries(tmp / "serial_none" / "journal.jsonl") == entries(tmp / "np3_none" / "journal.jsonl"));
+  CHECK(entries(tmp / "serial_none" / "journal.jsonl") == a);
+  CHECK_FALSE(fs::exists(tmp / "np3_none" / "runs" / ".farm" / "x"));
+  if (fs::exists(tmp / "np3_none" / "runs" / ".farm")) CHECK(fs::is_empty(tmp / "np3_none" / "runs" / ".farm"));
 }

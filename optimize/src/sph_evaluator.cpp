@@ -2,12 +2,19 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
+#include <optional>
+#include <omp.h>
+#include <yaml-cpp/yaml.h>
 #include <fmt/format.h>
+#include "studies/cluster.hpp"
 #include "studies/ensemble.hpp"
 #include "studies/peaks.hpp"
 #include "studies/scene_record.hpp"
 
 namespace optimize {
+
+namespace fs = std::filesystem;
 
 namespace {
 
@@ -130,50 +137,117 @@ std::string SphEvaluator::resolve(const Layout& layout, Fidelity f) {
   return runs == 1 ? joined : studies::fnv1a_hex(joined);
 }
 
+std::vector<studies::RunResult> SphEvaluator::run_planned(const Layout& layout, Fidelity f,
+                                                          const std::vector<PlannedRun>& plan) {
+  std::vector<studies::RunResult> out;
+  if (!studies::cluster::farming() || plan.size() < 2 || runs_dir_.empty()) {
+    for (const PlannedRun& p : plan) {
+      ++solver_calls_;
+      out.push_back(runner_(p.scene, p.ro));
+      if (out.back().status != studies::RunStatus::completed) break;  // the design is unstable: no need for the rest
+    }
+    return out;
+  }
+  // Each run into its folder (a run that is not kept into a scratch one,
+  // removed once read), then read back: the same doubles as in process.
+  const int threads = omp_get_max_threads();
+  std::vector<studies::cluster::Job> jobs;
+  std::vector<fs::path> dirs;
+  std::vector<bool> scratch;
+  for (const PlannedRun& p : plan) {
+    YAML::Node doc = plan_.scene_document(layout.baffles, f, p.excitation);
+    if (p.scene.ensemble.perturbed()) doc["ensemble"]["replica"] = p.scene.ensemble.replica;
+    const bool keep = !p.ro.out.empty();
+    dirs.push_back(keep ? p.ro.out : runs_dir_ / ".farm" / fmt::format("{}_{}", to_string(f), p.hash));
+    scratch.push_back(!keep);
+    jobs.push_back({YAML::Dump(doc), plan_.base_dir.string(), dirs.back().string(), p.hash, threads, p.ro.snapshots,
+                    p.ro.snapshot_at});
+  }
+  std::vector<std::size_t> order(plan.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::optional<std::string> failure;
+  studies::cluster::farm(
+      jobs, order, [](std::size_t) { return true; },
+      [&](std::size_t k) {
+        studies::cluster::JobResult res;
+        try {
+          omp_set_num_threads(threads);
+          studies::RunOptions ro = plan[k].ro;
+          ro.out = dirs[k];
+          const studies::RunResult r = runner_(plan[k].scene, ro);
+          res.status = studies::to_string(r.status);
+        } catch (const std::exception& e) {
+          res.error = e.what();
+        }
+        return res;
+      },
+      [&](std::size_t, const studies::cluster::JobResult& res) {
+        if (!res.error.empty() && !failure) failure = res.error;
+      });
+  solver_calls_ += static_cast<int>(plan.size());
+  if (failure) throw std::runtime_error(*failure);
+  for (std::size_t k = 0; k < plan.size(); ++k) {
+    out.push_back(studies::read_run(dirs[k], plan[k].scene));
+    if (scratch[k]) fs::remove_all(dirs[k]);
+  }
+  std::error_code ec;
+  fs::remove(runs_dir_ / ".farm", ec);  // only when empty: another process's scratch runs stay
+  return out;
+}
+
 Outcome SphEvaluator::evaluate(const Layout& layout, Fidelity f) {
   const std::vector<geometry::Scene> sc = scenes(layout, f);
-  Outcome o;
-  for (std::size_t e = 0; e < sc.size(); ++e) {
-    // An ensemble's parts are the replica means; each part's 95 % interval
-    // goes beside it as "<part>_ci95" (the objective reads only its terms).
-    const std::vector<geometry::Scene> members = members_of(sc[e]);
-    std::map<std::string, std::vector<double>> samples;
-    for (const geometry::Scene& m : members) {
-      const std::string hash = studies::scene_hash(m);
-      o.scene_hashes.push_back(hash);
-      studies::RunOptions ro;
-      ro.progress = false;
-      ro.snapshots = false;
+  // Every run of this evaluation: each excitation's members (one, without
+  // an ensemble). They are independent: under MPI they go out together
+  // (docs/cluster.md) and are read back from their folders.
+  using Planned = PlannedRun;
+  std::vector<Planned> plan;
+  for (std::size_t e = 0; e < sc.size(); ++e)
+    for (geometry::Scene& m : members_of(sc[e])) {
+      Planned p{e, m, studies::scene_hash(m), {}};
+      p.ro.progress = false;
+      p.ro.snapshots = false;
       if (!runs_dir_.empty() && (keep_ == "all" || (keep_ == "fine" && f == Fidelity::fine))) {
-        ro.out = runs_dir_ / fmt::format("{}_{}", to_string(f), hash);
-        if (const double t = phase_snapshot_time(m); t > 0) ro.snapshot_at = {t};
+        p.ro.out = runs_dir_ / fmt::format("{}_{}", to_string(f), p.hash);
+        if (const double t = phase_snapshot_time(m); t > 0) p.ro.snapshot_at = {t};
       }
-      ++solver_calls_;
-      const studies::RunResult r = runner_(m, ro);
-      o.seconds += r.wall_seconds;
-      if (r.status != studies::RunStatus::completed) {
-        // One unstable member makes the design unstable: its mean would
-        // rest on the members that happened to survive.
-        o.status = Status::unstable;
-        o.reason = members.size() == 1 ? fmt::format("excitation {}: {}", plan_.excitation_names[e], r.diagnosis)
-                                       : fmt::format("excitation {}, replica {}: {}", plan_.excitation_names[e],
-                                                     m.ensemble.replica, r.diagnosis);
-        o.parts.clear();
-        return o;
-      }
-      if (r.summary.contains("health") && r.summary["health"].contains("guarded"))
-        o.guarded = o.guarded.value_or(0) + r.summary["health"]["guarded"].get<long>();
-      std::vector<std::string> notes;
-      for (const auto& [k, v] : measure_run(r, m, plan_.excitation_names[e], filtered_, notes)) samples[k].push_back(v);
-      for (auto& n : notes)
-        if (std::find(o.notes.begin(), o.notes.end(), n) == o.notes.end()) o.notes.push_back(std::move(n));
+      plan.push_back(std::move(p));
     }
-    for (const auto& [k, v] : samples) {
-      const studies::Spread s = studies::spread(v);
-      o.parts[k] = s.mean;
-      if (members.size() > 1) o.parts[k + "_ci95"] = s.ci95;
+  const std::vector<studies::RunResult> results = run_planned(layout, f, plan);
+  Outcome o;
+  std::map<std::size_t, std::map<std::string, std::vector<double>>> samples;  // by excitation
+  for (std::size_t k = 0; k < results.size(); ++k) {
+    const Planned& p = plan[k];
+    const studies::RunResult& r = results[k];
+    o.scene_hashes.push_back(p.hash);
+    o.seconds += r.wall_seconds;
+    if (r.status != studies::RunStatus::completed) {
+      // One unstable member makes the design unstable: its mean would
+      // rest on the members that happened to survive.
+      o.status = Status::unstable;
+      o.reason = !p.scene.ensemble.perturbed()
+                     ? fmt::format("excitation {}: {}", plan_.excitation_names[p.excitation], r.diagnosis)
+                     : fmt::format("excitation {}, replica {}: {}", plan_.excitation_names[p.excitation],
+                                   p.scene.ensemble.replica, r.diagnosis);
+      o.parts.clear();
+      return o;
     }
+    if (r.summary.contains("health") && r.summary["health"].contains("guarded"))
+      o.guarded = o.guarded.value_or(0) + r.summary["health"]["guarded"].get<long>();
+    std::vector<std::string> notes;
+    for (const auto& [q, v] : measure_run(r, p.scene, plan_.excitation_names[p.excitation], filtered_, notes))
+      samples[p.excitation][q].push_back(v);
+    for (auto& n : notes)
+      if (std::find(o.notes.begin(), o.notes.end(), n) == o.notes.end()) o.notes.push_back(std::move(n));
   }
+  // An ensemble's parts are the replica means; each part's 95 % interval
+  // goes beside it as "<part>_ci95" (the objective reads only its terms).
+  for (const auto& [e, parts] : samples)
+    for (const auto& [q, v] : parts) {
+      const studies::Spread s = studies::spread(v);
+      o.parts[q] = s.mean;
+      if (v.size() > 1) o.parts[q + "_ci95"] = s.ci95;
+    }
   return o;
 }
 

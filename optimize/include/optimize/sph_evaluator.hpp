@@ -28,6 +28,16 @@ class SphEvaluator : public Evaluator {
   int solver_calls() const { return solver_calls_; }
 
  private:
+  // One solver run of an evaluation: an excitation's scene, or one member of it.
+  struct PlannedRun {
+    std::size_t excitation = 0;
+    geometry::Scene scene;
+    std::string hash;
+    studies::RunOptions ro;
+  };
+  // The runs, in order, until the first that does not complete (serially);
+  // under MPI all of them at once over the ranks (docs/cluster.md).
+  std::vector<studies::RunResult> run_planned(const Layout& layout, Fidelity f, const std::vector<PlannedRun>& plan);
   const std::vector<geometry::Scene>& scenes(const Layout& layout, Fidelity f);
   const ScenePlan& plan_;
   bool filtered_;

@@ -38,6 +38,8 @@ void serve();
 struct Job {
   std::string scene_document, base_dir, out, scene_hash;
   int threads = 1;
+  bool snapshots = true;             // RunOptions::snapshots
+  std::vector<double> snapshot_at;   // RunOptions::snapshot_at
 };
 struct JobResult {
   std::string status;      // completed | unstable; empty when it threw

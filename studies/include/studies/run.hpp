@@ -124,6 +124,13 @@ double excitation_period(const geometry::Scene& scene);
 // Throws std::runtime_error (one line) for an output folder that cannot be used.
 RunResult run_scene(const geometry::Scene& scene, const RunOptions& opt);
 
+// A finished run read back from its folder, as run_scene returned it: the
+// histories from the CSV files (17 digits: the same doubles), status, counts
+// and health from summary.json, and the peak statistics recomputed by the
+// same definitions. How a run made by another rank reaches the caller
+// (docs/cluster.md). Throws std::runtime_error naming the file.
+RunResult read_run(const std::filesystem::path& dir, const geometry::Scene& scene);
+
 // A duration for progress lines: "42s", "5m34s", "1h05m"; "?" when unknown.
 std::string hms(double seconds);
 

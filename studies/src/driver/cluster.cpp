@@ -32,7 +32,8 @@ bool g_initialised = false, g_finalised = false;
 
 json to_json(const Job& j) {
   return {{"scene_document", j.scene_document}, {"base_dir", j.base_dir}, {"out", j.out},
-          {"scene_hash", j.scene_hash}, {"threads", j.threads}};
+          {"scene_hash", j.scene_hash}, {"threads", j.threads}, {"snapshots", j.snapshots},
+          {"snapshot_at", j.snapshot_at}};
 }
 json to_json(const JobResult& r) {
   return {{"status", r.status}, {"diagnosis", r.diagnosis}, {"error", r.error}, {"wall_seconds", r.wall_seconds},
@@ -70,6 +71,8 @@ JobResult run_here(const Job& job) {
     RunOptions ro;
     ro.out = job.out;
     ro.progress = false;
+    ro.snapshots = job.snapshots;
+    ro.snapshot_at = job.snapshot_at;
     const RunResult rr = run_scene(scene, ro);
     r.status = to_string(rr.status);
     r.diagnosis = rr.diagnosis;
@@ -154,6 +157,8 @@ void serve() {
     job.out = j.at("out").get<std::string>();
     job.scene_hash = j.at("scene_hash").get<std::string>();
     job.threads = j.at("threads").get<int>();
+    job.snapshots = j.at("snapshots").get<bool>();
+    job.snapshot_at = j.at("snapshot_at").get<std::vector<double>>();
     send_text(to_json(run_here(job)).dump(), 0, kResult);
   }
 #endif

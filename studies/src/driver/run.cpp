@@ -1,4 +1,5 @@
 #include "studies/run.hpp"
+#include "studies/study_runner.hpp"
 
 #include <omp.h>
 #include <fcntl.h>
@@ -591,6 +592,35 @@ void measure_peaks(const geometry::Scene& scene, const std::map<std::string, Ref
 }
 
 }  // namespace
+
+RunResult read_run(const fs::path& dir, const geometry::Scene& scene) {
+  std::ifstream f(dir / "summary.json");
+  if (!f) throw std::runtime_error(fmt::format("{}: no summary.json (not a finished run)", dir.string()));
+  RunResult r;
+  try {
+    r.summary = nlohmann::json::parse(f);
+    r.status = r.summary.at("status").get<std::string>() == "completed" ? RunStatus::completed : RunStatus::unstable;
+    r.diagnosis = r.summary.value("diagnosis", std::string());
+    r.particles = r.summary.at("particles").get<std::size_t>();
+    r.fluid_particles = r.summary.at("fluid_particles").get<std::size_t>();
+    r.wall_particles = r.summary.at("wall_particles").get<std::size_t>();
+    r.steps = r.summary.at("steps").get<long>();
+    r.t_end = r.summary.at("t_end").get<double>();
+    r.wall_seconds = r.summary.at("wall_seconds").get<double>();
+    r.particle_steps_per_second = r.summary.at("particle_steps_per_second").get<double>();
+    r.threads = r.summary.at("threads").get<int>();
+  } catch (const nlohmann::json::exception& e) {
+    throw std::runtime_error(fmt::format("{}: {}", (dir / "summary.json").string(), e.what()));
+  }
+  r.probes = read_history(dir / "probes.csv");
+  r.gauges = read_history(dir / "gauges.csv");
+  r.loads = read_history(dir / "loads.csv");
+  const PeakSettings ps = peak_settings(scene);
+  const double period = excitation_period(scene);
+  for (const auto& name : r.probes.names) r.probe_peaks[name] = summarise_peaks(r.probes, name, period, ps);
+  for (const auto& name : r.loads.names) r.load_peaks[name] = summarise_peaks(r.loads, name, period, ps);
+  return r;
+}
 
 RunResult run_scene(const geometry::Scene& scene, const RunOptions& opt) {
   // Everything that can reject the input happens before the output folder is
