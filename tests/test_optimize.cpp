@@ -369,6 +369,19 @@ ensemble: {replicas: 3}
   const double ha = 0.5 * 0.18, p = 8000.0 * (1 - ha);
   CHECK(o.parts.at("res8/P1") == Approx(p).epsilon(0.03));
   CHECK(o.parts.at("res8/P1_ci95") / o.parts.at("res8/P1") == Approx(4.302653 * 0.01 / std::sqrt(3.0)).epsilon(0.02));
+  // Each member's own parts go to the journal (the objective's own interval
+  // is computed from them), and come back from its text.
+  REQUIRE(o.member_parts.size() == 3);
+  CHECK(o.member_parts[0].at("res8/P1") == Approx(0.99 * o.parts.at("res8/P1")).epsilon(0.003));
+  CHECK(o.member_parts[2].at("res8/P1") == Approx(1.01 * o.parts.at("res8/P1")).epsilon(0.003));
+  EvaluationRecord rec;
+  rec.key = "k";
+  rec.members = o.member_parts;
+  rec.objective_ci95 = 0.0125;
+  const EvaluationRecord back = record_from_json(to_json(rec));
+  REQUIRE(back.members);
+  CHECK(*back.members == o.member_parts);
+  CHECK(back.objective_ci95 == 0.0125);
   // The identity of the evaluation is its members: 3 replicas are not 2.
   ScenePlan two = plan;
   two.base["ensemble"]["replicas"] = 2;

@@ -49,6 +49,11 @@ json brief(const Evaluations& ev, const EvaluationRecord& rec) {
     j["objective"] = sc->value;
     j["ratios"] = sc->ratios;
     j["per_excitation"] = sc->per_excitation;
+    if (rec.members) {
+      j["replicas"] = rec.members->size();
+      const auto ci = ev.objective_interval(rec, *rec.members);
+      j["objective_ci95"] = ci && std::isfinite(*ci) ? json(*ci) : json(nullptr);
+    }
   }
   return j;
 }
@@ -395,10 +400,12 @@ std::string replicas_text(const ScenePlan& plan) {
 void log_recommendation(const OptimizationStudy& st, const Evaluations& ev, const Tracker& tr, const EvaluationRecord& best) {
   const Score sc = *ev.score_of(best);
   const double objective = sc.value;
-  tr.log(fmt::format("recommended: {} {} ({:.5f} m^2/m of plate): objective {:.3f} (the bare tank 1), a {:.0f} % load "
+  const auto ci = best.members ? ev.objective_interval(best, *best.members) : std::nullopt;
+  const std::string pm = ci && std::isfinite(*ci) ? fmt::format(" ± {:.3f} (95 %)", *ci) : std::string();
+  tr.log(fmt::format("recommended: {} {} ({:.5f} m^2/m of plate): objective {:.3f}{} (the bare tank 1), a {:.0f} % load "
                      "{} at the search dx {} ({})",
                      best.family, params_text(best), best.material.area,
-                     objective, 100.0 * std::abs(1.0 - objective), objective <= 1.0 ? "reduction" : "increase",
+                     objective, pm, 100.0 * std::abs(1.0 - objective), objective <= 1.0 ? "reduction" : "increase",
                      st.plan.dx(Fidelity::search), replicas_text(st.plan)));
   std::string parts;
   for (const auto& [name, ratio] : sc.ratios) parts += fmt::format("{}{} {:.2f}", parts.empty() ? "" : ", ", name, ratio);

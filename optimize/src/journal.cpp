@@ -58,8 +58,10 @@ json to_json(const EvaluationRecord& r) {
   put(j, "reason", r.reason);
   put(j, "scene_hashes", r.scene_hashes);
   put(j, "parts", r.parts);
+  put(j, "members", r.members);
   if (!r.notes.empty()) j["notes"] = r.notes;
   j["objective"] = r.objective ? json(*r.objective) : json(nullptr);
+  put(j, "objective_ci95", r.objective_ci95);
   put(j, "ratios", r.ratios);
   put(j, "per_excitation", r.per_excitation);
   j["value"] = r.value ? json(*r.value) : json(nullptr);
@@ -92,8 +94,10 @@ EvaluationRecord record_from_json(const json& j) {
   r.reason = get_optional<std::string>(j, "reason");
   r.scene_hashes = get_optional<std::vector<std::string>>(j, "scene_hashes");
   r.parts = get_optional<Parts>(j, "parts");
+  r.members = get_optional<std::vector<Parts>>(j, "members");
   r.notes = j.value("notes", std::vector<std::string>{});
   r.objective = get_optional<double>(j, "objective");
+  r.objective_ci95 = get_optional<double>(j, "objective_ci95");
   r.ratios = get_optional<NamedValues>(j, "ratios");
   r.per_excitation = get_optional<NamedValues>(j, "per_excitation");
   r.value = get_optional<double>(j, "value");

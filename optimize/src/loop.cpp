@@ -1,5 +1,7 @@
 #include "optimize/loop.hpp"
 
+#include "studies/ensemble.hpp"
+
 #include <nlopt.h>
 
 #include <algorithm>
@@ -59,6 +61,17 @@ void Evaluations::index_run(const EvaluationRecord& rec) {
   if (rec.run_key && (rec.status == Status::ok || rec.status == Status::unstable)) runs_.emplace(*rec.run_key, &rec);
 }
 
+std::optional<double> Evaluations::objective_interval(const EvaluationRecord& rec,
+                                                      const std::vector<Parts>& members) const {
+  const auto it = reference_parts_.find(to_string(rec.fidelity));
+  if (members.size() < 2 || it == reference_parts_.end()) return std::nullopt;
+  // Each member scored on its own against the bare tank's (mean) parts: the
+  // spread of the objective itself, with the correlation of its terms kept.
+  std::vector<double> v;
+  for (const Parts& m : members) v.push_back(score(objective_, m, it->second).value);
+  return studies::spread(v).ci95;
+}
+
 double Evaluations::objective_of(const EvaluationRecord& rec) const {
   const auto it = reference_parts_.find(to_string(rec.fidelity));
   if (it == reference_parts_.end()) throw std::logic_error("objective_of: no reference at this fidelity");
@@ -115,6 +128,7 @@ Outcome outcome_of_record(const EvaluationRecord& same) {
   o.status = same.status;
   o.reason = same.reason.value_or("");
   o.parts = parts_of(same);
+  o.member_parts = same.members.value_or(std::vector<Parts>{});
   o.scene_hashes = same.scene_hashes.value_or(std::vector<std::string>{});
   o.notes = same.notes;
   o.guarded = same.guarded;
@@ -169,6 +183,7 @@ void Evaluations::record_outcome(EvaluationRecord& rec, const Outcome& o, bool r
   rec.status = o.status;
   if (!o.reason.empty()) rec.reason = o.reason;
   rec.parts = o.parts;
+  if (!o.member_parts.empty()) rec.members = o.member_parts;
   rec.notes = o.notes;
   rec.guarded = o.guarded;
   rec.seconds = reused ? 0.0 : o.seconds;
@@ -180,6 +195,7 @@ void Evaluations::record_outcome(EvaluationRecord& rec, const Outcome& o, bool r
     } else if (reference_parts_.count(fid)) {
       const Score s = score(objective_, o.parts, reference_parts_.at(fid));
       rec.objective = s.value;
+      rec.objective_ci95 = objective_interval(rec, o.member_parts);
       rec.ratios = s.ratios;
       if (s.per_excitation.size() > 1) rec.per_excitation = s.per_excitation;
     }

@@ -216,6 +216,7 @@ Outcome SphEvaluator::evaluate(const Layout& layout, Fidelity f) {
   const std::vector<studies::RunResult> results = run_planned(layout, f, plan);
   Outcome o;
   std::map<std::size_t, std::map<std::string, std::vector<double>>> samples;  // by excitation
+  std::map<int, Parts> by_member;  // replica -> its parts of every excitation
   for (std::size_t k = 0; k < results.size(); ++k) {
     const Planned& p = plan[k];
     const studies::RunResult& r = results[k];
@@ -235,8 +236,10 @@ Outcome SphEvaluator::evaluate(const Layout& layout, Fidelity f) {
     if (r.summary.contains("health") && r.summary["health"].contains("guarded"))
       o.guarded = o.guarded.value_or(0) + r.summary["health"]["guarded"].get<long>();
     std::vector<std::string> notes;
-    for (const auto& [q, v] : measure_run(r, p.scene, plan_.excitation_names[p.excitation], filtered_, notes))
+    for (const auto& [q, v] : measure_run(r, p.scene, plan_.excitation_names[p.excitation], filtered_, notes)) {
       samples[p.excitation][q].push_back(v);
+      if (p.scene.ensemble.perturbed()) by_member[p.scene.ensemble.replica][q] = v;
+    }
     for (auto& n : notes)
       if (std::find(o.notes.begin(), o.notes.end(), n) == o.notes.end()) o.notes.push_back(std::move(n));
   }
@@ -248,6 +251,7 @@ Outcome SphEvaluator::evaluate(const Layout& layout, Fidelity f) {
       o.parts[q] = s.mean;
       if (v.size() > 1) o.parts[q + "_ci95"] = s.ci95;
     }
+  for (auto& [k, parts] : by_member) o.member_parts.push_back(std::move(parts));
   return o;
 }
 

@@ -34,6 +34,9 @@ struct Outcome {
   Status status = Status::ok;
   std::string reason;               // one line when not ok
   Parts parts;                      // measured quantities, "EXCITATION/QUANTITY"
+  // An ensemble (docs/ensembles.md): each member's own parts, in replica
+  // order; parts is then their mean. Empty for a single run.
+  std::vector<Parts> member_parts;
   double seconds = 0.0;             // solver wall time
   std::vector<std::string> scene_hashes;
   std::vector<std::string> notes;   // e.g. a quantity with no impact peak, measured by its maximum

@@ -39,8 +39,10 @@ struct EvaluationRecord {
   std::optional<std::string> reason;
   std::optional<std::vector<std::string>> scene_hashes;
   std::optional<Parts> parts;
+  std::optional<std::vector<Parts>> members;   // an ensemble's members' own parts (parts is their mean)
   std::vector<std::string> notes;              // written only when there are some
   std::optional<double> objective;             // null: not ok, or not scored
+  std::optional<double> objective_ci95;        // an ensemble's: the 95 % interval of its members' own objectives
   std::optional<NamedValues> ratios, per_excitation;
   std::optional<double> value;                 // what the optimizer saw
   double seconds = 0.0;
