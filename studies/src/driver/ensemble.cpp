@@ -1,8 +1,10 @@
 #include "studies/ensemble.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 #include <map>
 #include <fmt/format.h>
 #include "sph/io.hpp"
