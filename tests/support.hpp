@@ -11,6 +11,8 @@
 #include <vector>
 #include <sys/wait.h>
 #include <unistd.h>
+#include <yaml-cpp/yaml.h>
+#include "geometry/scene.hpp"
 
 namespace test_support {
 
@@ -67,6 +69,22 @@ cases:
   b: {motion: {amplitude_deg: 4}}
   c: {baffles: [{type: vertical, x: 0.3, height: 0.09, thickness: 0.09}]}
 )";
+
+// A scene from YAML text with key=value overrides applied (relative paths
+// from the current folder), and the one-line error it gives, "" when none.
+inline geometry::Scene scene_of(const std::string& text, const std::vector<std::string>& overrides = {}) {
+  YAML::Node doc = YAML::Load(text);
+  geometry::apply_overrides(doc, overrides);
+  return geometry::parse_scene(doc, std::filesystem::current_path());
+}
+inline std::string scene_error(const std::string& text, const std::vector<std::string>& overrides = {}) {
+  try {
+    (void)scene_of(text, overrides);
+  } catch (const geometry::SceneError& e) {
+    return e.what();
+  }
+  return "";
+}
 
 // A file's bytes.
 inline std::string slurp(const std::filesystem::path& p) {

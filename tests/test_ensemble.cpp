@@ -20,24 +20,8 @@
 namespace fs = std::filesystem;
 using Catch::Matchers::Contains;
 
-namespace {
-
-geometry::Scene scene_of(const std::string& text, const std::vector<std::string>& overrides = {}) {
-  YAML::Node doc = YAML::Load(text);
-  geometry::apply_overrides(doc, overrides);
-  return geometry::parse_scene(doc, fs::current_path());
-}
-
-std::string scene_error(const std::string& text, const std::vector<std::string>& overrides) {
-  try {
-    (void)scene_of(text, overrides);
-  } catch (const geometry::SceneError& e) {
-    return e.what();
-  }
-  return "";
-}
-
-}  // namespace
+using test_support::scene_error;
+using test_support::scene_of;
 
 TEST_CASE("ensemble: Student t quantiles match the tables, past 30 degrees of freedom too", "[ensemble]") {
   // t_{0.975} from the standard tables (e.g. NIST/SEMATECH e-Handbook 1.3.6.7.2).

@@ -289,19 +289,26 @@ studies::RunResult pulse_run(const geometry::Scene& s) {
   return r;
 }
 
-}  // namespace
-
-TEST_CASE("optimize: the SPH evaluator runs each design's scene and reads its filtered mean peaks", "[optimize]") {
+// The evaluator tests' plan: the paper's 30 % tank under resonant roll at
+// dx 0.008, one probe, with `extra` base scene keys.
+ScenePlan pulse_plan(const std::string& time, const std::string& extra = "") {
   ScenePlan plan;
   plan.name = "t";
   plan.base = YAML::Load(R"(
 tank: {length: 1.2, height: 0.6}
 fluid: {depth: 0.18}
-time: {end: 10.0, dt: 5.0e-5}
+)" + time + R"(
 motion: {type: roll, amplitude_deg: 8, omega: 3.357}
 probes: [{name: P1, x: 1.17, y: 0.0}]
-)");
+)" + extra);
   plan.search_dx = 0.008;
+  return plan;
+}
+
+}  // namespace
+
+TEST_CASE("optimize: the SPH evaluator runs each design's scene and reads its filtered mean peaks", "[optimize]") {
+  ScenePlan plan = pulse_plan("time: {end: 10.0, dt: 5.0e-5}");
   plan.search_time = YAML::Load("{end: 4.0}");
   plan.excitation_names = {"res8", "res4"};
   plan.excitation_motion = {YAML::Load("{amplitude_deg: 8}"), YAML::Load("{amplitude_deg: 4}")};
@@ -336,17 +343,7 @@ probes: [{name: P1, x: 1.17, y: 0.0}]
 }
 
 TEST_CASE("optimize: with replicas the SPH evaluator runs every member and scores their mean", "[optimize][ensemble]") {
-  ScenePlan plan;
-  plan.name = "t";
-  plan.base = YAML::Load(R"(
-tank: {length: 1.2, height: 0.6}
-fluid: {depth: 0.18}
-time: {end: 4.0, dt: 5.0e-5}
-motion: {type: roll, amplitude_deg: 8, omega: 3.357}
-probes: [{name: P1, x: 1.17, y: 0.0}]
-ensemble: {replicas: 3}
-)");
-  plan.search_dx = 0.008;
+  ScenePlan plan = pulse_plan("time: {end: 4.0, dt: 5.0e-5}", "ensemble: {replicas: 3}\n");
   plan.excitation_names = {"res8"};
   plan.excitation_motion = {YAML::Node()};
   std::vector<int> replicas;

@@ -17,20 +17,8 @@ using Catch::Matchers::Contains;
 
 namespace {
 
-geometry::Scene scene_of(const std::string& text, const std::vector<std::string>& overrides = {}) {
-  YAML::Node doc = YAML::Load(text);
-  geometry::apply_overrides(doc, overrides);
-  return geometry::parse_scene(doc, fs::current_path());
-}
-
-std::string scene_error(const std::string& text) {
-  try {
-    (void)scene_of(text);
-  } catch (const geometry::SceneError& e) {
-    return e.what();
-  }
-  return "";
-}
+using test_support::scene_error;
+using test_support::scene_of;
 
 const std::string kStill = R"(
 name: still

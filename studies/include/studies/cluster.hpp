@@ -2,6 +2,8 @@
 #include <functional>
 #include <string>
 #include <vector>
+#include "geometry/scene.hpp"
+#include "studies/run.hpp"
 
 // Studies over MPI ranks (docs/cluster.md). The interface is MPI-free; a
 // build without MPI (SLOSH_MPI=OFF, or no MPI found) is one rank of one.
@@ -48,6 +50,10 @@ struct JobResult {
   double wall_seconds = 0.0;
   int rank = 0;            // who ran it
 };
+
+// A scene run here into ro.out at `threads` OpenMP threads (of the calling
+// thread), as a job's result: what every slot, local or remote, does.
+JobResult run_job_here(const geometry::Scene& scene, const RunOptions& ro, int threads);
 
 // Rank 0: run jobs[order[0]], jobs[order[1]], ... over the local slot
 // (local(k) on a thread of this process) and every other rank. start(k) is

@@ -55,32 +55,29 @@ std::string one_line(std::string s) {
   return s;
 }
 
-// A job run in this process: the scene parsed from its document, checked
+// A job sent to this rank: the scene parsed from its document, checked
 // against the hash rank 0 resolved it to, run into its folder.
 JobResult run_here(const Job& job) {
-  JobResult r;
-  r.rank = g_rank;
+  geometry::Scene scene;
   try {
-    omp_set_num_threads(std::max(1, job.threads));
-    const geometry::Scene scene = geometry::parse_scene(YAML::Load(job.scene_document), job.base_dir);
+    scene = geometry::parse_scene(YAML::Load(job.scene_document), job.base_dir);
     const std::string hash = scene_hash(scene);
     if (hash != job.scene_hash)
       throw std::runtime_error(fmt::format("rank {}: the scene resolves to {} here, {} on rank 0 (different files "
                                            "under {}? every rank must see the same filesystem)",
                                            g_rank, hash, job.scene_hash, job.base_dir));
-    RunOptions ro;
-    ro.out = job.out;
-    ro.progress = false;
-    ro.snapshots = job.snapshots;
-    ro.snapshot_at = job.snapshot_at;
-    const RunResult rr = run_scene(scene, ro);
-    r.status = to_string(rr.status);
-    r.diagnosis = rr.diagnosis;
-    r.wall_seconds = rr.wall_seconds;
   } catch (const std::exception& e) {
+    JobResult r;
+    r.rank = g_rank;
     r.error = one_line(e.what());
+    return r;
   }
-  return r;
+  RunOptions ro;
+  ro.out = job.out;
+  ro.progress = false;
+  ro.snapshots = job.snapshots;
+  ro.snapshot_at = job.snapshot_at;
+  return run_job_here(scene, ro, job.threads);
 }
 
 #ifdef SLOSH_HAVE_MPI
@@ -99,6 +96,21 @@ std::string receive_text(const MPI_Status& st) {
 #endif
 
 }  // namespace
+
+JobResult run_job_here(const geometry::Scene& scene, const RunOptions& ro, int threads) {
+  JobResult r;
+  r.rank = g_rank;
+  try {
+    omp_set_num_threads(std::max(1, threads));
+    const RunResult rr = run_scene(scene, ro);
+    r.status = to_string(rr.status);
+    r.diagnosis = rr.diagnosis;
+    r.wall_seconds = rr.wall_seconds;
+  } catch (const std::exception& e) {
+    r.error = one_line(e.what());
+  }
+  return r;
+}
 
 bool built_with_mpi() {
 #ifdef SLOSH_HAVE_MPI

@@ -586,20 +586,10 @@ class CaseRunner {
     cluster::farm(
         jobs, order, [&](std::size_t q) { return begin_case(to_run[q]); },
         [&](std::size_t q) {
-          cluster::JobResult res;
-          try {
-            omp_set_num_threads(threads);
-            RunOptions ro;
-            ro.out = jobs[q].out;
-            ro.progress = false;
-            const RunResult r = run_scene(rc_.scenes[rc_.order[to_run[q]]], ro);
-            res.status = to_string(r.status);
-            res.diagnosis = r.diagnosis;
-            res.wall_seconds = r.wall_seconds;
-          } catch (const std::exception& e) {
-            res.error = one_line(e.what());
-          }
-          return res;
+          RunOptions ro;
+          ro.out = jobs[q].out;
+          ro.progress = false;
+          return cluster::run_job_here(rc_.scenes[rc_.order[to_run[q]]], ro, threads);
         },
         [&](std::size_t q, const cluster::JobResult& res) {
           if (!res.error.empty()) {
