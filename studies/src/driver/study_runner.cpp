@@ -576,7 +576,8 @@ class CaseRunner {
     std::vector<std::size_t> order(to_run.size());
     for (std::size_t q = 0; q < to_run.size(); ++q) {
       const std::size_t i = rc_.order[to_run[q]];
-      jobs[q] = {rc_.documents[i], base_dir.string(), (opt_.out / st_.case_names[i]).string(), rc_.hashes[i], threads};
+      jobs[q] = {rc_.documents[i], base_dir.string(), (opt_.out / st_.case_names[i]).string(), rc_.hashes[i], threads,
+                 true, {}};
       order[q] = q;
     }
     std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
