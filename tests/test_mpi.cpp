@@ -58,6 +58,12 @@ bool mpi_ready() {
     WARN("mpirun is not on the PATH (Debian: openmpi-bin): the MPI tests are skipped");
     return false;
   }
+  // A launcher that cannot start two ranks of `true` here is this machine's
+  // MPI set-up, not slosh: say so rather than fail on it.
+  if (std::system("mpirun --allow-run-as-root --oversubscribe -np 2 true >/dev/null 2>&1") != 0) {
+    WARN("mpirun cannot start 2 ranks of 'true' on this machine: the MPI tests are skipped");
+    return false;
+  }
   return true;
 }
 
