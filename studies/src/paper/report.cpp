@@ -254,16 +254,25 @@ std::optional<fs::path> history_csv(Writer& w, const StudySummary& s, const std:
                                     const std::string& file, const std::string& column) {
   const json* row = s.row(name);
   if (!row || !finished(*row)) return std::nullopt;
+  // An ensemble is drawn by its first completed member: one history, named
+  // in the figure's data file; its spread is in the tables.
+  fs::path dir = s.dir / name;
+  if (const auto m = s.members.find(name); m != s.members.end())
+    for (const json& r : m->second)
+      if (r.value("status", std::string()) == "completed") {
+        dir = s.dir / r.value("case", name);
+        break;
+      }
   History h;
   try {
-    h = read_history(s.dir / name / file);
+    h = read_history(dir / file);
   } catch (const std::exception& e) {
     w.note(fmt::format("figure data: {}", e.what()));
     return std::nullopt;
   }
   const auto* v = h.column(column);
   if (!v || h.t.size() < 3) {
-    w.note(fmt::format("figure data: {} has no column {}", (s.dir / name / file).string(), column));
+    w.note(fmt::format("figure data: {} has no column {}", (dir / file).string(), column));
     return std::nullopt;
   }
   const double dt = (h.t.back() - h.t.front()) / static_cast<double>(h.t.size() - 1);
