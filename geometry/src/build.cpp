@@ -192,14 +192,9 @@ sph::Problem build_problem(const Scene& s) {
 
   p.motion = make_motion(s);
 
-  constexpr double eps = 1e-9;
   for (const auto& pd : s.probes) {
-    sph::Vec2 n{0.0, 0.0};
-    if (std::abs(pd.y) < eps) n = {0.0, 1.0};
-    else if (std::abs(pd.y - H) < eps) n = {0.0, -1.0};
-    else if (std::abs(pd.x) < eps) n = {1.0, 0.0};
-    else if (std::abs(pd.x - L) < eps) n = {-1.0, 0.0};
-    p.probes.push_back({pd.name, {pd.x, pd.y}, n, pd.diameter, pd.rate_hz > 0 ? 1.0 / pd.rate_hz : 0.0});
+    const auto n = probe_wall_normal(pd.x, pd.y, s.tank);
+    p.probes.push_back({pd.name, {pd.x, pd.y}, {n[0], n[1]}, pd.diameter, pd.rate_hz > 0 ? 1.0 / pd.rate_hz : 0.0});
   }
   for (const auto& gd : s.gauges) p.gauges.push_back({gd.name, gd.x, 0.0, H});
 

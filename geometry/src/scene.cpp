@@ -225,7 +225,7 @@ void check_run_size(const Scene& sc) {
               fmt::format("about {:.3g} particles, {} at 1 KB each: more than this machine's memory ({})", particles,
                           gigabytes(particles * kBytesPerParticle), gigabytes(memory)));
   const bool fixed = sc.time.dt > 0;
-  const double dt = fixed ? sc.time.dt : sc.time.cfl * sc.physics.h_factor * sc.dx / sc.physics.c0;
+  const double dt = planned_dt(sc);
   const double steps = sc.time.end / dt;
   if (steps > kMaxSteps)
     bad_value(fixed ? "time.dt" : "time.end", fixed ? sc.time.dt : sc.time.end,
@@ -335,10 +335,9 @@ void parse_probes(const YAML::Node& n, const TankSpec& tank, std::vector<ProbeDe
     s.read("diameter", p.diameter);
     s.read("rate_hz", p.rate_hz);
     if (s.has("diameter")) {
-      // The same test as the probe's normal (build.cpp): within 1e-9 m of a wall.
-      auto at_edge = [](double v, double edge) { return std::abs(v - edge) < 1e-9; };
-      const bool horizontal = at_edge(p.y, 0) || at_edge(p.y, tank.height);
-      const bool on_wall = horizontal || at_edge(p.x, 0) || at_edge(p.x, tank.length);
+      const auto nrm = probe_wall_normal(p.x, p.y, tank);
+      const bool horizontal = nrm[1] != 0.0;  // on the bottom or the roof
+      const bool on_wall = horizontal || nrm[0] != 0.0;
       if (!(p.diameter >= 0)) bad_value(s.path("diameter"), p.diameter, "must be >= 0 (m; 0 = a point)");
       if (p.diameter > 0 && !on_wall)
         bad_value(s.path("diameter"), p.diameter, "a sensing face needs a probe on a wall (x or y on the tank's edge)");
@@ -729,6 +728,19 @@ void apply_overrides(YAML::Node& root, const std::vector<std::string>& overrides
     if (!root.IsMap()) fail(fmt::format("override '{}': the document is not a map", o));
     set_path(root, parts, 0, value, o);
   }
+}
+
+double planned_dt(const Scene& s) {
+  return s.time.dt > 0 ? s.time.dt : s.time.cfl * s.physics.h_factor * s.dx / s.physics.c0;
+}
+
+std::array<double, 2> probe_wall_normal(double x, double y, const TankSpec& tank) {
+  constexpr double eps = 1e-9;
+  if (std::abs(y) < eps) return {0.0, 1.0};
+  if (std::abs(y - tank.height) < eps) return {0.0, -1.0};
+  if (std::abs(x) < eps) return {1.0, 0.0};
+  if (std::abs(x - tank.length) < eps) return {-1.0, 0.0};
+  return {0.0, 0.0};
 }
 
 Scene load_scene(const std::filesystem::path& file, const std::vector<std::string>& overrides) {

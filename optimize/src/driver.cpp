@@ -51,7 +51,7 @@ json brief(const Evaluations& ev, const EvaluationRecord& rec) {
     j["per_excitation"] = sc->per_excitation;
     if (rec.members) {
       j["replicas"] = rec.members->size();
-      const auto ci = ev.objective_interval(rec, *rec.members);
+      const auto ci = ev.objective_interval(rec);
       j["objective_ci95"] = ci && std::isfinite(*ci) ? json(*ci) : json(nullptr);
     }
   }
@@ -400,7 +400,7 @@ std::string replicas_text(const ScenePlan& plan) {
 void log_recommendation(const OptimizationStudy& st, const Evaluations& ev, const Tracker& tr, const EvaluationRecord& best) {
   const Score sc = *ev.score_of(best);
   const double objective = sc.value;
-  const auto ci = best.members ? ev.objective_interval(best, *best.members) : std::nullopt;
+  const auto ci = ev.objective_interval(best);
   const std::string pm = ci && std::isfinite(*ci) ? fmt::format(" ± {:.3f} (95 %)", *ci) : std::string();
   tr.log(fmt::format("recommended: {} {} ({:.5f} m^2/m of plate): objective {:.3f}{} (the bare tank 1), a {:.0f} % load "
                      "{} at the search dx {} ({})",

@@ -61,14 +61,13 @@ void Evaluations::index_run(const EvaluationRecord& rec) {
   if (rec.run_key && (rec.status == Status::ok || rec.status == Status::unstable)) runs_.emplace(*rec.run_key, &rec);
 }
 
-std::optional<double> Evaluations::objective_interval(const EvaluationRecord& rec,
-                                                      const std::vector<Parts>& members) const {
+std::optional<double> Evaluations::objective_interval(const EvaluationRecord& rec) const {
   const auto it = reference_parts_.find(to_string(rec.fidelity));
-  if (members.size() < 2 || it == reference_parts_.end()) return std::nullopt;
+  if (!rec.members || rec.members->size() < 2 || it == reference_parts_.end()) return std::nullopt;
   // Each member scored on its own against the bare tank's (mean) parts: the
   // spread of the objective itself, with the correlation of its terms kept.
   std::vector<double> v;
-  for (const Parts& m : members) v.push_back(score(objective_, m, it->second).value);
+  for (const Parts& m : *rec.members) v.push_back(score(objective_, m, it->second).value);
   return studies::spread(v).ci95;
 }
 
@@ -195,7 +194,7 @@ void Evaluations::record_outcome(EvaluationRecord& rec, const Outcome& o, bool r
     } else if (reference_parts_.count(fid)) {
       const Score s = score(objective_, o.parts, reference_parts_.at(fid));
       rec.objective = s.value;
-      rec.objective_ci95 = objective_interval(rec, o.member_parts);
+      rec.objective_ci95 = objective_interval(rec);  // rec.members is set above
       rec.ratios = s.ratios;
       if (s.per_excitation.size() > 1) rec.per_excitation = s.per_excitation;
     }

@@ -97,10 +97,7 @@ SphEvaluator::SphEvaluator(const ScenePlan& plan, bool filtered, std::filesystem
   if (!runner_) runner_ = [](const geometry::Scene& s, const studies::RunOptions& o) { return studies::run_scene(s, o); };
   if (plan_.fine_dx > 0) {
     // Work ~ particles x steps: dx^-2 particles, end/dt steps (end/dx when the step adapts).
-    auto work = [](const geometry::Scene& s) {
-      const double dt = s.time.dt > 0 ? s.time.dt : s.time.cfl * s.physics.h_factor * s.dx / s.physics.c0;
-      return s.time.end / dt / (s.dx * s.dx);
-    };
+    auto work = [](const geometry::Scene& s) { return s.time.end / geometry::planned_dt(s) / (s.dx * s.dx); };
     fine_cost_ = work(plan_.scene({}, Fidelity::fine, 0)) / work(plan_.scene({}, Fidelity::search, 0));
   }
 }
@@ -200,11 +197,10 @@ Outcome SphEvaluator::evaluate(const Layout& layout, Fidelity f) {
   // Every run of this evaluation: each excitation's members (one, without
   // an ensemble). They are independent: under MPI they go out together
   // (docs/cluster.md) and are read back from their folders.
-  using Planned = PlannedRun;
-  std::vector<Planned> plan;
+  std::vector<PlannedRun> plan;
   for (std::size_t e = 0; e < sc.size(); ++e)
     for (geometry::Scene& m : members_of(sc[e])) {
-      Planned p{e, m, studies::scene_hash(m), {}};
+      PlannedRun p{e, m, studies::scene_hash(m), {}};
       p.ro.progress = false;
       p.ro.snapshots = false;
       if (!runs_dir_.empty() && (keep_ == "all" || (keep_ == "fine" && f == Fidelity::fine))) {
@@ -215,10 +211,10 @@ Outcome SphEvaluator::evaluate(const Layout& layout, Fidelity f) {
     }
   const std::vector<studies::RunResult> results = run_planned(layout, f, plan);
   Outcome o;
-  std::map<std::size_t, std::map<std::string, std::vector<double>>> samples;  // by excitation
-  std::map<int, Parts> by_member;  // replica -> its parts of every excitation
+  std::map<std::string, std::vector<double>> samples;  // part ("EXCITATION/QUANTITY") -> one value per run
+  std::map<int, Parts> by_member;                      // replica -> its parts of every excitation
   for (std::size_t k = 0; k < results.size(); ++k) {
-    const Planned& p = plan[k];
+    const PlannedRun& p = plan[k];
     const studies::RunResult& r = results[k];
     o.scene_hashes.push_back(p.hash);
     o.seconds += r.wall_seconds;
@@ -237,7 +233,7 @@ Outcome SphEvaluator::evaluate(const Layout& layout, Fidelity f) {
       o.guarded = o.guarded.value_or(0) + r.summary["health"]["guarded"].get<long>();
     std::vector<std::string> notes;
     for (const auto& [q, v] : measure_run(r, p.scene, plan_.excitation_names[p.excitation], filtered_, notes)) {
-      samples[p.excitation][q].push_back(v);
+      samples[q].push_back(v);
       if (p.scene.ensemble.perturbed()) by_member[p.scene.ensemble.replica][q] = v;
     }
     for (auto& n : notes)
@@ -245,12 +241,11 @@ Outcome SphEvaluator::evaluate(const Layout& layout, Fidelity f) {
   }
   // An ensemble's parts are the replica means; each part's 95 % interval
   // goes beside it as "<part>_ci95" (the objective reads only its terms).
-  for (const auto& [e, parts] : samples)
-    for (const auto& [q, v] : parts) {
-      const studies::Spread s = studies::spread(v);
-      o.parts[q] = s.mean;
-      if (v.size() > 1) o.parts[q + "_ci95"] = s.ci95;
-    }
+  for (const auto& [q, v] : samples) {
+    const studies::Spread s = studies::spread(v);
+    o.parts[q] = s.mean;
+    if (v.size() > 1) o.parts[q + "_ci95"] = s.ci95;
+  }
   for (auto& [k, parts] : by_member) o.member_parts.push_back(std::move(parts));
   return o;
 }

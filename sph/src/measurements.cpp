@@ -52,7 +52,7 @@ std::vector<double> probe_pressures(const ParticleState& s) {
 }
 
 SensorAverage::SensorAverage(const std::vector<ProbeSpec>& probes)
-    : probes_(probes), ring_(probes.size()), head_(probes.size(), 0), span_(probes.size(), 0.0) {
+    : probes_(probes), window_(probes.size()), span_(probes.size(), 0.0) {
   for (const auto& p : probes) any_ = any_ || p.window > 0.0;
 }
 
@@ -60,14 +60,13 @@ void SensorAverage::add(const ParticleState& s, double dt) {
   for (std::size_t k = 0; k < probes_.size(); ++k) {
     const ProbeSpec& p = probes_[k];
     if (p.window <= 0.0) continue;
-    auto& ring = ring_[k];
-    ring.push_back({dt, probe_pressure(s, p)});
+    auto& w = window_[k];
+    w.push_back({dt, probe_pressure(s, p)});
     span_[k] += dt;
     // Drop the oldest while the rest still cover the window.
-    while (head_[k] + 1 < ring.size() && span_[k] - ring[head_[k]].dt >= p.window) span_[k] -= ring[head_[k]++].dt;
-    if (head_[k] > 4096 && head_[k] * 2 > ring.size()) {  // compact now and then: memory stays ~ the window
-      ring.erase(ring.begin(), ring.begin() + static_cast<std::ptrdiff_t>(head_[k]));
-      head_[k] = 0;
+    while (w.size() > 1 && span_[k] - w.front().dt >= p.window) {
+      span_[k] -= w.front().dt;
+      w.pop_front();
     }
   }
 }
@@ -76,15 +75,15 @@ std::vector<double> SensorAverage::values(const ParticleState& s) const {
   std::vector<double> out;
   out.reserve(probes_.size());
   for (std::size_t k = 0; k < probes_.size(); ++k) {
-    const auto& ring = ring_[k];
-    if (probes_[k].window <= 0.0 || head_[k] >= ring.size()) {
+    const auto& w = window_[k];
+    if (probes_[k].window <= 0.0 || w.empty()) {
       out.push_back(probe_pressure(s, probes_[k]));  // no window, or no step yet (t = 0)
       continue;
     }
     double num = 0.0, den = 0.0;
-    for (std::size_t i = head_[k]; i < ring.size(); ++i) {
-      num += ring[i].dt * ring[i].p;
-      den += ring[i].dt;
+    for (const Entry& e : w) {
+      num += e.dt * e.p;
+      den += e.dt;
     }
     out.push_back(num / den);
   }

@@ -154,4 +154,14 @@ void apply_overrides(YAML::Node& root, const std::vector<std::string>& overrides
 // Load a scene file, apply overrides, parse and validate.
 Scene load_scene(const std::filesystem::path& file, const std::vector<std::string>& overrides = {});
 
+// The step a run plans with: time.dt, or for an adaptive step its acoustic
+// limit cfl h / c0 (the largest it takes). What run-size checks and cost
+// estimates count steps by.
+double planned_dt(const Scene& s);
+
+// The inward normal of the tank wall a probe at (x, y) sits on (within
+// 1e-9 m of it), {0, 0} for a probe inside the liquid. One rule for the
+// probe's reading side (build.cpp) and for where a sensing face fits.
+std::array<double, 2> probe_wall_normal(double x, double y, const TankSpec& tank);
+
 }  // namespace geometry

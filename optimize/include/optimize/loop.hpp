@@ -63,8 +63,8 @@ class Evaluations {
   // The score of an ok record, when its fidelity's reference is known.
   std::optional<Score> score_of(const EvaluationRecord& record) const;
   // The 95 % interval of an ensemble's objective from its members' parts
-  // (none for a single run, or before the reference is known).
-  std::optional<double> objective_interval(const EvaluationRecord& record, const std::vector<Parts>& members) const;
+  // (record.members; none for a single run, or before the reference is known).
+  std::optional<double> objective_interval(const EvaluationRecord& record) const;
 
   const ObjectiveSpec& objective() const { return objective_; }
   Evaluator& evaluator() { return ev_; }

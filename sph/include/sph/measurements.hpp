@@ -1,5 +1,6 @@
 #pragma once
 #include <cstdint>
+#include <deque>
 #include <string>
 #include <vector>
 #include "sph/eos.hpp"
@@ -56,8 +57,7 @@ class SensorAverage {
     double dt, p;
   };
   std::vector<ProbeSpec> probes_;
-  std::vector<std::vector<Entry>> ring_;   // per probe, oldest first
-  std::vector<std::size_t> head_;          // index of the oldest entry
+  std::vector<std::deque<Entry>> window_;  // per probe, the steps in its window, oldest first
   std::vector<double> span_;               // time the kept entries cover
   bool any_ = false;
 };

@@ -570,13 +570,20 @@ nlohmann::json probe_json(const PeakSummary& peaks, const std::vector<double>* v
 
 // The peak statistics of every probe and load: kept typed in the result,
 // and as summary.json's "probes" and "loads".
+// The typed peak statistics of every probe and load history: of a run
+// just made, and of one read back from its folder (read_run).
+void summarise_histories(const geometry::Scene& scene, double period, RunResult& r) {
+  const PeakSettings ps = peak_settings(scene);
+  for (const auto& name : r.probes.names) r.probe_peaks[name] = summarise_peaks(r.probes, name, period, ps);
+  for (const auto& name : r.loads.names) r.load_peaks[name] = summarise_peaks(r.loads, name, period, ps);
+}
+
 void measure_peaks(const geometry::Scene& scene, const std::map<std::string, ReferenceSeries>& reference_series,
                    double period, RunResult& r) {
+  summarise_histories(scene, period, r);
   nlohmann::json& s = r.summary;
   nlohmann::json probes = nlohmann::json::object();
-  const PeakSettings ps = peak_settings(scene);
   for (const auto& name : r.probes.names) {
-    r.probe_peaks[name] = summarise_peaks(r.probes, name, period, ps);
     const auto ref = scene.reference.find(name);
     const geometry::ReferenceSpec* rs = ref != scene.reference.end() ? &ref->second : nullptr;
     const ReferenceSeries* series = rs && !rs->series.empty() ? &reference_series.at(name) : nullptr;
@@ -584,10 +591,7 @@ void measure_peaks(const geometry::Scene& scene, const std::map<std::string, Ref
   }
   s["probes"] = probes;
   nlohmann::json loads = nlohmann::json::object();
-  for (const auto& name : r.loads.names) {
-    r.load_peaks[name] = summarise_peaks(r.loads, name, period, ps);
-    loads[name] = to_json(r.load_peaks[name]);
-  }
+  for (const auto& name : r.loads.names) loads[name] = to_json(r.load_peaks[name]);
   s["loads"] = loads;
 }
 
@@ -615,10 +619,7 @@ RunResult read_run(const fs::path& dir, const geometry::Scene& scene) {
   r.probes = read_history(dir / "probes.csv");
   r.gauges = read_history(dir / "gauges.csv");
   r.loads = read_history(dir / "loads.csv");
-  const PeakSettings ps = peak_settings(scene);
-  const double period = excitation_period(scene);
-  for (const auto& name : r.probes.names) r.probe_peaks[name] = summarise_peaks(r.probes, name, period, ps);
-  for (const auto& name : r.loads.names) r.load_peaks[name] = summarise_peaks(r.loads, name, period, ps);
+  summarise_histories(scene, excitation_period(scene), r);
   return r;
 }
 

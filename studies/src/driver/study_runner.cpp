@@ -388,8 +388,7 @@ ResolvedCases resolve_cases(const Study& st, const StudyRunOptions& opt) {
       if (rc.selected[i]) {
         const sph::Problem p = geometry::build_problem(rc.scenes[i]);
         const geometry::Scene& sc = rc.scenes[i];
-        const double dt = sc.time.dt > 0 ? sc.time.dt : sc.time.cfl * sc.physics.h_factor * sc.dx / sc.physics.c0;
-        rc.cost[i] = static_cast<double>(p.fluid.size() + p.wall.size()) * sc.time.end / dt;
+        rc.cost[i] = static_cast<double>(p.fluid.size() + p.wall.size()) * sc.time.end / geometry::planned_dt(sc);
         if (cluster::farming()) {
           YAML::Node doc = case_document(st, st.case_names[i]);
           geometry::apply_overrides(doc, opt.overrides);
