@@ -21,6 +21,7 @@
 #include "geometry/layout.hpp"
 #include "geometry/scene.hpp"
 #include "sph/io.hpp"
+#include "sph/no_penetration.hpp"
 #include "sph/solver.hpp"
 #include "studies/study_file.hpp"
 
@@ -611,4 +612,101 @@ probes: [{name: P3, x: 1.2, y: 0.15}]
   CHECK(on.guarded > 0);
   CHECK(on.guarded < 100);
   CHECK(on.fluid == off.fluid);
+}
+
+TEST_CASE("geometry: the plate no-penetration condition removes only a velocity into a plate", "[geometry][health]") {
+  // The T of the guard test in the same rolled tank; the condition is called
+  // directly on particles put where it must and must not act.
+  const std::string base = R"(
+tank: {length: 1.2, height: 0.6}
+fluid: {depth: 0.18}
+time: {end: 1.0, dt: 1.6e-4}
+motion: {type: roll, amplitude_deg: 8, omega: 3.357}
+physics: {plate_no_penetration: true}
+)";
+  geometry::Scene sc = scene("[{type: T, x: 0.6, height: 0.3, top_width: 0.3, thickness: 0.06}]", 0.02, base);
+  sph::Solver solver(geometry::build_problem(sc));
+  while (solver.time() < 0.3) solver.step();
+  const sph::Problem& prob = solver.problem();
+  const sph::Motion& m = *prob.motion;
+  const sph::RigidState& rs = solver.rigid_state();
+  REQUIRE(std::abs(rs.theta) > 0.05);
+  std::vector<std::size_t> plates;
+  for (std::size_t k = 0; k < prob.solids.size(); ++k)
+    if (prob.solids[k].plate) plates.push_back(k);
+  REQUIRE(plates.size() == 2);  // the T's two plates; the tank's four wall slabs are not plates
+  auto& f = solver.mutable_fluid();
+  auto put = [&](std::size_t i, sph::Vec2 X, sph::Vec2 v_rel) {
+    const sph::Vec2 x = m.to_world(rs, X);
+    const sph::Vec2 vw = m.velocity(rs, x), v = vw + sph::Motion::rotate(rs, v_rel);
+    f.x[i] = x.x; f.y[i] = x.y; f.vx[i] = v.x; f.vy[i] = v.y;
+  };
+  auto rel_vel = [&](std::size_t i) {
+    const sph::Vec2 d = sph::Vec2{f.vx[i], f.vy[i]} - m.velocity(rs, {f.x[i], f.y[i]});
+    sph::RigidState back;
+    back.theta = -rs.theta;
+    return sph::Motion::rotate(back, d);
+  };
+  // 0: just under the top plate's top face (0.1 dx), moving down into it and sideways.
+  put(0, {0.5, 0.298}, {0.3, -0.5});
+  // 1: in the vertical plate under the junction, moving left: its top face is
+  // covered by the top plate, so the way out is the right face, and moving
+  // left is moving in.
+  put(1, {0.605, 0.218}, {-0.4, 0.2});
+  // 2: inside the top plate but moving out of it: left alone.
+  put(2, {0.5, 0.295}, {0.1, 0.7});
+  // 3: outside the plate, moving towards it: left alone (it has not crossed the surface).
+  put(3, {0.5, 0.305}, {0.0, -1.0});
+  // 4: inside the right tank wall's slab, moving into it: the tank walls are not plates.
+  put(4, {1.205, 0.1}, {1.0, 0.0});
+  std::vector<sph::Vec2> X(5), v(5);
+  for (std::size_t i = 0; i < 5; ++i) X[i] = {f.x[i], f.y[i]}, v[i] = {f.vx[i], f.vy[i]};
+  const std::size_t n = sph::keep_out_of_plates(prob, plates, m.frame(rs), f);
+  CHECK(n == 2);
+  for (std::size_t i = 0; i < 5; ++i) {  // nothing moves
+    CHECK(f.x[i] == X[i].x);
+    CHECK(f.y[i] == X[i].y);
+  }
+  CHECK(rel_vel(0).y == Approx(0.0).margin(1e-12));
+  CHECK(rel_vel(0).x == Approx(0.3).margin(1e-12));
+  CHECK(rel_vel(1).x == Approx(0.0).margin(1e-12));
+  CHECK(rel_vel(1).y == Approx(0.2).margin(1e-12));
+  for (std::size_t i = 2; i < 5; ++i) {
+    CHECK(f.vx[i] == v[i].x);
+    CHECK(f.vy[i] == v[i].y);
+  }
+  // Off (the paper's model), the solver has no plates to keep fluid out of.
+  sc.physics.plate_no_penetration = false;
+  sph::Solver off(geometry::build_problem(sc));
+  for (int k = 0; k < 200; ++k) off.step();
+  CHECK(off.plate_corrections() == 0);
+}
+
+TEST_CASE("geometry: the plate no-penetration condition keeps fluid out of a 4-layer plate without the guard",
+          "[geometry][health][physics][slow]") {
+  // The leaking plate of the guard test: case 10's plate drawn 4 spacings
+  // thick at dx = 0.012, where fluid is driven into it at about 1.1 s
+  // without the guard. With the condition and no guard it must complete,
+  // with nothing put back and no mass lost.
+  const std::string base = R"(
+tank: {length: 1.2, height: 0.6}
+fluid: {depth: 0.18}
+time: {end: 2.0, dt: 9.0e-5}
+motion: {type: roll, amplitude_deg: 8, omega: 3.357}
+physics: {plate_no_penetration: true}
+health: {guard_solids: false}
+)";
+  geometry::Scene sc = scene("[{type: vertical, x: 0.6, height: 0.18, thickness: 0.048}]", 0.012, base);
+  sph::Solver solver(geometry::build_problem(sc));
+  const double mass0 = solver.total_fluid_mass();
+  std::optional<sph::HealthIssue> issue;
+  while (solver.time() < sc.time.end - 1e-12 && !issue) {
+    solver.step();
+    if (solver.steps() % 20 == 0) issue = solver.guard_and_check_health();
+  }
+  INFO((issue ? issue->message() : std::string("healthy")));
+  CHECK_FALSE(issue);
+  CHECK(solver.guarded() == 0);
+  CHECK(solver.plate_corrections() > 0);
+  CHECK(solver.total_fluid_mass() == Approx(mass0).epsilon(1e-12));
 }

@@ -134,7 +134,7 @@ void add_baffle(sph::Problem& p, const Scene& s, const Baffle& b, std::uint16_t 
     p.wall_normal.push_back(d.n[k]);
     p.wall_reach.push_back(d.reach[k]);
   }
-  for (const Plate& pl : b.plates) p.solids.push_back({{pl.x0, pl.y0}, {pl.x1, pl.y1}, body});
+  for (const Plate& pl : b.plates) p.solids.push_back({{pl.x0, pl.y0}, {pl.x1, pl.y1}, body, true});
   sph::LoadGroup g;
   g.name = b.name;
   g.normal_only = false;

@@ -174,7 +174,8 @@ void parse_time(const YAML::Node& n, sph::TimeControl& time) {
 
 void parse_physics(const YAML::Node& n, sph::Physics& ph) {
   Section s(n, "physics", {"rho0", "c0", "gamma", "alpha", "shepard_every", "g", "h_factor",
-                           "clamp_wall_pressure", "wall_pressure_min", "shepard_walls", "wall_tension", "delta"});
+                           "clamp_wall_pressure", "wall_pressure_min", "shepard_walls", "wall_tension", "delta",
+                           "plate_no_penetration"});
   s.read("rho0", ph.rho0);
   s.read("c0", ph.c0);
   s.read("gamma", ph.gamma);
@@ -187,6 +188,7 @@ void parse_physics(const YAML::Node& n, sph::Physics& ph) {
   s.read("shepard_walls", ph.shepard_walls);
   s.read("wall_tension", ph.wall_tension);
   s.read("delta", ph.delta);
+  s.read("plate_no_penetration", ph.plate_no_penetration);
   if (ph.delta < 0 || ph.delta > 1) bad_value(s.path("delta"), ph.delta, "must be in [0, 1] (0 = no density diffusion)");
   if (ph.rho0 <= 0) bad_value(s.path("rho0"), ph.rho0, "must be > 0");
   if (ph.c0 <= 0) bad_value(s.path("c0"), ph.c0, "must be > 0");

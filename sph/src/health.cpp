@@ -4,18 +4,13 @@
 #include <cmath>
 #include <limits>
 #include <fmt/format.h>
+#include "sph/solids.hpp"
 
 namespace sph {
 
 namespace {
 
 bool finite(double v) { return std::isfinite(v); }
-
-// A tank-frame point deeper than tol inside a solid box along both axes: the
-// health check's leak, and what the solid guard moves.
-bool deep_inside(const SolidBox& b, Vec2 X, double tol) {
-  return X.x > b.lo.x + tol && X.x < b.hi.x - tol && X.y > b.lo.y + tol && X.y < b.hi.y - tol;
-}
 
 }  // namespace
 
@@ -38,16 +33,7 @@ GuardReport guard_solids(const Problem& prob, const RigidFrame& fr, FluidParticl
   // through the tank frame, never finds the particle still inside.
   const double back = (1.0 - 1e-7) * tol;
   const auto& solids = prob.solids;
-  // A face is covered where another solid lies just outside it (a joined
-  // plate, the tank wall a plate stands on).
   const double eps = 0.25 * prob.dx;
-  auto covered = [&](std::size_t self, Vec2 O) {
-    for (std::size_t k = 0; k < solids.size(); ++k) {
-      const SolidBox& b = solids[k];
-      if (k != self && O.x > b.lo.x && O.x < b.hi.x && O.y > b.lo.y && O.y < b.hi.y) return true;
-    }
-    return false;
-  };
   const std::size_t n = f.size();
   std::size_t moved = 0;
   double deepest = 0;
@@ -55,23 +41,14 @@ GuardReport guard_solids(const Problem& prob, const RigidFrame& fr, FluidParticl
   for (std::size_t i = 0; i < n; ++i) {
     const Vec2 X = fr.to_tank({f.x[i], f.y[i]});
     for (std::size_t k = 0; k < solids.size(); ++k) {
+      if (!inside(solids[k], X, tol)) continue;
+      // Onto the tol plane under the face of the shortest way out.
       const SolidBox& b = solids[k];
-      if (!deep_inside(b, X, tol)) continue;
-      // The four ways out, each onto the tol plane under one face (outward
-      // normal N): the shortest through a face no other solid covers.
+      const WayOut w = way_out(solids, k, X, eps);
       const Vec2 target[4] = {{b.lo.x + back, X.y}, {b.hi.x - back, X.y}, {X.x, b.lo.y + back}, {X.x, b.hi.y - back}};
-      const Vec2 outside[4] = {{b.lo.x - eps, X.y}, {b.hi.x + eps, X.y}, {X.x, b.lo.y - eps}, {X.x, b.hi.y + eps}};
-      const Vec2 N[4] = {{-1, 0}, {1, 0}, {0, -1}, {0, 1}};
-      const double depth[4] = {X.x - b.lo.x, b.hi.x - X.x, X.y - b.lo.y, b.hi.y - X.y};
-      int best = -1, any = 0;
-      for (int q = 1; q < 4; ++q)
-        if (depth[q] < depth[any]) any = q;
-      for (int q = 0; q < 4; ++q)
-        if (!covered(k, outside[q]) && (best < 0 || depth[q] < depth[best])) best = q;
-      if (best < 0) best = any;
-      deepest = std::max(deepest, depth[best]);
-      const Vec2 x = fr.to_world(target[best]);
-      const Vec2 nw = fr.rotate(N[best]);
+      deepest = std::max(deepest, w.depth);
+      const Vec2 x = fr.to_world(target[w.face]);
+      const Vec2 nw = fr.rotate(w.N);
       const Vec2 vw = fr.velocity(x);
       f.x[i] = x.x;
       f.y[i] = x.y;
@@ -128,7 +105,7 @@ HealthReport check_health(const ParticleState& s, std::size_t inside, double dt,
         what = "fluid particle outside the tank";
       } else {
         for (const auto& b : prob.solids) {
-          if (deep_inside(b, X, tol)) {
+          if (sph::inside(b, X, tol)) {
             what = fmt::format("fluid particle inside solid '{}'",
                                b.body < prob.body_names.size() ? prob.body_names[b.body] : "?");
             break;

@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <fmt/format.h>
 #include "sph/integrator.hpp"
+#include "sph/no_penetration.hpp"
 #include "sph/shepard.hpp"
 #include "sph/walls.hpp"
 
@@ -46,6 +47,9 @@ Solver::Solver(Problem problem)
       eos_(prob_.physics) {
   check_problem(prob_, kernel_.h());
   moving_ = prob_.motion->moves();
+  if (prob_.physics.plate_no_penetration)
+    for (std::size_t k = 0; k < prob_.solids.size(); ++k)
+      if (prob_.solids[k].plate) plates_.push_back(k);
   rigid_ = prob_.motion->state(0.0);
   load_fluid(prob_, rigid_, fluid_);
   load_walls(prob_, wall_);
@@ -74,6 +78,7 @@ void Solver::step() {
   wall_pressure();
   fluid_forces();
   kick(dt);
+  keep_out_of_plates();
   if (prob_.physics.shepard_every > 0 && step_ % prob_.physics.shepard_every == 0) shepard();
   max_courant_ = std::max(max_courant_, bounds_.max_sound * dt / kernel_.h());
 }
@@ -125,6 +130,12 @@ void Solver::fluid_forces() {
 void Solver::kick(double dt) {
   PhaseTimer timer(times_.integration);
   bounds_.max_speed = half_kick(fluid_, 0.5 * dt);
+}
+
+void Solver::keep_out_of_plates() {
+  if (plates_.empty()) return;
+  PhaseTimer timer(times_.integration);
+  plate_corrections_ += sph::keep_out_of_plates(prob_, plates_, prob_.motion->frame(rigid_), fluid_);
 }
 
 void Solver::shepard() {

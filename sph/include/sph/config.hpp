@@ -22,6 +22,10 @@ struct Physics {
   // Not in the paper: 0 (off) reproduces its model; ~0.1 damps the acoustic
   // noise of impacts (docs/solver.md).
   double delta = 0.0;  // include dummy particles in the Shepard sums (see solver.cpp)
+  // A fluid particle that has crossed a baffle plate's surface keeps no
+  // velocity into the plate (sph/no_penetration.hpp). Not in the paper: off
+  // reproduces its model (docs/solver.md).
+  bool plate_no_penetration = false;
   // Wall pressure extrapolated below this value is raised to it. Zero stops the
   // tensile wall pull that makes fluid stick to walls and roofs (docs/solver.md).
   bool clamp_wall_pressure = true;

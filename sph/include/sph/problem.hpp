@@ -51,6 +51,7 @@ struct GaugeSpec {
 struct SolidBox {
   Vec2 lo, hi;
   std::uint16_t body = 0;
+  bool plate = false;  // a baffle plate (Physics::plate_no_penetration acts on these)
 };
 
 // Everything the solver needs, already discretised. sph/ knows nothing of

@@ -64,6 +64,9 @@ class Solver {
   // before it was moved.
   std::size_t guarded() const { return guarded_; }
   double max_guarded_depth() const { return max_guarded_depth_; }
+  // Particle-steps in which the plate no-penetration condition removed a
+  // velocity into a plate (0 when it is off).
+  std::size_t plate_corrections() const { return plate_corrections_; }
   double total_fluid_mass() const;
   double max_courant() const { return max_courant_; }
   const StepStats& step_stats() const { return step_stats_; }
@@ -84,6 +87,7 @@ class Solver {
   void wall_pressure();
   void fluid_forces();
   void kick(double dt);
+  void keep_out_of_plates();
   void shepard();
   bool walls_move() const { return moving_ || step_ == 0; }
 
@@ -105,6 +109,8 @@ class Solver {
   double max_penetration_ = 0.0;
   std::size_t guarded_ = 0;
   double max_guarded_depth_ = 0.0;
+  std::vector<std::size_t> plates_;  // solids the no-penetration condition keeps fluid out of
+  std::size_t plate_corrections_ = 0;
   PhaseTimes times_;
   bool moving_ = true;
 };

@@ -546,6 +546,8 @@ nlohmann::json run_record(const geometry::Scene& scene, const sph::Solver& solve
                  {"leak_tolerance_dx", P.leak_tolerance},
                  {"fluid_mass_initial", mass0},
                  {"fluid_mass_final", solver.total_fluid_mass()}};
+  // Only when on: summaries of the paper's model keep their fields.
+  if (P.physics.plate_no_penetration) s["health"]["plate_corrections"] = solver.plate_corrections();
   const auto& pt = solver.phase_times();
   s["phase_seconds"] = {{"motion", pt.motion},           {"neighbours", pt.neighbours},
                         {"wall_pressure", pt.wall_pressure}, {"fluid_forces", pt.fluid_forces},

@@ -60,6 +60,8 @@ nlohmann::json scene_record(const geometry::Scene& s) {
             {"amplitude", s.motion.amplitude},
             {"omega", s.motion.omega},
             {"phase_deg", s.motion.phase_deg}};
+  // Only when set: scenes of the paper's model keep the hashes of their finished runs.
+  if (p.plate_no_penetration) r["physics"]["plate_no_penetration"] = true;
   m["centre"] = s.motion.centre ? json(*s.motion.centre) : json(nullptr);
   // Only when set: the scenes without a ramp keep the hashes of their finished runs.
   if (s.motion.ramp > 0) m["ramp"] = s.motion.ramp;
