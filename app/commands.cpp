@@ -10,6 +10,7 @@
 #include <stdexcept>
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
+#include <yaml-cpp/yaml.h>
 #include "geometry/build.hpp"
 #include "geometry/scene.hpp"
 #include "sph/csv.hpp"
@@ -46,6 +47,18 @@ geometry::Scene load_scene_or_case(const std::string& file, const std::string& c
                                          "keys study, base and cases)",
                                          case_name, file));
   return geometry::load_scene(file, overrides);
+}
+
+SceneDocument scene_document_or_case(const std::string& file, const std::string& case_name,
+                                     const std::vector<std::string>& overrides) {
+  YAML::Node doc;
+  if (studies::is_study_file(file)) {
+    doc = studies::case_document(studies::load_study(file), case_name);
+    geometry::apply_overrides(doc, overrides);
+  } else {
+    doc = geometry::load_scene_document(file, overrides);
+  }
+  return {YAML::Dump(doc), std::filesystem::absolute(file).parent_path().string()};
 }
 
 namespace {

@@ -26,6 +26,14 @@ int cmd_validate(const ValidateArgs& a);
 geometry::Scene load_scene_or_case(const std::string& file, const std::string& case_name,
                                    const std::vector<std::string>& overrides);
 
+// The same as an unparsed YAML document, and the folder its relative paths
+// resolve from: what a worker rank is sent to run it (studies/cluster.hpp).
+struct SceneDocument {
+  std::string text, base_dir;
+};
+SceneDocument scene_document_or_case(const std::string& file, const std::string& case_name,
+                                     const std::vector<std::string>& overrides);
+
 // --replicas N, as the scene key it stands for (ensemble.replicas; none for 0).
 std::vector<std::string> with_replicas(std::vector<std::string> overrides, int replicas);
 

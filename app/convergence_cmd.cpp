@@ -44,6 +44,12 @@ int cmd_convergence(const ConvergenceArgs& a) {
     o.insert(o.end(), extra.begin(), extra.end());
     return load_scene_or_case(a.scene, a.case_name, o);
   };
+  opt.document = [&](const std::vector<std::string>& extra) {
+    std::vector<std::string> o = a.overrides;
+    o.insert(o.end(), extra.begin(), extra.end());
+    return scene_document_or_case(a.scene, a.case_name, o).text;
+  };
+  opt.base_dir = scene_document_or_case(a.scene, a.case_name, a.overrides).base_dir;
   const nlohmann::json table = studies::run_convergence(loader, opt);
   std::fputs(studies::convergence_markdown(table).c_str(), stdout);
   std::printf("written: %s/convergence.{csv,md,json}\n", a.out.c_str());

@@ -78,12 +78,12 @@ test_support::Cli run(const std::string& cmd, const fs::path& logs) {
   return {WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, test_support::slurp(o), test_support::slurp(e)};
 }
 
-// A CSV without its wall_seconds column: the one thing that differs
-// between runs of the same scenes.
+// A CSV without its timing columns (wall_seconds, particle_steps_per_second):
+// the one thing that differs between runs of the same scenes.
 std::string without_wall_times(const fs::path& csv) {
   std::istringstream in(test_support::slurp(csv));
   std::string line, out;
-  int drop = -1;
+  std::set<std::size_t> drop;
   bool head = true;
   while (std::getline(in, line)) {
     std::vector<std::string> cells;
@@ -92,11 +92,11 @@ std::string without_wall_times(const fs::path& csv) {
     while (std::getline(ls, c, ',')) cells.push_back(c);
     if (head) {
       for (std::size_t k = 0; k < cells.size(); ++k)
-        if (cells[k] == "wall_seconds") drop = static_cast<int>(k);
+        if (cells[k] == "wall_seconds" || cells[k] == "particle_steps_per_second") drop.insert(k);
       head = false;
     }
     for (std::size_t k = 0; k < cells.size(); ++k)
-      if (static_cast<int>(k) != drop) out += cells[k] + ",";
+      if (!drop.count(k)) out += cells[k] + ",";
     out += "\n";
   }
   return out;
@@ -158,6 +158,30 @@ TEST_CASE("mpi: a study and an ensemble give the same outputs serially and at 1,
   CHECK(without_wall_times(tmp / "ens1" / "ensemble.csv") == without_wall_times(tmp / "ens3" / "ensemble.csv"));
   same_cases(tmp / "ens1", tmp / "ens3",
              {studies::member_name("small", 0, 3), studies::member_name("small", 1, 3), studies::member_name("small", 2, 3)});
+}
+
+TEST_CASE("mpi: a convergence study gives the same table and runs serially and at 2 and 3 ranks", "[mpi][slow]") {
+  if (!mpi_ready()) return;
+  test_support::TempDir tmp;
+  const fs::path scene = tmp.write("small.yaml", test_support::kSmallRollingScene);
+  const std::string args = fmt::format("convergence {} --dx 0.03,0.04,0.05 --adaptive-dx 0.04 --quiet --out ", scene.string());
+  const auto serial = run(fmt::format("{} --threads 1 {}{}", SLOSH_BINARY, args, (tmp / "serial").string()), tmp.path);
+  INFO(serial.out << serial.err);
+  REQUIRE(serial.code == 0);
+  const std::vector<std::string> runs = {"dx0.03", "dx0.04", "dx0.04_adaptive", "dx0.05"};
+  for (int np : {2, 3}) {
+    const fs::path out = tmp / fmt::format("np{}", np);
+    const auto r = run(mpirun(np) + SLOSH_BINARY + " " + args + out.string(), tmp.path);
+    INFO(r.out << r.err);
+    REQUIRE(r.code == 0);
+    CHECK_THAT(r.err, Contains(fmt::format("on rank {}", np - 1)));  // a worker took a run
+    CHECK(without_wall_times(tmp / "serial" / "convergence.csv") == without_wall_times(out / "convergence.csv"));
+    for (const auto& d : runs)
+      for (const char* f : {"probes.csv", "loads.csv"}) {
+        CAPTURE(d, f);
+        CHECK(test_support::slurp(tmp / "serial" / d / f) == test_support::slurp(out / d / f));
+      }
+  }
 }
 
 TEST_CASE("mpi: a rank killed mid-study, the command rerun: identical final outputs, nothing finished rerun",

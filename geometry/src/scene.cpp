@@ -745,9 +745,14 @@ std::array<double, 2> probe_wall_normal(double x, double y, const TankSpec& tank
   return {0.0, 0.0};
 }
 
-Scene load_scene(const std::filesystem::path& file, const std::vector<std::string>& overrides) {
+YAML::Node load_scene_document(const std::filesystem::path& file, const std::vector<std::string>& overrides) {
   YAML::Node root = scene_reader().load_file(file);
   apply_overrides(root, overrides);
+  return root;
+}
+
+Scene load_scene(const std::filesystem::path& file, const std::vector<std::string>& overrides) {
+  YAML::Node root = load_scene_document(file, overrides);
   Scene sc = parse_scene(root, fs::absolute(file).parent_path());
   if (sc.name.empty()) sc.name = file.stem().string();
   return sc;

@@ -151,6 +151,10 @@ Scene parse_scene(const YAML::Node& root, const std::filesystem::path& base_dir)
 // Apply "key.path=value" overrides (value parsed as YAML) to a document.
 void apply_overrides(YAML::Node& root, const std::vector<std::string>& overrides);
 
+// A scene file's document with overrides applied, unparsed: what load_scene
+// parses, and what rank 0 sends a worker to parse (studies/cluster.hpp).
+YAML::Node load_scene_document(const std::filesystem::path& file, const std::vector<std::string>& overrides = {});
+
 // Load a scene file, apply overrides, parse and validate.
 Scene load_scene(const std::filesystem::path& file, const std::vector<std::string>& overrides = {});
 

@@ -15,6 +15,13 @@ struct ConvergenceOptions {
   double adaptive_dx = 0.0;        // also run the adaptive step at this spacing (0: no)
   std::filesystem::path out;       // DIR: one folder per run, plus the table
   bool progress = true;
+  // Under MPI (studies/cluster.hpp) the runs are farmed over the ranks, the
+  // costliest first; a worker is sent each scene as the YAML document this
+  // gives for the same extra overrides, resolved from base_dir. Unset: the
+  // runs stay on this rank.
+  std::function<std::string(const std::vector<std::string>& extra_overrides)> document;
+  std::string base_dir;
+  int threads = 0;                 // OpenMP threads per run when farmed (0: this process's)
 };
 
 // Loads the scene with extra key=value overrides applied after the user's,

@@ -1,12 +1,17 @@
 #include "studies/convergence.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 #include <fmt/format.h>
+#include "geometry/build.hpp"
 #include "sph/io.hpp"
+#include "studies/cluster.hpp"
 #include "studies/plot.hpp"
 #include "studies/run.hpp"
 #include "studies/scene_record.hpp"
@@ -312,36 +317,90 @@ json run_convergence(const SceneLoader& load, const ConvergenceOptions& opt) {
   // a spacing that the layout or the CFL limit rejects fails at once, not an
   // hour in.
   std::vector<geometry::Scene> scenes;
+  std::vector<std::vector<std::string>> extras;  // each run's overrides, its name included
   for (const auto& [dx, adaptive] : runs) {
-    geometry::Scene s = load(overrides_at(scene, dx, adaptive));
-    s.name = fmt::format("{}_dx{:g}{}", scene.name, dx, adaptive ? "_adaptive" : "");
-    scenes.push_back(std::move(s));
+    std::vector<std::string> o = overrides_at(scene, dx, adaptive);
+    o.push_back(fmt::format("name={}_dx{:g}{}", scene.name, dx, adaptive ? "_adaptive" : ""));
+    scenes.push_back(load(o));
+    extras.push_back(std::move(o));
   }
   prepare_output_dir(opt.out);
-  std::vector<json> summaries;
-  for (std::size_t k = 0; k < scenes.size(); ++k) {
+  const std::size_t nrun = scenes.size();
+  std::vector<fs::path> dirs;
+  std::vector<std::size_t> todo;  // runs without a finished folder
+  for (std::size_t k = 0; k < nrun; ++k) {
     const auto& s = scenes[k];
-    const fs::path dir = opt.out / fmt::format("dx{:g}{}", s.dx, runs[k].second ? "_adaptive" : "");
-    json summary;
+    dirs.push_back(opt.out / fmt::format("dx{:g}{}", s.dx, runs[k].second ? "_adaptive" : ""));
     // The study runner's rule for a finished run (study_runner.hpp); an
     // unfinished or other-scene folder is emptied and rerun.
-    const CaseState state = case_state(dir, scene_hash(s));
+    const CaseState state = case_state(dirs[k], scene_hash(s));
     if (state.done) {
-      std::ifstream f(dir / "summary.json");
-      summary = json::parse(f);
       std::fprintf(stderr, "convergence: dx = %g%s: reusing the finished run in %s\n", s.dx,
-                   runs[k].second ? " (adaptive)" : "", dir.c_str());
-    } else {
-      std::fprintf(stderr, "convergence: dx = %g%s: running (%zu of %zu): %s\n", s.dx,
-                   runs[k].second ? " (adaptive)" : "", k + 1, scenes.size(), state.reason.c_str());
-      std::error_code ec;
-      fs::remove_all(dir, ec);
-      RunOptions ro;
-      ro.out = dir;
-      ro.progress = opt.progress;
-      summary = run_scene(s, ro).summary;
+                   runs[k].second ? " (adaptive)" : "", dirs[k].c_str());
+      continue;
     }
-    summaries.push_back(summary);
+    std::fprintf(stderr, "convergence: dx = %g%s: to run (%zu of %zu): %s\n", s.dx, runs[k].second ? " (adaptive)" : "",
+                 k + 1, nrun, state.reason.c_str());
+    todo.push_back(k);
+  }
+  auto clear = [&](std::size_t k) {
+    std::error_code ec;
+    fs::remove_all(dirs[k], ec);
+  };
+  if (cluster::farming() && opt.document && !todo.empty()) {
+    // The finest first: with as many ranks as runs the job takes as long as
+    // the finest run, and with fewer the coarse ones fill in beside it.
+    const int threads = opt.threads > 0 ? opt.threads : omp_get_max_threads();
+    std::vector<cluster::Job> jobs;
+    std::vector<double> cost;
+    for (const std::size_t k : todo) {
+      jobs.push_back({opt.document(extras[k]), opt.base_dir, dirs[k].string(), scene_hash(scenes[k]), threads, true, {}});
+      const sph::Problem p = geometry::build_problem(scenes[k]);
+      cost.push_back(static_cast<double>(p.fluid.size() + p.wall.size()) * scenes[k].time.end /
+                     geometry::planned_dt(scenes[k]));
+    }
+    std::vector<std::size_t> order(todo.size());
+    for (std::size_t q = 0; q < order.size(); ++q) order[q] = q;
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return cost[a] > cost[b]; });
+    std::optional<std::string> failure;
+    cluster::farm(
+        jobs, order,
+        [&](std::size_t q) {
+          clear(todo[q]);
+          return true;
+        },
+        [&](std::size_t q) {
+          RunOptions ro;
+          ro.out = dirs[todo[q]];
+          ro.progress = false;
+          return cluster::run_job_here(scenes[todo[q]], ro, threads);
+        },
+        [&](std::size_t q, const cluster::JobResult& res) {
+          if (!res.error.empty()) {
+            if (!failure) failure = res.error;
+            return;
+          }
+          std::fprintf(stderr, "convergence: dx = %g: %s on rank %d in %.1f s\n", scenes[todo[q]].dx,
+                       res.status.c_str(), res.rank, res.wall_seconds);
+        });
+    if (failure) throw std::runtime_error(*failure);
+  } else {
+    for (const std::size_t k : todo) {
+      std::fprintf(stderr, "convergence: dx = %g%s: running\n", scenes[k].dx, runs[k].second ? " (adaptive)" : "");
+      clear(k);
+      RunOptions ro;
+      ro.out = dirs[k];
+      ro.progress = opt.progress;
+      (void)run_scene(scenes[k], ro);
+    }
+  }
+  // Every row from its folder, as written: a run made now and one reused
+  // are read the same way.
+  std::vector<json> summaries;
+  for (std::size_t k = 0; k < nrun; ++k) {
+    std::ifstream f(dirs[k] / "summary.json");
+    if (!f) throw std::runtime_error(fmt::format("convergence: {}: no summary.json after its run", dirs[k].string()));
+    summaries.push_back(json::parse(f));
   }
   json table = convergence_table(summaries);
   table["scene"] = scene.name;
