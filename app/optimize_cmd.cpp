@@ -50,9 +50,10 @@ void StudyConsole::attach(optimize::StudyRunOptions& opt) {
 void note_serial_under_mpi(const char* command) {
   if (studies::cluster::farming())
     std::fprintf(stderr,
-                 "slosh: note: %s searches in order on rank 0; only the runs of one evaluation (its excitations "
-                 "and replicas) go out to the other %d rank(s) together (docs/cluster.md)\n",
-                 command, studies::cluster::size() - 1);
+                 "slosh: note: %s over %d ranks: the design spaces are searched at once, and an evaluation's runs "
+                 "(excitations, replicas), the comparisons and the fine re-runs go out together; the starts of one "
+                 "space and a trade-off's budgets stay in order (docs/cluster.md)\n",
+                 command, studies::cluster::size());
 }
 
 std::vector<std::string> study_replicas(std::vector<std::string> overrides, int replicas) {

@@ -242,6 +242,139 @@ TEST_CASE("mpi: a rank killed mid-study, the command rerun: identical final outp
   for (const auto& e : fs::directory_iterator(out)) CHECK(e.path().filename().string().find(".partial") == std::string::npos);
 }
 
+// A journal's entries in order, without the times each took.
+std::vector<std::string> journal_lines(const fs::path& p) {
+  std::vector<std::string> out;
+  std::istringstream in(test_support::slurp(p));
+  std::string line;
+  while (std::getline(in, line)) {
+    nlohmann::json j = nlohmann::json::parse(line);
+    for (const char* k : {"seconds", "finished", "started"}) j.erase(k);
+    out.push_back(j.dump());
+  }
+  return out;
+}
+
+// A CSV without the named column.
+std::string without_column(const fs::path& csv, const std::string& column) {
+  std::istringstream in(test_support::slurp(csv));
+  std::string line, out;
+  int drop = -1;
+  bool head = true;
+  while (std::getline(in, line)) {
+    std::vector<std::string> cells;
+    std::stringstream ls(line);
+    std::string c;
+    while (std::getline(ls, c, ',')) cells.push_back(c);
+    if (head)
+      for (std::size_t k = 0; k < cells.size(); ++k)
+        if (cells[k] == column) drop = static_cast<int>(k);
+    head = false;
+    for (std::size_t k = 0; k < cells.size(); ++k)
+      if (static_cast<int>(k) != drop) out += cells[k] + ",";
+    out += "\n";
+  }
+  return out;
+}
+
+TEST_CASE("mpi: two design spaces searched at once give the serial journal, in order, and the same outputs",
+          "[mpi][slow][optimize]") {
+  if (!mpi_ready()) return;
+  test_support::TempDir tmp;
+  const fs::path study = fs::path(SLOSH_SOURCE_DIR) / "tests" / "data" / "optimize_tiny_families.yaml";
+  const auto serial = run(fmt::format("{} --threads 1 optimize {} --quiet --out {}", SLOSH_BINARY, study.string(),
+                                      (tmp / "serial").string()),
+                          tmp.path);
+  REQUIRE(serial.code == 0);
+  const auto lines = journal_lines(tmp / "serial" / "journal.jsonl");
+  REQUIRE(lines.size() >= 8);  // the bare tank, 2 x 3 designs, 2 compared cases
+  for (int np : {3, 4}) {
+    const fs::path out = tmp / fmt::format("np{}", np);
+    const auto r = run(mpirun(np) + fmt::format("{} optimize {} --quiet --out {}", SLOSH_BINARY, study.string(), out.string()),
+                       tmp.path);
+    INFO(r.out << r.err);
+    REQUIRE(r.code == 0);
+    CHECK_THAT(r.err, Contains("the design spaces are searched at once"));
+    // The entries as a serial search appends them, numbered alike, the
+    // reuse of a run by another description (same_run_as) included.
+    CHECK(journal_lines(out / "journal.jsonl") == lines);
+    CHECK(test_support::slurp(tmp / "serial" / "best.yaml") == test_support::slurp(out / "best.yaml"));
+    CHECK(test_support::slurp(tmp / "serial" / "summary.csv") == test_support::slurp(out / "summary.csv"));
+  }
+  // A trade-off: two families under each of two budgets, the fine re-runs
+  // of the recommended designs and case 13: the same front and journal.
+  const fs::path tiny = fs::path(SLOSH_SOURCE_DIR) / "tests" / "data" / "tradeoff_tiny.yaml";
+  REQUIRE(run(fmt::format("{} --threads 1 tradeoff {} --quiet --out {}", SLOSH_BINARY, tiny.string(),
+                          (tmp / "t_serial").string()),
+              tmp.path)
+              .code == 0);
+  const auto t3 = run(mpirun(3) + fmt::format("{} tradeoff {} --quiet --out {}", SLOSH_BINARY, tiny.string(),
+                                              (tmp / "t_np3").string()),
+                      tmp.path);
+  INFO(t3.out << t3.err);
+  REQUIRE(t3.code == 0);
+  CHECK(journal_lines(tmp / "t_np3" / "journal.jsonl") == journal_lines(tmp / "t_serial" / "journal.jsonl"));
+  for (const char* f : {"front.csv", "designs.csv"}) {
+    CAPTURE(f);
+    CHECK(without_column(tmp / "t_serial" / f, "seconds") == without_column(tmp / "t_np3" / f, "seconds"));
+  }
+}
+
+TEST_CASE("mpi: searches at once killed mid-way and rerun: the serial journal, nothing finished rerun",
+          "[mpi][slow][optimize][faults]") {
+  if (!mpi_ready()) return;
+  test_support::TempDir tmp;
+  const fs::path study = fs::path(SLOSH_SOURCE_DIR) / "tests" / "data" / "optimize_tiny_families.yaml";
+  REQUIRE(run(fmt::format("{} --threads 1 optimize {} --quiet --out {}", SLOSH_BINARY, study.string(),
+                          (tmp / "serial").string()),
+              tmp.path)
+              .code == 0);
+  const fs::path out = tmp / "killed";
+  const std::string cmd = mpirun(3) + fmt::format("{} optimize {} --quiet --out {}", SLOSH_BINARY, study.string(), out.string());
+  const pid_t job = ::fork();
+  if (job == 0) {
+    const std::string line = "exec " + cmd + " >" + (tmp / "kill.log").string() + " 2>&1";
+    ::execl("/bin/sh", "sh", "-c", line.c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  // Kill rank 0, the owner, once the bare tank and some designs of the two
+  // searches are journalled: they finished in whatever order they did.
+  auto lines_in = [&](const fs::path& p) {
+    return fs::exists(p) ? journal_lines(p).size() : std::size_t{0};
+  };
+  pid_t victim = 0;
+  const auto t0 = std::chrono::steady_clock::now();
+  while (std::chrono::steady_clock::now() - t0 < std::chrono::seconds(60)) {
+    victim = rank_pid(0, out);
+    if (victim && lines_in(out / "journal.jsonl") >= 4) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  REQUIRE(victim > 0);
+  ::kill(victim, SIGKILL);
+  int status = 0;
+  ::waitpid(job, &status, 0);
+  INFO(test_support::slurp(tmp / "kill.log"));
+  const auto before = journal_lines(out / "journal.jsonl");
+  REQUIRE(before.size() >= 4);
+  REQUIRE(before.size() < journal_lines(tmp / "serial" / "journal.jsonl").size());
+  int ran_before = 0;
+  for (const auto& l : before) {
+    const auto j = nlohmann::json::parse(l);
+    if (j["status"] != "invalid" && !j.contains("same_run_as")) ++ran_before;
+  }
+  const auto again = run(cmd, tmp.path);
+  INFO(again.out << again.err);
+  REQUIRE(again.code == 0);
+  CHECK(journal_lines(out / "journal.jsonl") == journal_lines(tmp / "serial" / "journal.jsonl"));
+  CHECK(test_support::slurp(tmp / "serial" / "best.yaml") == test_support::slurp(out / "best.yaml"));
+  CHECK(test_support::slurp(tmp / "serial" / "summary.csv") == test_support::slurp(out / "summary.csv"));
+  // Nothing finished was run again.
+  std::ifstream sf(out / "summary.json");
+  const auto summary = nlohmann::json::parse(sf);
+  const auto& e = summary["evaluations"];
+  CHECK(e["solver_runs_this_session"].get<int>() == e["solver_runs"].get<int>() - ran_before);
+}
+
 TEST_CASE("mpi: an optimization with replicas gives the same journal and best design at 1 and 3 ranks",
           "[mpi][slow][optimize]") {
   if (!mpi_ready()) return;
@@ -255,7 +388,7 @@ TEST_CASE("mpi: an optimization with replicas gives the same journal and best de
   const auto three = run(mpirun(3) + args + (tmp / "np3").string(), tmp.path);
   INFO(three.out << three.err);
   REQUIRE(three.code == 0);
-  CHECK_THAT(three.err, Contains("only the runs of one evaluation"));
+  CHECK_THAT(three.err, Contains("the design spaces are searched at once"));
   CHECK(test_support::slurp(tmp / "serial" / "best.yaml") == test_support::slurp(tmp / "np3" / "best.yaml"));
   // The journals as sets of entries, without the times each took.
   auto entries = [](const fs::path& p) {

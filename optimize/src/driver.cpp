@@ -15,6 +15,7 @@
 #include <sstream>
 #include <fmt/format.h>
 #include "driver_parts.hpp"
+#include "studies/cluster.hpp"
 #include "optimize/sph_evaluator.hpp"
 #include "optimize/study.hpp"
 #include "sph/io.hpp"
@@ -140,6 +141,7 @@ json provenance(const StudyRunOptions& opt) {
 
 // The search's progress line for one evaluation.
 void log_progress(Tracker& tr, const Evaluations& ev, const SearchProgress& p) {
+  std::lock_guard<std::mutex> g(tr.mu);
   tr.runs = p.runs;
   tr.best = p.best;
   const EvaluationRecord& rec = *p.result->record;
@@ -157,14 +159,20 @@ void log_progress(Tracker& tr, const Evaluations& ev, const SearchProgress& p) {
 // The paper's designs at the search dx (not held to the study's
 // constraints: they are what the optimum is measured against).
 std::vector<const EvaluationRecord*> compare_at_search(const OptimizationStudy& st, Evaluations& ev) {
-  std::vector<const EvaluationRecord*> out;
-  for (const CompareCase& cc : st.compare) {
-    RecordExtras extra;
-    extra.label = cc.name;
-    extra.constraints.emplace();
-    for (const auto& c : constraints(cc.layout, st.constraints, st.context)) (*extra.constraints)[c.name] = c.value;
-    out.push_back(ev.evaluate(cc.layout, {}, Fidelity::search, "compare", extra).record);
-  }
+  // Independent runs: under MPI they go out together (cluster::concurrently).
+  std::vector<const EvaluationRecord*> out(st.compare.size(), nullptr);
+  std::vector<std::function<void()>> tasks;
+  for (std::size_t k = 0; k < st.compare.size(); ++k)
+    tasks.push_back([&, k] {
+      const CompareCase& cc = st.compare[k];
+      RecordExtras extra;
+      extra.label = cc.name;
+      extra.constraints.emplace();
+      for (const auto& c : constraints(cc.layout, st.constraints, st.context)) (*extra.constraints)[c.name] = c.value;
+      out[k] = ev.evaluate(cc.layout, {}, Fidelity::search, "compare", extra).record;
+    });
+  const Evaluations::Moved moved = ev.concurrently(tasks);
+  for (auto& r : out) r = moved(r);
   return out;
 }
 
@@ -204,24 +212,32 @@ FineStage rerun_fine(const OptimizationStudy& st, const SearchOutcome& so, Evalu
   if (st.rerun_best <= 0 || so.ranked.empty()) return out;
   const EvaluationRecord& fref = ev.reference(Fidelity::fine);
   const std::size_t K = std::min<std::size_t>(static_cast<std::size_t>(st.rerun_best), so.ranked.size());
-  for (std::size_t i = 0; i < K; ++i) {
-    const EvaluationRecord& sr = *so.ranked[i];
-    // Material and clearances do not change with dx; plates come back from the scene.
-    const Layout l = layout_of(sr);
-    RecordExtras extra;
-    extra.label = fmt::format("search rank {}", i + 1);
-    extra.search_n = sr.n;
-    extra.material = sr.material;
-    const auto r = ev.evaluate(l, {}, Fidelity::fine, "fine", extra);
-    out.reruns.emplace_back(&sr, r.record);
-  }
+  // The re-runs and the fine comparisons are independent runs (the fine
+  // reference, which scores them, is known first): under MPI they go out
+  // together (cluster::concurrently).
+  out.reruns.assign(K, {nullptr, nullptr});
+  std::vector<std::function<void()>> tasks;
+  for (std::size_t i = 0; i < K; ++i)
+    tasks.push_back([&, i] {
+      const EvaluationRecord& sr = *so.ranked[i];
+      // Material and clearances do not change with dx; plates come back from the scene.
+      const Layout l = layout_of(sr);
+      RecordExtras extra;
+      extra.label = fmt::format("search rank {}", i + 1);
+      extra.search_n = sr.n;
+      extra.material = sr.material;
+      out.reruns[i] = {&sr, ev.evaluate(l, {}, Fidelity::fine, "fine", extra).record};
+    });
   for (std::size_t k = 0; k < st.compare.size(); ++k)
     if (st.compare[k].fine)
-    {
-      RecordExtras extra;
-      extra.label = st.compare[k].name;
-      out.compare[k] = ev.evaluate(st.compare[k].layout, {}, Fidelity::fine, "compare", extra).record;
-    }
+      tasks.push_back([&, k] {
+        RecordExtras extra;
+        extra.label = st.compare[k].name;
+        out.compare[k] = ev.evaluate(st.compare[k].layout, {}, Fidelity::fine, "compare", extra).record;
+      });
+  const Evaluations::Moved moved = ev.concurrently(tasks);
+  for (auto& [s, f] : out.reruns) f = moved(f);
+  for (auto& c : out.compare) c = moved(c);
   out.summary = fine_summary(st, ev, fref, out);
   return out;
 }
@@ -469,6 +485,7 @@ json run_study(const OptimizationStudy& st, const StudyRunOptions& opt) {
   sg.search = search(st.spaces, st.context, st.constraints, ev, st.optimizer,
                      [&](const SearchProgress& p) { log_progress(tr, ev, p); });
   for (const auto& s : sg.search.stops) tr.log("search: " + s);
+  tr.best = sg.search.best;  // the progress's pointer may name another entry after the search's reorder
   tr.budget = tr.runs;  // a search that converged early leaves no runs to wait for
   // 3. The paper's designs; 4. the fine re-runs.
   sg.compare = compare_at_search(st, ev);

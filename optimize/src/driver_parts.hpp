@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 #include <fmt/format.h>
@@ -47,6 +48,10 @@ struct Tracker {
   double after_done = 0.0;
   double fine_cost = 1.0;
   const EvaluationRecord* best = nullptr;
+  // record() and log_progress() come from the journal's callback and the
+  // searches' progress, which run on several threads when spaces are
+  // searched at once (cluster::concurrently): one at a time.
+  std::mutex mu;
 
   double elapsed() const { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); }
 
@@ -64,6 +69,7 @@ struct Tracker {
   }
 
   void record(const Evaluations::Result& r) {
+    std::lock_guard<std::mutex> g(mu);
     const EvaluationRecord& rec = *r.record;
     if (r.fresh && r.ran && rec.fidelity == Fidelity::search) {
       ++search_fresh;

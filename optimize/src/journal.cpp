@@ -187,6 +187,54 @@ const EvaluationRecord& Journal::append(EvaluationRecord entry) {
   return entries_.back();
 }
 
+void Journal::reorder_tail(std::size_t start, const std::vector<std::size_t>& order,
+                           std::map<const EvaluationRecord*, const EvaluationRecord*>& moved) {
+  const std::size_t end = entries_.size();
+  if (order.size() != end - start) throw std::logic_error("Journal::reorder_tail: not a permutation of the tail");
+  std::vector<EvaluationRecord> tail;
+  std::map<int, int> new_n;  // old n -> new n, tail entries
+  for (std::size_t i = 0; i < order.size(); ++i) {
+    tail.push_back(entries_[order[i]]);
+    new_n[entries_[order[i]].n] = static_cast<int>(start + i + 1);
+    moved[&entries_[order[i]]] = &entries_[start + i];
+  }
+  for (EvaluationRecord& e : tail) {
+    e.n = new_n.at(e.n);
+    if (e.same_run_as && new_n.count(*e.same_run_as)) e.same_run_as = new_n.at(*e.same_run_as);
+  }
+  // A run that ran in the tail belongs to its first entry in the new order:
+  // in a serial search that is the one that ran it, the rest reuse it.
+  std::map<int, std::size_t> at;  // n -> position in tail
+  for (std::size_t i = 0; i < tail.size(); ++i) at[tail[i].n] = i;
+  std::map<int, std::vector<std::size_t>> group;  // runner's n -> the tail entries of its run, new order
+  for (std::size_t i = 0; i < tail.size(); ++i) {
+    const int runner = tail[i].same_run_as.value_or(tail[i].n);
+    if (at.count(runner)) group[runner].push_back(i);
+  }
+  for (auto& [runner, members] : group) {
+    EvaluationRecord& was = tail[at.at(runner)];
+    EvaluationRecord& first = tail[members.front()];
+    if (&was == &first) continue;
+    const double seconds = was.seconds;
+    const auto finished = was.finished;
+    for (const std::size_t i : members) {
+      tail[i].same_run_as = first.n;
+      tail[i].seconds = 0.0;
+    }
+    first.same_run_as.reset();
+    first.seconds = seconds;
+    first.finished = finished;
+  }
+  std::string text;
+  for (std::size_t i = 0; i < start; ++i) text += to_json(entries_[i]).dump() + "\n";
+  for (const EvaluationRecord& e : tail) text += to_json(e).dump() + "\n";
+  sph::io::write_text_atomic(file_, text);
+  for (std::size_t i = 0; i < tail.size(); ++i) {
+    entries_[start + i] = std::move(tail[i]);
+    index_[entries_[start + i].key] = start + i;
+  }
+}
+
 std::string baffles_text(const Layout& layout) {
   YAML::Emitter e;
   e << YAML::Flow << (layout.written.IsSequence() ? layout.written : geometry::baffles_yaml(layout.baffles));

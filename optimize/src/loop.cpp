@@ -10,8 +10,11 @@
 #include <ctime>
 #include <exception>
 #include <map>
+#include <mutex>
+#include <set>
 #include <stdexcept>
 #include <fmt/format.h>
+#include "studies/cluster.hpp"
 #include "studies/scene_record.hpp"
 
 namespace optimize {
@@ -59,6 +62,77 @@ void Evaluations::index_run(const EvaluationRecord& rec) {
   // Completed and unstable runs are what the scene gives; a run that threw
   // (a full disk, say) may not be, and is run again when asked for.
   if (rec.run_key && (rec.status == Status::ok || rec.status == Status::unstable)) runs_.emplace(*rec.run_key, &rec);
+}
+
+namespace {
+
+// The task of concurrently() this thread is running, and how many entries
+// it has appended (-1: none; a nested call's tasks run inside it).
+thread_local int tl_task = -1;
+thread_local int tl_seq = 0;
+
+}  // namespace
+
+void Evaluations::touched(const EvaluationRecord& rec) {
+  if (!in_section_) return;
+  const std::pair<int, int> tag{tl_task, tl_seq++};
+  section_touched_.emplace(static_cast<std::size_t>(rec.n - 1), tag);  // the first touch stays
+}
+
+Evaluations::Moved Evaluations::concurrently(const std::vector<std::function<void()>>& tasks) {
+  Moved moved;
+  if (in_section_) {  // nested: part of the enclosing task, in order
+    for (const auto& t : tasks) t();
+    return moved;
+  }
+  {
+    std::lock_guard<std::mutex> g(mu_);
+    in_section_ = true;
+    section_start_ = journal_.entries().size();
+    section_touched_.clear();
+  }
+  std::vector<std::function<void()>> tagged;
+  for (std::size_t k = 0; k < tasks.size(); ++k)
+    tagged.push_back([&, k] {
+      tl_task = static_cast<int>(k);
+      tl_seq = 0;
+      tasks[k]();
+      tl_task = -1;
+    });
+  std::exception_ptr error;
+  try {
+    studies::cluster::concurrently(tagged);
+  } catch (...) {
+    error = std::current_exception();
+  }
+  std::lock_guard<std::mutex> g(mu_);
+  in_section_ = false;
+  // The serial order: task by task, each in its own order, from the first
+  // entry the tasks were handed. A resumed section finds the entries a
+  // killed one left in the order they finished; they are the journal's
+  // tail with what it appends now, and go into that order too. Should an
+  // entry the tasks did not touch lie among them (a journal of another
+  // study), only what was appended now is ordered. Done even when a task
+  // failed, so the journal a resume reads is the one a serial run would
+  // have left as far as it went.
+  const std::size_t end = journal_.entries().size();
+  std::size_t lo = section_start_;
+  if (!section_touched_.empty() && section_touched_.begin()->first < lo &&
+      section_touched_.size() == end - section_touched_.begin()->first)
+    lo = section_touched_.begin()->first;
+  std::vector<std::size_t> order;
+  for (std::size_t i = lo; i < end; ++i) order.push_back(i);
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return section_touched_.at(a) < section_touched_.at(b); });
+  bool same = true;
+  for (std::size_t i = 0; i < order.size(); ++i) same = same && order[i] == lo + i;
+  if (!same) {
+    journal_.reorder_tail(lo, order, moved.to);
+    runs_.clear();
+    for (const auto& e : journal_.entries()) index_run(e);
+  }
+  if (error) std::rethrow_exception(error);
+  return moved;
 }
 
 std::optional<double> Evaluations::objective_interval(const EvaluationRecord& rec) const {
@@ -149,9 +223,11 @@ Evaluations::Result Evaluations::finish_invalid(EvaluationRecord rec, const Layo
   rec.value = value;
   rec.seconds = 0.0;
   Result res;
+  std::lock_guard<std::mutex> g(mu_);
   const EvaluationRecord* have = journal_.find(rec.key);
   res.fresh = have == nullptr;
   res.record = have ? have : &journal_.append(std::move(rec));
+  touched(*res.record);
   res.value = value;
   ++invalid;
   if (on_result) on_result(res);
@@ -223,11 +299,29 @@ Evaluations::Result Evaluations::evaluate(const Layout& layout, const std::vecto
   // and the design (1.0 D, 0.6 m) are one scene, run once.
   const std::string run_key = fmt::format("{}|{}", fid, evkey);
   Result res;
-  const EvaluationRecord* have = journal_.find(key);
-  if (!have) {
+  std::unique_lock<std::mutex> g(mu_);
+  const EvaluationRecord* have = nullptr;
+  const EvaluationRecord* same = nullptr;
+  while (true) {
+    have = journal_.find(key);
+    if (have) break;
     const auto it = runs_.find(run_key);
-    const EvaluationRecord* same = it != runs_.end() ? it->second : nullptr;
-    const Outcome o = same ? outcome_of_record(*same) : run(layout, f);
+    same = it != runs_.end() ? it->second : nullptr;
+    if (same || !running_.count(run_key)) break;
+    run_done_.wait(g);  // another search is running this scene: its result serves both
+  }
+  if (!have) {
+    Outcome o;
+    if (same) {
+      o = outcome_of_record(*same);
+    } else {
+      running_.insert(run_key);
+      g.unlock();
+      o = run(layout, f);  // catches what the run throws
+      g.lock();
+      running_.erase(run_key);
+      run_done_.notify_all();
+    }
     if (same) rec.same_run_as = same->n;
     rec.key = key;
     rec.run_key = run_key;
@@ -247,6 +341,7 @@ Evaluations::Result Evaluations::evaluate(const Layout& layout, const std::vecto
     ++cache_hits;
   }
   res.record = have;
+  touched(*have);
   res.ran = true;
   res.ok = have->status == Status::ok;
   res.value = res.ok ? (kind == "reference" ? 1.0 : objective_of(*have)) : penalty_.failed;
@@ -349,13 +444,16 @@ struct StartState {
   Evaluations* evals = nullptr;
   int space_index = 0, start = 0, starts = 1;
   std::set<std::string>* space_seen = nullptr;   // designs run in this space
-  std::set<std::string>* all_seen = nullptr;     // designs run in the whole search
+  std::set<std::string>* all_seen = nullptr;     // designs run in the whole search (under shared_mu)
   int budget_total = 0;
   std::size_t stop_at = 0;                        // space_seen size that ends this start
-  std::map<std::string, const EvaluationRecord*>* ok_designs = nullptr;
-  const EvaluationRecord** best = nullptr;        // over the whole search
+  std::vector<const EvaluationRecord*>* space_ok = nullptr;  // this space's ok designs, first evaluation first
+  std::set<std::string>* space_ok_keys = nullptr;
+  const EvaluationRecord** best = nullptr;        // over the whole search so far, for progress (under shared_mu)
   const EvaluationRecord** space_best = nullptr;  // in this space (where a polish starts)
   const std::function<void(const SearchProgress&)>* progress = nullptr;
+  // The state spaces share when they are searched at once (cluster::concurrently).
+  std::mutex* shared_mu = nullptr;
   nlopt_opt opt = nullptr;
   std::exception_ptr error;
   int calls = 0;
@@ -416,24 +514,26 @@ void eval_point(StartState& st, const double* u) {
   }
   const Evaluations::Result r = st.evals->evaluate(l, cs, Fidelity::search, "design", extra);
   const EvaluationRecord& rec = *r.record;
-  if (r.ran) {
-    st.space_seen->insert(rec.key);
-    st.all_seen->insert(rec.key);
-  }
+  if (r.ran) st.space_seen->insert(rec.key);
+  // Ties keep the earlier design, so the best is the same on every replay.
+  auto better = [&](const EvaluationRecord* have) {
+    return !have || st.evals->objective_of(rec) < st.evals->objective_of(*have);
+  };
   if (r.ok) {
-    (*st.ok_designs)[rec.key] = &rec;
-    // Ties keep the earlier design, so the best is the same on every replay.
-    const double v = st.evals->objective_of(rec);
-    for (const EvaluationRecord** slot : {st.best, st.space_best})
-      if (!*slot || v < st.evals->objective_of(**slot)) *slot = &rec;
+    if (st.space_ok_keys->insert(rec.key).second) st.space_ok->push_back(&rec);
+    if (better(*st.space_best)) *st.space_best = &rec;
   }
   st.last_u.assign(u, u + n);
   st.last_value = r.value + repair_cost;
   st.last_c.clear();
   for (const auto& c : cs_asked) st.last_c.push_back(c.value);
+  std::lock_guard<std::mutex> g(*st.shared_mu);
+  if (r.ran) st.all_seen->insert(rec.key);
+  if (r.ok && better(*st.best)) *st.best = &rec;
   if (st.progress && *st.progress) {
     SearchProgress p;
     p.family = st.space->family;
+    p.space = st.space_index;
     p.start = st.start;
     p.starts = st.starts;
     p.runs = static_cast<int>(st.all_seen->size());
@@ -502,25 +602,38 @@ SearchOutcome search(const std::vector<DesignSpace>& spaces, const Context& ctx,
                      const std::function<void(const SearchProgress&)>& progress) {
   const AlgorithmInfo& main_alg = info(opt.algorithm);
   const AlgorithmInfo& polish_alg = info("cobyla");
-  SearchOutcome out;
-  std::set<std::string> all_seen;
-  std::map<std::string, const EvaluationRecord*> ok_designs;
-  const EvaluationRecord* best = nullptr;
   const int nspaces = static_cast<int>(spaces.size());
-  for (int si = 0; si < nspaces; ++si) {
-    const DesignSpace& space = spaces[static_cast<std::size_t>(si)];
-    const unsigned n = static_cast<unsigned>(space.size());
-    if (opt.algorithm == "bobyqa" && n < 2)
+  for (const DesignSpace& space : spaces)
+    if (opt.algorithm == "bobyqa" && space.size() < 2)
       throw std::invalid_argument(fmt::format("optimizer.algorithm = 'bobyqa': needs at least 2 free parameters "
                                               "(family {} has {}); use cobyla or sbplx",
-                                              space.family, n));
+                                              space.family, space.size()));
+  // Each space's search depends on nothing but its own designs' values: its
+  // budget is fixed in advance, and a design counts against it when the
+  // space asks for it, run now or found in the journal. So the spaces can be
+  // searched at once (under MPI, studies::cluster::concurrently) with the
+  // answer of a serial search: the best is merged in space order, ties to
+  // the earlier space, as the serial order has it.
+  struct SpaceOut {
+    const EvaluationRecord* best = nullptr;
+    std::vector<const EvaluationRecord*> ok;
+    std::set<std::string> ok_keys, seen;
+    std::vector<std::string> stops;
+    int calls = 0;
+  };
+  std::vector<SpaceOut> per(spaces.size());
+  std::mutex shared_mu;
+  std::set<std::string> all_seen;
+  const EvaluationRecord* best_so_far = nullptr;
+  auto search_space = [&](int si) {
+    const DesignSpace& space = spaces[static_cast<std::size_t>(si)];
+    SpaceOut& so = per[static_cast<std::size_t>(si)];
+    const unsigned n = static_cast<unsigned>(space.size());
     // The budget is shared evenly between spaces, then between starts; what a
     // start leaves unused (it converged) goes to the starts after it.
     const int share = opt.max_evals / nspaces + (si < opt.max_evals % nspaces ? 1 : 0);
     const int polish_share = main_alg.global ? static_cast<int>(std::floor(opt.polish * share)) : 0;
-    std::set<std::string> space_seen;
-    std::map<std::string, const EvaluationRecord*> space_ok;
-    const EvaluationRecord* space_best = nullptr;
+    std::set<std::string>& space_seen = so.seen;
 
     // One NLopt run from u0 until it converges or has run `budget` new designs.
     auto run_start = [&](const AlgorithmInfo& alg, int k, std::vector<double> u, int budget, const char* label) {
@@ -538,10 +651,12 @@ SearchOutcome search(const std::vector<DesignSpace>& spaces, const Context& ctx,
       st.all_seen = &all_seen;
       st.budget_total = opt.max_evals;
       st.stop_at = space_seen.size() + static_cast<std::size_t>(budget);
-      st.ok_designs = &ok_designs;
-      st.best = &best;
-      st.space_best = &space_best;
+      st.space_ok = &so.ok;
+      st.space_ok_keys = &so.ok_keys;
+      st.best = &best_so_far;
+      st.space_best = &so.best;
       st.progress = &progress;
+      st.shared_mu = &shared_mu;
       st.opt = h.o;
       const std::vector<double> lo(n, 0.0), hi(n, 1.0);
       nlopt_set_lower_bounds(h.o, lo.data());
@@ -575,8 +690,8 @@ SearchOutcome search(const std::vector<DesignSpace>& spaces, const Context& ctx,
       double f = 0.0;
       const nlopt_result r = nlopt_optimize(h.o, u.data(), &f);
       if (st.error) std::rethrow_exception(st.error);
-      out.calls += st.calls;
-      out.stops.push_back(fmt::format("{} {} {} ({}): {} after {} calls; {} designs run in this space", space.family,
+      so.calls += st.calls;
+      so.stops.push_back(fmt::format("{} {} {} ({}): {} after {} calls; {} designs run in this space", space.family,
                                       label, k, alg.name, stop_text(r, space_seen.size() >= st.stop_at), st.calls,
                                       space_seen.size()));
     };
@@ -588,20 +703,32 @@ SearchOutcome search(const std::vector<DesignSpace>& spaces, const Context& ctx,
       const int start_share = (left + (opt.starts - k) - 1) / (opt.starts - k);
       run_start(main_alg, k, space.to_unit(start_point(space, k, opt.seed, ctx, cspec)), start_share, "start");
     }
-    if (polish_share > 0 && space_best) {
+    if (polish_share > 0 && so.best) {
       std::vector<double> x;
-      for (const auto& p : space.free) x.push_back(space_best->params.at(p.name));
+      for (const auto& p : space.free) x.push_back(so.best->params.at(p.name));
       const int left = share - static_cast<int>(space_seen.size());
       if (left > 0) run_start(polish_alg, opt.starts, space.to_unit(x), left, "polish");
     }
+  };
+  std::vector<std::function<void()>> tasks;
+  for (int si = 0; si < nspaces; ++si) tasks.push_back([&, si] { search_space(si); });
+  const Evaluations::Moved moved = evals.concurrently(tasks);
+
+  SearchOutcome out;
+  std::set<std::string> ranked_keys;
+  for (const SpaceOut& so : per) {
+    const EvaluationRecord* b = moved(so.best);
+    if (b && (!out.best || evals.objective_of(*b) < evals.objective_of(*out.best))) out.best = b;
+    for (const EvaluationRecord* r : so.ok)
+      if (ranked_keys.insert(moved(r)->key).second) out.ranked.push_back(moved(r));
+    out.calls += so.calls;
+    out.stops.insert(out.stops.end(), so.stops.begin(), so.stops.end());
   }
-  out.best = best;
   out.runs = static_cast<int>(all_seen.size());
-  for (const auto& [key, rec] : ok_designs) out.ranked.push_back(rec);
+  // In the order the designs were first evaluated (space by space), so ties
+  // keep the earlier design, as the best does.
   std::stable_sort(out.ranked.begin(), out.ranked.end(), [&](const EvaluationRecord* a, const EvaluationRecord* b) {
-    const double va = evals.objective_of(*a), vb = evals.objective_of(*b);
-    if (va != vb) return va < vb;
-    return a->n < b->n;
+    return evals.objective_of(*a) < evals.objective_of(*b);
   });
   return out;
 }

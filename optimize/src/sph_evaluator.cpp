@@ -104,7 +104,8 @@ SphEvaluator::SphEvaluator(const ScenePlan& plan, bool filtered, std::filesystem
 
 double SphEvaluator::relative_cost(Fidelity f) const { return f == Fidelity::fine ? fine_cost_ : 1.0; }
 
-const std::vector<geometry::Scene>& SphEvaluator::scenes(const Layout& layout, Fidelity f) {
+std::vector<geometry::Scene> SphEvaluator::scenes(const Layout& layout, Fidelity f) {
+  std::lock_guard<std::mutex> g(mu_);
   const std::string id = std::string(to_string(f)) + "|" + layout.text();
   if (id == cached_for_) return cached_;
   cached_.clear();
@@ -122,7 +123,7 @@ const std::vector<geometry::Scene>& SphEvaluator::scenes(const Layout& layout, F
 }
 
 std::string SphEvaluator::resolve(const Layout& layout, Fidelity f) {
-  const auto& sc = scenes(layout, f);
+  const auto sc = scenes(layout, f);
   std::string joined;
   std::size_t runs = 0;
   for (const auto& s : sc)
@@ -137,7 +138,9 @@ std::string SphEvaluator::resolve(const Layout& layout, Fidelity f) {
 std::vector<studies::RunResult> SphEvaluator::run_planned(const Layout& layout, Fidelity f,
                                                           const std::vector<PlannedRun>& plan) {
   std::vector<studies::RunResult> out;
-  if (!studies::cluster::farming() || plan.size() < 2 || runs_dir_.empty()) {
+  // Under MPI even a single run goes out: the searches of several spaces
+  // may be evaluating at once, and each rank runs one scene at a time.
+  if (!studies::cluster::farming() || runs_dir_.empty()) {
     for (const PlannedRun& p : plan) {
       ++solver_calls_;
       out.push_back(runner_(p.scene, p.ro));
@@ -151,6 +154,7 @@ std::vector<studies::RunResult> SphEvaluator::run_planned(const Layout& layout, 
   std::vector<studies::cluster::Job> jobs;
   std::vector<fs::path> dirs;
   std::vector<bool> scratch;
+  std::unique_lock<std::mutex> g(mu_);
   for (const PlannedRun& p : plan) {
     YAML::Node doc = plan_.scene_document(layout.baffles, f, p.excitation);
     if (p.scene.ensemble.perturbed()) doc["ensemble"]["replica"] = p.scene.ensemble.replica;
@@ -160,6 +164,7 @@ std::vector<studies::RunResult> SphEvaluator::run_planned(const Layout& layout, 
     jobs.push_back({YAML::Dump(doc), plan_.base_dir.string(), dirs.back().string(), p.hash, threads, p.ro.snapshots,
                     p.ro.snapshot_at});
   }
+  g.unlock();
   std::vector<std::size_t> order(plan.size());
   std::iota(order.begin(), order.end(), std::size_t{0});
   std::optional<std::string> failure;

@@ -4,6 +4,8 @@
 // met under two budgets runs once, and a killed trade-off started again
 // replays to where it stopped.
 #include <algorithm>
+#include <functional>
+#include <tuple>
 #include <cmath>
 #include <map>
 #include <memory>
@@ -131,22 +133,32 @@ void rerun_fine(const OptimizationStudy& st, Evaluations& ev, Front& f) {
       if (f.recommended.count(b.label) && std::find(todo.begin(), todo.end(), f.recommended.at(b.label)) == todo.end())
         todo.push_back(f.recommended.at(b.label));
   }
-  for (std::size_t i : todo) {
-    Point& p = f.points[i];
-    RecordExtras extra;
-    extra.label = "trade-off front";
-    extra.search_n = p.search->n;
-    extra.material = p.search->material;
-    p.fine = ev.evaluate(layout_of(*p.search), {}, Fidelity::fine, "fine", extra).record;
-  }
-  for (std::size_t k = 0; k < st.compare.size(); ++k) {
-    if (!st.compare[k].fine) continue;
-    RecordExtras extra;
-    extra.label = st.compare[k].name;
-    const EvaluationRecord* r = ev.evaluate(st.compare[k].layout, {}, Fidelity::fine, "compare", extra).record;
-    for (Point& p : f.points)
-      if (p.source == "paper" && p.label == st.compare[k].name) p.fine = r;
-  }
+  // Independent runs (the fine reference, which scores them, is known
+  // first): under MPI they go out together (Evaluations::concurrently).
+  std::vector<std::function<void()>> tasks;
+  for (std::size_t i : todo)
+    tasks.push_back([&, i] {
+      Point& p = f.points[i];
+      RecordExtras extra;
+      extra.label = "trade-off front";
+      extra.search_n = p.search->n;
+      extra.material = p.search->material;
+      p.fine = ev.evaluate(layout_of(*p.search), {}, Fidelity::fine, "fine", extra).record;
+    });
+  std::vector<const EvaluationRecord*> compared(st.compare.size(), nullptr);
+  for (std::size_t k = 0; k < st.compare.size(); ++k)
+    if (st.compare[k].fine)
+      tasks.push_back([&, k] {
+        RecordExtras extra;
+        extra.label = st.compare[k].name;
+        compared[k] = ev.evaluate(st.compare[k].layout, {}, Fidelity::fine, "compare", extra).record;
+      });
+  const Evaluations::Moved moved = ev.concurrently(tasks);
+  for (std::size_t i : todo) f.points[i].fine = moved(f.points[i].fine);
+  for (std::size_t k = 0; k < st.compare.size(); ++k)
+    if (compared[k])
+      for (Point& p : f.points)
+        if (p.source == "paper" && p.label == st.compare[k].name) p.fine = moved(compared[k]);
   double sum = 0.0;
   int n = 0;
   for (const Point& p : f.points)
@@ -325,14 +337,22 @@ json run_tradeoff(const OptimizationStudy& st, const StudyRunOptions& opt) {
                        bs.without_feasible.empty()
                            ? ""
                            : fmt::format("; no feasible {} under it", fmt::join(bs.without_feasible, ", "))));
+    // The designs met, by space and in each space's order (the order of a
+    // serial search, also when the spaces are searched at once), as keys
+    // until the search's journal order is final.
+    std::vector<std::tuple<int, int, std::string>> met;
     if (!spaces.empty())
       bs.outcome = search(spaces, st.context, c, ev, st.optimizer, [&](const SearchProgress& p) {
-        if (p.result->record->status == Status::ok) bs.history.push_back(p.result->record->n);
+        if (p.result->record->status == Status::ok)
+          met.emplace_back(p.space, static_cast<int>(met.size()), p.result->record->key);
         SearchProgress q = p;
         q.runs += runs_before;
         q.budget = tr.budget;
         log_progress(tr, ev, q);
       });
+    std::stable_sort(met.begin(), met.end(), [](const auto& a, const auto& b) { return std::get<0>(a) < std::get<0>(b); });
+    for (const auto& m : met) bs.history.push_back(ev.journal().find(std::get<2>(m))->n);
+    if (!spaces.empty()) tr.best = bs.outcome.best;  // the progress's pointer may name another entry after the reorder
     for (const auto& s : bs.outcome.stops) tr.log(fmt::format("search under {}: {}", b.label, s));
     runs_before += bs.outcome.runs;
     tr.budget -= st.optimizer.max_evals - bs.outcome.runs;  // a search that converged early leaves nothing to wait for

@@ -74,6 +74,16 @@ class Journal {
   // and a resumed one are the same bits.
   const EvaluationRecord& append(EvaluationRecord entry);
 
+  // Puts the entries from `start` on into `order` (a permutation of the
+  // indices start .. size-1): renumbered, each run's first entry in the new
+  // order made the one that ran it (same_run_as and seconds moved to match),
+  // and the file rewritten whole (a temporary file renamed over it). What
+  // searches that ran at once appended in the order they finished becomes
+  // the order a serial search appends (Evaluations::concurrently). Entries
+  // stay where they are in memory, so a reference now names the entry moved
+  // there; `moved` maps each old address to the entry's new one.
+  void reorder_tail(std::size_t start, const std::vector<std::size_t>& order,
+                    std::map<const EvaluationRecord*, const EvaluationRecord*>& moved);
   // A deque: references handed out by find() and append() stay valid.
   const std::deque<EvaluationRecord>& entries() const { return entries_; }
   std::size_t loaded() const { return loaded_; }     // entries found when opened

@@ -1,5 +1,8 @@
 #pragma once
+#include <condition_variable>
 #include <functional>
+#include <map>
+#include <mutex>
 #include <optional>
 #include <set>
 #include <string>
@@ -66,6 +69,22 @@ class Evaluations {
   // (record.members; none for a single run, or before the reference is known).
   std::optional<double> objective_interval(const EvaluationRecord& record) const;
 
+  // Independent evaluations at once: the tasks run under
+  // studies::cluster::concurrently (side by side over MPI ranks; in order on
+  // one rank), and the journal entries they append are then put in the
+  // order a serial run appends them: task by task, each task's in its own
+  // order (Journal::reorder_tail). A record pointer a task kept names another
+  // entry afterwards: map it through the returned Moved. Nested calls run
+  // their tasks in order as part of the enclosing task.
+  struct Moved {
+    std::map<const EvaluationRecord*, const EvaluationRecord*> to;
+    const EvaluationRecord* operator()(const EvaluationRecord* r) const {
+      const auto it = to.find(r);
+      return it == to.end() ? r : it->second;
+    }
+  };
+  Moved concurrently(const std::vector<std::function<void()>>& tasks);
+
   const ObjectiveSpec& objective() const { return objective_; }
   Evaluator& evaluator() { return ev_; }
   Journal& journal() { return journal_; }
@@ -73,6 +92,7 @@ class Evaluations {
 
   int fresh_runs = 0, cache_hits = 0, invalid = 0, failed = 0;
   double fresh_seconds = 0.0;           // solver time spent in this session
+  // Called after each evaluation, one at a time (under the journal's lock).
   std::function<void(const Result&)> on_result;
 
  private:
@@ -83,6 +103,20 @@ class Evaluations {
   double tol_;
   std::map<std::string, Parts> reference_parts_;  // by fidelity
   std::map<std::string, const EvaluationRecord*> runs_;  // first record of each run ("fidelity|evaluator key")
+  // evaluate() may be called from several searches at once
+  // (cluster::concurrently): the journal, the run index and the counters
+  // are kept under mu_, and a run asked for while it is running elsewhere
+  // waits for it instead of running twice. The solver runs outside the lock.
+  std::mutex mu_;
+  std::condition_variable run_done_;
+  std::set<std::string> running_;  // run keys being evaluated now
+  // Inside concurrently(): for every journal entry a task was handed
+  // (appended now, or found: a resumed run), its first (task, sequence in
+  // task), by entry index.
+  bool in_section_ = false;
+  std::size_t section_start_ = 0;
+  std::map<std::size_t, std::pair<int, int>> section_touched_;
+  void touched(const EvaluationRecord& rec);  // under mu_
   void index_run(const EvaluationRecord& rec);
   // An infeasible point's record (journalled once per verdict).
   Result finish_invalid(EvaluationRecord rec, const Layout& layout, const std::string& reason, double value);
@@ -117,6 +151,7 @@ struct LoopOptions {
 
 struct SearchProgress {
   std::string family;
+  int space = 0;                       // index of the design space in the search
   int start = 0, starts = 1;
   int runs = 0, budget = 0;            // distinct designs run so far, of the budget
   const Evaluations::Result* result = nullptr;

@@ -1,7 +1,9 @@
 #pragma once
+#include <atomic>
 #include <filesystem>
 #include <functional>
 #include <map>
+#include <mutex>
 #include <string>
 #include "optimize/evaluator.hpp"
 #include "optimize/study.hpp"
@@ -25,7 +27,7 @@ class SphEvaluator : public Evaluator {
   Outcome evaluate(const Layout& layout, Fidelity f) override;
   double relative_cost(Fidelity f) const override;
 
-  int solver_calls() const { return solver_calls_; }
+  int solver_calls() const { return solver_calls_.load(); }
 
  private:
   // One solver run of an evaluation: an excitation's scene, or one member of it.
@@ -38,7 +40,9 @@ class SphEvaluator : public Evaluator {
   // The runs, in order, until the first that does not complete (serially);
   // under MPI all of them at once over the ranks (docs/cluster.md).
   std::vector<studies::RunResult> run_planned(const Layout& layout, Fidelity f, const std::vector<PlannedRun>& plan);
-  const std::vector<geometry::Scene>& scenes(const Layout& layout, Fidelity f);
+  // A copy: evaluations of several searches may run at once
+  // (cluster::concurrently), and the plan and the cache are read under mu_.
+  std::vector<geometry::Scene> scenes(const Layout& layout, Fidelity f);
   const ScenePlan& plan_;
   bool filtered_;
   std::filesystem::path runs_dir_;
@@ -46,7 +50,8 @@ class SphEvaluator : public Evaluator {
   SceneRunner runner_;
   std::string cached_for_;
   std::vector<geometry::Scene> cached_;
-  int solver_calls_ = 0;
+  std::atomic<int> solver_calls_{0};
+  std::mutex mu_;  // plan_ (its YAML documents) and the scene cache
   double fine_cost_ = 1.0;
 };
 

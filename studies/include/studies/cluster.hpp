@@ -60,8 +60,19 @@ JobResult run_job_here(const geometry::Scene& scene, const RunOptions& ro, int t
 // called on the main thread just before job k goes out (false: skip it);
 // done(k, result) on the main thread as each finishes, in completion order.
 // The first error stops dispatching; the jobs already out are waited for.
+// Inside concurrently() farm may be called from any of its tasks: each
+// call's jobs join the one queue (calls in the order they came), and the
+// call returns when its own jobs are done.
 void farm(const std::vector<Job>& jobs, const std::vector<std::size_t>& order,
           const std::function<bool(std::size_t)>& start, const std::function<JobResult(std::size_t)>& local,
           const std::function<void(std::size_t, const JobResult&)>& done);
+
+// Rank 0 with other ranks to farm to: every task on its own thread at once,
+// while this (the main) thread dispatches the jobs their farm() calls send,
+// so independent searches share the ranks. One rank, or a nested call: the
+// tasks in order on this thread, as a serial run does them. Tasks must be
+// independent of each other's timing for the answer to be the same either
+// way. The first task's exception (in task order) is rethrown after all end.
+void concurrently(const std::vector<std::function<void()>>& tasks);
 
 }  // namespace studies::cluster

@@ -2,6 +2,7 @@
 
 #include <omp.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <condition_variable>
@@ -176,113 +177,249 @@ void serve() {
 #endif
 }
 
+namespace {
+
+// One farm() call's jobs: its queue in dispatch order and its callbacks,
+// which the pump calls on the main thread.
+struct Batch {
+  const std::vector<Job>* jobs = nullptr;
+  std::deque<std::size_t> queue;
+  const std::function<bool(std::size_t)>* start = nullptr;
+  const std::function<JobResult(std::size_t)>* local = nullptr;
+  const std::function<void(std::size_t, const JobResult&)>* done = nullptr;
+  int outstanding = 0;   // jobs out at a slot
+  bool failed = false;   // a job threw: dispatch no more
+  bool complete = false; // set under the pump's mutex
+};
+
+// The dispatcher of rank 0: it hands the jobs of every open batch to the
+// local slot (a thread that runs one job at a time) and to the other ranks,
+// the batches in the order they were submitted, and calls each batch's
+// start and done on the thread that runs it. Only that thread calls MPI
+// (MPI_THREAD_FUNNELED). A plain farm() runs one for its own batch; under
+// concurrently() one pump serves every task's batches.
+class Pump {
+ public:
+  Pump() : slot_([this] { slot_loop(); }), remote_(static_cast<std::size_t>(g_size)) {}
+  ~Pump() {
+    {
+      std::lock_guard<std::mutex> g(mu_);
+      quit_ = true;
+    }
+    cv_.notify_all();
+    slot_.join();
+  }
+  Pump(const Pump&) = delete;
+  Pump& operator=(const Pump&) = delete;
+
+  // From any thread: the batch joins the queue; the caller waits with
+  // wait() (a client thread) or runs the pump (the main thread).
+  void submit(Batch* b) {
+    {
+      std::lock_guard<std::mutex> g(mu_);
+      incoming_.push_back(b);
+    }
+    cv_.notify_all();
+  }
+  void wait(Batch* b) {
+    std::unique_lock<std::mutex> g(mu_);
+    cv_.wait(g, [&] { return b->complete; });
+  }
+  // The main thread: dispatch and collect until `finished` (checked under
+  // the pump's mutex) holds.
+  void run_until(const std::function<bool()>& finished) {
+    while (true) {
+      {
+        std::lock_guard<std::mutex> g(mu_);
+        for (Batch* b : incoming_) batches_.push_back(b);
+        incoming_.clear();
+        if (finished()) return;
+      }
+      bool idle = true;
+      if (!local_busy()) {
+        if (const auto j = next()) {
+          std::lock_guard<std::mutex> g(mu_);
+          local_job_ = *j;
+          cv_.notify_all();
+        }
+      }
+#ifdef SLOSH_HAVE_MPI
+      for (int r = 1; r < g_size; ++r) {
+        if (remote_[static_cast<std::size_t>(r)]) continue;
+        const auto j = next();
+        if (!j) break;
+        send_text(to_json((*j->first->jobs)[j->second]).dump(), r, kJob);
+        remote_[static_cast<std::size_t>(r)] = *j;
+      }
+#endif
+      std::deque<std::pair<Slot, JobResult>> got;
+      {
+        std::lock_guard<std::mutex> g(mu_);
+        got.swap(local_done_);
+      }
+      for (const auto& [j, r] : got) {
+        finish(j, r);
+        idle = false;
+      }
+#ifdef SLOSH_HAVE_MPI
+      int flag = 0;
+      MPI_Status st;
+      MPI_Iprobe(MPI_ANY_SOURCE, kResult, MPI_COMM_WORLD, &flag, &st);
+      if (flag) {
+        const JobResult r = result_of(json::parse(receive_text(st)));
+        auto& at = remote_[static_cast<std::size_t>(st.MPI_SOURCE)];
+        const Slot j = *at;
+        at.reset();
+        finish(j, r);
+        idle = false;
+      }
+#endif
+      // Runs take seconds to hours: a few milliseconds' wait costs nothing;
+      // a submission or a local result cuts it short.
+      if (idle) {
+        std::unique_lock<std::mutex> g(mu_);
+        cv_.wait_for(g, std::chrono::milliseconds(5), [&] { return !incoming_.empty() || !local_done_.empty(); });
+      }
+    }
+  }
+
+ private:
+  using Slot = std::pair<Batch*, std::size_t>;  // a batch and its job index
+
+  bool local_busy() {
+    std::lock_guard<std::mutex> g(mu_);
+    return local_job_.has_value() || local_running_;
+  }
+  // The next job that its batch's start() accepts, batches in order.
+  std::optional<Slot> next() {
+    for (std::size_t q = 0; q < batches_.size();) {
+      Batch* b = batches_[q];
+      while (!b->failed && !b->queue.empty()) {
+        const std::size_t k = b->queue.front();
+        b->queue.pop_front();
+        if ((*b->start)(k)) {
+          ++b->outstanding;
+          return Slot{b, k};
+        }
+      }
+      if (settle(b)) continue;  // removed: the same q is the next batch
+      ++q;
+    }
+    return std::nullopt;
+  }
+  void finish(const Slot& j, const JobResult& r) {
+    Batch* b = j.first;
+    if (!r.error.empty()) b->failed = true;
+    (*b->done)(j.second, r);
+    --b->outstanding;
+    settle(b);
+  }
+  // A batch with nothing left to send and nothing out is complete: its
+  // waiter is woken and it leaves the list. True when it left.
+  bool settle(Batch* b) {
+    if (b->outstanding > 0 || (!b->failed && !b->queue.empty())) return false;
+    {
+      std::lock_guard<std::mutex> g(mu_);
+      b->complete = true;
+    }
+    batches_.erase(std::find(batches_.begin(), batches_.end(), b));
+    cv_.notify_all();
+    return true;
+  }
+  void slot_loop() {
+    while (true) {
+      Slot j;
+      {
+        std::unique_lock<std::mutex> g(mu_);
+        cv_.wait(g, [&] { return quit_ || local_job_.has_value(); });
+        if (!local_job_) return;
+        j = *local_job_;
+        local_job_.reset();
+        local_running_ = true;
+      }
+      JobResult r = (*j.first->local)(j.second);
+      {
+        std::lock_guard<std::mutex> g(mu_);
+        local_done_.emplace_back(j, std::move(r));
+        local_running_ = false;
+      }
+      cv_.notify_all();
+    }
+  }
+
+  std::mutex mu_;
+  std::condition_variable cv_;
+  std::deque<Batch*> incoming_;          // submitted, not yet seen by the pump
+  std::deque<Batch*> batches_;           // the pump's own (main thread only)
+  std::optional<Slot> local_job_;        // handed to the local slot
+  bool local_running_ = false;
+  std::deque<std::pair<Slot, JobResult>> local_done_;
+  bool quit_ = false;
+  std::thread slot_;
+  std::vector<std::optional<Slot>> remote_;  // the job out at each rank (main thread only)
+};
+
+Pump* g_pump = nullptr;  // the pump of an open concurrently() (main thread's)
+std::thread::id g_main_thread;
+
+}  // namespace
+
 void farm(const std::vector<Job>& jobs, const std::vector<std::size_t>& order,
           const std::function<bool(std::size_t)>& start, const std::function<JobResult(std::size_t)>& local,
           const std::function<void(std::size_t, const JobResult&)>& done) {
-  std::deque<std::size_t> queue(order.begin(), order.end());
-  bool failed = false;
-  // The local slot: a thread of rank 0 that runs one job at a time. Only
-  // the main thread calls MPI (MPI_THREAD_FUNNELED).
+  Batch b;
+  b.jobs = &jobs;
+  b.queue.assign(order.begin(), order.end());
+  b.start = &start;
+  b.local = &local;
+  b.done = &done;
+  if (g_pump && std::this_thread::get_id() != g_main_thread) {
+    // A task of concurrently(): the main thread's pump runs this batch
+    // beside the other tasks' batches.
+    g_pump->submit(&b);
+    g_pump->wait(&b);
+    return;
+  }
+  Pump pump;
+  pump.submit(&b);
+  pump.run_until([&] { return b.complete; });
+}
+
+void concurrently(const std::vector<std::function<void()>>& tasks) {
+  if (!farming() || tasks.size() < 2 || g_pump) {
+    // One rank (or already inside): the tasks in order, as a serial run does them.
+    for (const auto& t : tasks) t();
+    return;
+  }
+  Pump pump;
+  g_pump = &pump;
+  g_main_thread = std::this_thread::get_id();
+  std::vector<std::exception_ptr> errors(tasks.size());
+  std::size_t running = tasks.size();
+  // A new thread starts with OpenMP's default thread count, not the one
+  // this rank was given (--threads, 1 under MPI).
+  const int omp_threads = omp_get_max_threads();
   std::mutex mu;
-  std::condition_variable cv;
-  std::optional<std::size_t> local_job;
-  std::deque<std::pair<std::size_t, JobResult>> local_done;
-  bool local_busy = false, quit = false;
-  std::thread slot([&] {
-    while (true) {
-      std::size_t k;
-      {
-        std::unique_lock<std::mutex> g(mu);
-        cv.wait(g, [&] { return quit || local_job.has_value(); });
-        if (!local_job) return;
-        k = *local_job;
-        local_job.reset();
+  std::vector<std::thread> threads;
+  for (std::size_t k = 0; k < tasks.size(); ++k)
+    threads.emplace_back([&, k] {
+      omp_set_num_threads(omp_threads);
+      try {
+        tasks[k]();
+      } catch (...) {
+        errors[k] = std::current_exception();
       }
-      JobResult r = local(k);
       std::lock_guard<std::mutex> g(mu);
-      local_done.emplace_back(k, std::move(r));
-    }
-  });
-  // Next job that start() accepts, or none.
-  auto next = [&]() -> std::optional<std::size_t> {
-    while (!failed && !queue.empty()) {
-      const std::size_t k = queue.front();
-      queue.pop_front();
-      if (start(k)) return k;
-    }
-    return std::nullopt;
-  };
-  auto finish = [&](std::size_t k, const JobResult& r) {
-    if (!r.error.empty()) failed = true;
-    done(k, r);
-  };
-  std::vector<std::optional<std::size_t>> remote(static_cast<std::size_t>(g_size));  // job out at each rank
-  int out = 0;
-  while (true) {
-    {
-      std::unique_lock<std::mutex> g(mu);
-      if (!local_busy) {
-        g.unlock();
-        if (const auto k = next()) {
-          g.lock();
-          local_job = *k;
-          local_busy = true;
-          cv.notify_one();
-        }
-      }
-    }
-#ifdef SLOSH_HAVE_MPI
-    for (int r = 1; r < g_size; ++r) {
-      if (remote[static_cast<std::size_t>(r)]) continue;
-      const auto k = next();
-      if (!k) break;
-      send_text(to_json(jobs[*k]).dump(), r, kJob);
-      remote[static_cast<std::size_t>(r)] = *k;
-      ++out;
-    }
-#endif
-    bool idle = true;
-    {
-      std::deque<std::pair<std::size_t, JobResult>> got;
-      {
-        std::lock_guard<std::mutex> g(mu);
-        got.swap(local_done);
-        if (!got.empty()) local_busy = false;
-      }
-      for (const auto& [k, r] : got) {
-        finish(k, r);
-        idle = false;
-      }
-    }
-#ifdef SLOSH_HAVE_MPI
-    int flag = 0;
-    MPI_Status st;
-    MPI_Iprobe(MPI_ANY_SOURCE, kResult, MPI_COMM_WORLD, &flag, &st);
-    if (flag) {
-      const JobResult r = result_of(json::parse(receive_text(st)));
-      auto& slot_job = remote[static_cast<std::size_t>(st.MPI_SOURCE)];
-      const std::size_t k = *slot_job;
-      slot_job.reset();
-      --out;
-      finish(k, r);
-      idle = false;
-    }
-#endif
-    bool local_running;
-    {
-      std::lock_guard<std::mutex> g(mu);
-      local_running = local_busy;
-    }
-    if (!local_running && out == 0 && (failed || queue.empty())) break;
-    // Runs take seconds to hours: a few milliseconds' poll costs nothing.
-    if (idle) std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
-  {
+      --running;
+    });
+  pump.run_until([&] {
     std::lock_guard<std::mutex> g(mu);
-    quit = true;
-  }
-  cv.notify_one();
-  slot.join();
+    return running == 0;
+  });
+  for (auto& t : threads) t.join();
+  g_pump = nullptr;
+  for (const auto& e : errors)
+    if (e) std::rethrow_exception(e);
 }
 
 }  // namespace studies::cluster
