@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Simulated makespan of a finished optimization or trade-off on R ranks (docs/cluster.md).
 
-    scripts/search_makespan.py DIR/journal.jsonl [--ranks 1 8 64 512]
+    scripts/search_makespan.py DIR/journal.jsonl [--ranks 1 8 64 512] [--times SEARCH_S FINE_S]
 
 Replays the journal (in the serial order every run leaves it in) through the
 rules `slosh optimize` and `slosh tradeoff` follow under MPI
@@ -24,6 +24,12 @@ wall times), so the result is what the same search would take on R ranks of
 the machine that ran it, without start-up or filesystem costs. An entry
 that reused another's run (`same_run_as`) or was refused (`invalid`) costs
 nothing. The lower bound is the longest chain of each stage, summed.
+
+--times gives every search run and every fine run that time instead: the
+shape of a study from a quick journal (the same study at a coarse dx),
+the run times from elsewhere (a measured run of each fidelity). --replicas N
+makes every evaluation N times as many runs of the same time: the same
+study run as ensembles (--replicas N on the command line).
 """
 import argparse
 import heapq
@@ -31,7 +37,7 @@ import json
 import sys
 
 
-def stages_of(entries):
+def stages_of(entries, times=None, replicas=1):
     """[(name, [chain, ...])], a chain a list of evaluations, an evaluation a list of run times."""
     stages = []
     cur = None  # (name, key, chains-by-key)
@@ -45,7 +51,9 @@ def stages_of(entries):
         kind, fid = e.get("kind"), e.get("fidelity")
         runs = len(e.get("scene_hashes") or []) or 1
         cost = 0.0 if (e.get("status") == "invalid" or "same_run_as" in e) else float(e.get("seconds", 0.0))
-        evaluation = [cost / runs] * runs if cost > 0 else []
+        if times and cost > 0:
+            cost = runs * (times[1] if fid == "fine" else times[0])
+        evaluation = [cost / runs] * (runs * replicas) if cost > 0 else []
         if kind == "design":
             space = e.get("space", 0)
             # A search is a run of design entries; a trade-off's next budget
@@ -113,10 +121,13 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("journal")
     ap.add_argument("--ranks", type=int, nargs="+", default=[1, 8, 64, 512])
+    ap.add_argument("--times", type=float, nargs=2, metavar=("SEARCH_S", "FINE_S"),
+                    help="every search run and every fine run takes this long (s)")
+    ap.add_argument("--replicas", type=int, default=1, help="every evaluation as this many runs")
     a = ap.parse_args()
     with open(a.journal) as f:
         entries = [json.loads(l) for l in f if l.strip()]
-    stages = stages_of(entries)
+    stages = stages_of(entries, a.times, a.replicas)
     serial = sum(rt for _, chains in stages for ch in chains for ev in ch for rt in ev)
     bound = sum(max((sum(max(ev) if ev else 0.0 for ev in ch) for ch in chains), default=0.0) for _, chains in stages)
     print(f"{a.journal}: {len(entries)} entries, {sum(len(ev) for _, chains in stages for ch in chains for ev in ch)} "
