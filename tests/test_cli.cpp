@@ -79,6 +79,13 @@ TEST_CASE("cli: run writes complete outputs and a summary", "[cli]") {
     CHECK(s.contains(k));
   CHECK(s["status"] == "completed");
   CHECK(s["steps"].get<long>() >= 2000);
+  // The largest fluid speed: the rolling tank carries the water (the walls
+  // move at ~0.04 m/s 0.3 s in), far below the c0 / 10 the weakly
+  // compressible model assumes.
+  const auto& h = s["health"];
+  CHECK(h["max_speed"].get<double>() > 0.005);
+  CHECK(h["max_speed_over_c0"].get<double>() < 0.1);
+  CHECK(h["max_speed_over_c0"].get<double>() == Approx(h["max_speed"].get<double>() / 25.0));
   fs::remove_all(d);
 }
 

@@ -81,6 +81,7 @@ void Solver::step() {
   keep_out_of_plates();
   if (prob_.physics.shepard_every > 0 && step_ % prob_.physics.shepard_every == 0) shepard();
   max_courant_ = std::max(max_courant_, bounds_.max_sound * dt / kernel_.h());
+  max_speed_ = std::max(max_speed_, bounds_.max_speed);
 }
 
 double Solver::next_dt() const { return next_step_size(prob_.time, prob_.physics.alpha, kernel_.h(), bounds_).dt; }

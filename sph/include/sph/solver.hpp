@@ -69,6 +69,9 @@ class Solver {
   std::size_t plate_corrections() const { return plate_corrections_; }
   double total_fluid_mass() const;
   double max_courant() const { return max_courant_; }
+  // The largest fluid speed at the end of any step so far (inertial frame):
+  // the weakly compressible model wants c0 >= 10 times it.
+  double max_speed() const { return max_speed_; }
   const StepStats& step_stats() const { return step_stats_; }
   // Deepest a fluid particle has been found beyond a tank wall surface (m), over the health checks so far.
   double max_penetration() const { return max_penetration_; }
@@ -105,6 +108,7 @@ class Solver {
   long step_ = 0;
   StepBounds bounds_;
   double max_courant_ = 0.0;
+  double max_speed_ = 0.0;
   StepStats step_stats_;
   double max_penetration_ = 0.0;
   std::size_t guarded_ = 0;

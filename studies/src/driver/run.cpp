@@ -539,6 +539,8 @@ nlohmann::json run_record(const geometry::Scene& scene, const sph::Solver& solve
                  {"density_max_over_rho0", dr[1]},
                  {"density_band", P.density_band},
                  {"max_courant", solver.max_courant()},
+                 {"max_speed", solver.max_speed()},
+                 {"max_speed_over_c0", solver.max_speed() / P.physics.c0},
                  {"max_wall_penetration_dx", solver.max_penetration() / scene.dx},
                  {"guard_solids", P.guard_solids},
                  {"guarded", solver.guarded()},
