@@ -499,6 +499,30 @@ output: {snapshot_every: 0, probe_every: 1.0e-3}
   CHECK_FALSE(issue);
 }
 
+// Fluid particles of a rolled tank set and read in the tank frame, for the
+// tests of what the guard and the no-penetration condition do to them.
+struct RolledParticles {
+  const sph::Motion& m;
+  const sph::RigidState& rs;
+  sph::FluidParticles& f;
+  // Particle i at tank-frame X, moving at v_rel relative to the tank.
+  void put(std::size_t i, sph::Vec2 X, sph::Vec2 v_rel) const {
+    const sph::Vec2 x = m.to_world(rs, X);
+    const sph::Vec2 v = m.velocity(rs, x) + sph::Motion::rotate(rs, v_rel);
+    f.x[i] = x.x;
+    f.y[i] = x.y;
+    f.vx[i] = v.x;
+    f.vy[i] = v.y;
+  }
+  // Its velocity relative to the tank, in the tank frame.
+  sph::Vec2 rel_vel(std::size_t i) const {
+    const sph::Vec2 d = sph::Vec2{f.vx[i], f.vy[i]} - m.velocity(rs, {f.x[i], f.y[i]});
+    sph::RigidState back;  // the inverse rotation
+    back.theta = -rs.theta;
+    return sph::Motion::rotate(back, d);
+  }
+};
+
 TEST_CASE("geometry: the solid guard puts fluid found inside a plate back at the leak depth", "[geometry][health]") {
   // A T (vertical 0.57-0.63 x 0-0.24, top 0.45-0.75 x 0.24-0.30) in a rolled
   // tank, so that the guard must work in the tank frame.
@@ -516,19 +540,10 @@ motion: {type: roll, amplitude_deg: 8, omega: 3.357}
   REQUIRE(std::abs(rs.theta) > 0.05);
   const double tol = solver.problem().leak_tolerance * sc.dx;
   auto& f = solver.mutable_fluid();
-  auto put = [&](std::size_t i, sph::Vec2 X, sph::Vec2 v_rel) {
-    const sph::Vec2 x = m.to_world(rs, X);
-    const sph::Vec2 vw = m.velocity(rs, x), v = vw + sph::Motion::rotate(rs, v_rel);
-    f.x[i] = x.x; f.y[i] = x.y; f.vx[i] = v.x; f.vy[i] = v.y;
-  };
+  const RolledParticles rp{m, rs, f};
+  auto put = [&](std::size_t i, sph::Vec2 X, sph::Vec2 v_rel) { rp.put(i, X, v_rel); };
   auto tank_pos = [&](std::size_t i) { return m.to_tank(rs, {f.x[i], f.y[i]}); };
-  auto rel_vel = [&](std::size_t i) {  // tank-frame velocity relative to the solid
-    const sph::Vec2 x{f.x[i], f.y[i]};
-    const sph::Vec2 d = sph::Vec2{f.vx[i], f.vy[i]} - m.velocity(rs, x);
-    sph::RigidState back;  // the inverse rotation
-    back.theta = -rs.theta;
-    return sph::Motion::rotate(back, d);
-  };
+  auto rel_vel = [&](std::size_t i) { return rp.rel_vel(i); };
   // 1: in the top plate, 1.25 dx below its top, moving down into it and sideways.
   put(0, {0.5, 0.275}, {0.3, -0.5});
   // 2: in the vertical plate under the junction: its nearest face (the top,
@@ -636,17 +651,9 @@ physics: {plate_no_penetration: true}
     if (prob.solids[k].plate) plates.push_back(k);
   REQUIRE(plates.size() == 2);  // the T's two plates; the tank's four wall slabs are not plates
   auto& f = solver.mutable_fluid();
-  auto put = [&](std::size_t i, sph::Vec2 X, sph::Vec2 v_rel) {
-    const sph::Vec2 x = m.to_world(rs, X);
-    const sph::Vec2 vw = m.velocity(rs, x), v = vw + sph::Motion::rotate(rs, v_rel);
-    f.x[i] = x.x; f.y[i] = x.y; f.vx[i] = v.x; f.vy[i] = v.y;
-  };
-  auto rel_vel = [&](std::size_t i) {
-    const sph::Vec2 d = sph::Vec2{f.vx[i], f.vy[i]} - m.velocity(rs, {f.x[i], f.y[i]});
-    sph::RigidState back;
-    back.theta = -rs.theta;
-    return sph::Motion::rotate(back, d);
-  };
+  const RolledParticles rp{m, rs, f};
+  auto put = [&](std::size_t i, sph::Vec2 X, sph::Vec2 v_rel) { rp.put(i, X, v_rel); };
+  auto rel_vel = [&](std::size_t i) { return rp.rel_vel(i); };
   // 0: just under the top plate's top face (0.1 dx), moving down into it and sideways.
   put(0, {0.5, 0.298}, {0.3, -0.5});
   // 1: in the vertical plate under the junction, moving left: its top face is

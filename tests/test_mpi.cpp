@@ -111,6 +111,18 @@ void same_cases(const fs::path& a, const fs::path& b, const std::vector<std::str
     }
 }
 
+// `cmd` started in the background (a shell's exec, so the pid is the
+// launcher's), its output to `log`.
+pid_t start_job(const std::string& cmd, const fs::path& log) {
+  const pid_t job = ::fork();
+  if (job == 0) {
+    const std::string line = "exec " + cmd + " >" + log.string() + " 2>&1";
+    ::execl("/bin/sh", "sh", "-c", line.c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  return job;
+}
+
 // The pid of rank r of a job writing into `out`, 0 while there is none.
 pid_t rank_pid(int r, const fs::path& out) {
   for (const auto& e : fs::directory_iterator("/proc")) {
@@ -196,12 +208,7 @@ TEST_CASE("mpi: a rank killed mid-study, the command rerun: identical final outp
               .code == 0);
   const fs::path out = tmp / "killed";
   const std::string cmd = mpirun(3) + fmt::format("{} study {} --quiet --out {}", SLOSH_BINARY, study.string(), out.string());
-  const pid_t job = ::fork();
-  if (job == 0) {
-    const std::string line = "exec " + cmd + " >" + (tmp / "kill.log").string() + " 2>&1";
-    ::execl("/bin/sh", "sh", "-c", line.c_str(), static_cast<char*>(nullptr));
-    ::_exit(127);
-  }
+  const pid_t job = start_job(cmd, tmp / "kill.log");
   // Kill rank 1 once the first case is finished and others are running.
   pid_t victim = 0;
   const auto t0 = std::chrono::steady_clock::now();
@@ -331,12 +338,7 @@ TEST_CASE("mpi: searches at once killed mid-way and rerun: the serial journal, n
               .code == 0);
   const fs::path out = tmp / "killed";
   const std::string cmd = mpirun(3) + fmt::format("{} optimize {} --quiet --out {}", SLOSH_BINARY, study.string(), out.string());
-  const pid_t job = ::fork();
-  if (job == 0) {
-    const std::string line = "exec " + cmd + " >" + (tmp / "kill.log").string() + " 2>&1";
-    ::execl("/bin/sh", "sh", "-c", line.c_str(), static_cast<char*>(nullptr));
-    ::_exit(127);
-  }
+  const pid_t job = start_job(cmd, tmp / "kill.log");
   // Kill rank 0, the owner, once the bare tank and some designs of the two
   // searches are journalled: they finished in whatever order they did.
   auto lines_in = [&](const fs::path& p) {

@@ -48,15 +48,9 @@ GuardReport guard_solids(const Problem& prob, const RigidFrame& fr, FluidParticl
       const Vec2 target[4] = {{b.lo.x + back, X.y}, {b.hi.x - back, X.y}, {X.x, b.lo.y + back}, {X.x, b.hi.y - back}};
       deepest = std::max(deepest, w.depth);
       const Vec2 x = fr.to_world(target[w.face]);
-      const Vec2 nw = fr.rotate(w.N);
-      const Vec2 vw = fr.velocity(x);
       f.x[i] = x.x;
       f.y[i] = x.y;
-      const double vn = (f.vx[i] - vw.x) * nw.x + (f.vy[i] - vw.y) * nw.y;
-      if (vn < 0) {
-        f.vx[i] -= vn * nw.x;
-        f.vy[i] -= vn * nw.y;
-      }
+      remove_inward_velocity(f.vx[i], f.vy[i], fr.rotate(w.N), fr.velocity(x));
       ++moved;
       break;
     }

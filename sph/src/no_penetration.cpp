@@ -24,14 +24,8 @@ std::size_t keep_out_of_plates(const Problem& prob, const std::vector<std::size_
     const Vec2 X = fr.to_tank({f.x[i], f.y[i]});
     for (const std::size_t k : plates) {
       if (!inside(prob.solids[k], X, 0.0)) continue;
-      const Vec2 nw = fr.rotate(way_out(prob.solids, k, X, eps).N);
-      const Vec2 vw = fr.velocity({f.x[i], f.y[i]});
-      const double vn = (f.vx[i] - vw.x) * nw.x + (f.vy[i] - vw.y) * nw.y;
-      if (vn < 0) {
-        f.vx[i] -= vn * nw.x;
-        f.vy[i] -= vn * nw.y;
-        ++corrected;
-      }
+      const Vec2 n = fr.rotate(way_out(prob.solids, k, X, eps).N);
+      if (remove_inward_velocity(f.vx[i], f.vy[i], n, fr.velocity({f.x[i], f.y[i]}))) ++corrected;
       break;
     }
   }

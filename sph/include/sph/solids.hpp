@@ -29,4 +29,15 @@ struct WayOut {
 // another solid lies `eps` outside it.
 WayOut way_out(const std::vector<SolidBox>& solids, std::size_t k, Vec2 X, double eps);
 
+// Removes the part of velocity (vx, vy) that goes into a solid whose
+// outward normal is n and whose surface moves at vw (inertial frame);
+// returns whether there was one. The tangential part is kept.
+inline bool remove_inward_velocity(double& vx, double& vy, Vec2 n, Vec2 vw) {
+  const double vn = (vx - vw.x) * n.x + (vy - vw.y) * n.y;
+  if (vn >= 0) return false;
+  vx -= vn * n.x;
+  vy -= vn * n.y;
+  return true;
+}
+
 }  // namespace sph
