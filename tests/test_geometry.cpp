@@ -499,6 +499,17 @@ output: {snapshot_every: 0, probe_every: 1.0e-3}
   CHECK_FALSE(issue);
 }
 
+// Case 10's plate drawn 4 spacings thick at dx = 0.012 in the resonant
+// tank: fluid pouring over its top is driven into it at about 1.1 s.
+const std::string kLeakingPlate = "[{type: vertical, x: 0.6, height: 0.18, thickness: 0.048}]";
+const std::string kLeakingPlateBase = R"(
+tank: {length: 1.2, height: 0.6}
+fluid: {depth: 0.18}
+time: {end: 2.0, dt: 9.0e-5}
+motion: {type: roll, amplitude_deg: 8, omega: 3.357}
+probes: [{name: P3, x: 1.2, y: 0.15}]
+)";
+
 // Fluid particles of a rolled tank set and read in the tank frame, for the
 // tests of what the guard and the no-penetration condition do to them.
 struct RolledParticles {
@@ -583,14 +594,7 @@ TEST_CASE("geometry: with the solid guard a run that leaked into a plate complet
           "[geometry][health][physics][slow]") {
   // Case 10's plate drawn 4 spacings thick at dx = 0.012: without the guard
   // fluid pouring over its top is driven into it at about 1.1 s.
-  const std::string base = R"(
-tank: {length: 1.2, height: 0.6}
-fluid: {depth: 0.18}
-time: {end: 2.0, dt: 9.0e-5}
-motion: {type: roll, amplitude_deg: 8, omega: 3.357}
-probes: [{name: P3, x: 1.2, y: 0.15}]
-)";
-  geometry::Scene sc = scene("[{type: vertical, x: 0.6, height: 0.18, thickness: 0.048}]", 0.012, base);
+  geometry::Scene sc = scene(kLeakingPlate, 0.012, kLeakingPlateBase);
   struct Outcome {
     std::vector<double> p3;  // every health check
     std::optional<sph::HealthIssue> issue;
@@ -695,15 +699,8 @@ TEST_CASE("geometry: the plate no-penetration condition keeps fluid out of a 4-l
   // thick at dx = 0.012, where fluid is driven into it at about 1.1 s
   // without the guard. With the condition and no guard it must complete,
   // with nothing put back and no mass lost.
-  const std::string base = R"(
-tank: {length: 1.2, height: 0.6}
-fluid: {depth: 0.18}
-time: {end: 2.0, dt: 9.0e-5}
-motion: {type: roll, amplitude_deg: 8, omega: 3.357}
-physics: {plate_no_penetration: true}
-health: {guard_solids: false}
-)";
-  geometry::Scene sc = scene("[{type: vertical, x: 0.6, height: 0.18, thickness: 0.048}]", 0.012, base);
+  geometry::Scene sc = scene(kLeakingPlate, 0.012,
+                             kLeakingPlateBase + "physics: {plate_no_penetration: true}\nhealth: {guard_solids: false}\n");
   sph::Solver solver(geometry::build_problem(sc));
   const double mass0 = solver.total_fluid_mass();
   std::optional<sph::HealthIssue> issue;

@@ -394,15 +394,8 @@ TEST_CASE("mpi: an optimization with replicas gives the same journal and best de
   CHECK(test_support::slurp(tmp / "serial" / "best.yaml") == test_support::slurp(tmp / "np3" / "best.yaml"));
   // The journals as sets of entries, without the times each took.
   auto entries = [](const fs::path& p) {
-    std::multiset<std::string> out;
-    std::istringstream in(test_support::slurp(p));
-    std::string line;
-    while (std::getline(in, line)) {
-      nlohmann::json j = nlohmann::json::parse(line);
-      for (const char* k : {"seconds", "finished", "started"}) j.erase(k);
-      out.insert(j.dump());
-    }
-    return out;
+    const auto lines = journal_lines(p);
+    return std::multiset<std::string>(lines.begin(), lines.end());
   };
   const auto a = entries(tmp / "serial" / "journal.jsonl"), b = entries(tmp / "np3" / "journal.jsonl");
   CHECK(a.size() >= 4);
