@@ -29,18 +29,20 @@ namespace {
 using json = nlohmann::json;
 
 int g_rank = 0, g_size = 1;
-bool g_initialised = false, g_finalised = false;
+[[maybe_unused]] bool g_initialised = false;  // set and read only with MPI
+bool g_finalised = false;
 
-json to_json(const Job& j) {
+// The job and result messages (MPI only; a build without it has no workers).
+[[maybe_unused]] json to_json(const Job& j) {
   return {{"scene_document", j.scene_document}, {"base_dir", j.base_dir}, {"out", j.out},
           {"scene_hash", j.scene_hash}, {"threads", j.threads}, {"snapshots", j.snapshots},
           {"snapshot_at", j.snapshot_at}};
 }
-json to_json(const JobResult& r) {
+[[maybe_unused]] json to_json(const JobResult& r) {
   return {{"status", r.status}, {"diagnosis", r.diagnosis}, {"error", r.error}, {"wall_seconds", r.wall_seconds},
           {"rank", r.rank}};
 }
-JobResult result_of(const json& j) {
+[[maybe_unused]] JobResult result_of(const json& j) {
   JobResult r;
   r.status = j.at("status").get<std::string>();
   r.diagnosis = j.at("diagnosis").get<std::string>();
@@ -58,7 +60,7 @@ std::string one_line(std::string s) {
 
 // A job sent to this rank: the scene parsed from its document, checked
 // against the hash rank 0 resolved it to, run into its folder.
-JobResult run_here(const Job& job) {
+[[maybe_unused]] JobResult run_here(const Job& job) {
   geometry::Scene scene;
   try {
     scene = geometry::parse_scene(YAML::Load(job.scene_document), job.base_dir);
