@@ -208,6 +208,11 @@ sph::Problem build_problem(const Scene& s) {
   return p;
 }
 
+double planned_particle_steps(const Scene& s) {
+  const sph::Problem p = build_problem(s);
+  return static_cast<double>(p.fluid.size() + p.wall.size()) * s.time.end / planned_dt(s);
+}
+
 std::vector<std::string> body_kinds(const sph::Problem& p) {
   std::vector<std::string> k;
   for (const auto& name : p.body_names) k.push_back(name == "tank" ? "wall" : "baffle");

@@ -5,7 +5,6 @@
 // replays to where it stopped.
 #include <algorithm>
 #include <functional>
-#include <tuple>
 #include <cmath>
 #include <map>
 #include <memory>
@@ -340,18 +339,18 @@ json run_tradeoff(const OptimizationStudy& st, const StudyRunOptions& opt) {
     // The designs met, by space and in each space's order (the order of a
     // serial search, also when the spaces are searched at once), as keys
     // until the search's journal order is final.
-    std::vector<std::tuple<int, int, std::string>> met;
+    std::vector<std::pair<int, std::string>> met;  // space, key
     if (!spaces.empty())
       bs.outcome = search(spaces, st.context, c, ev, st.optimizer, [&](const SearchProgress& p) {
         if (p.result->record->status == Status::ok)
-          met.emplace_back(p.space, static_cast<int>(met.size()), p.result->record->key);
+          met.emplace_back(p.space, p.result->record->key);
         SearchProgress q = p;
         q.runs += runs_before;
         q.budget = tr.budget;
         log_progress(tr, ev, q);
       });
-    std::stable_sort(met.begin(), met.end(), [](const auto& a, const auto& b) { return std::get<0>(a) < std::get<0>(b); });
-    for (const auto& m : met) bs.history.push_back(ev.journal().find(std::get<2>(m))->n);
+    std::stable_sort(met.begin(), met.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    for (const auto& [space, key] : met) bs.history.push_back(ev.journal().find(key)->n);
     if (!spaces.empty()) tr.best = bs.outcome.best;  // the progress's pointer may name another entry after the reorder
     for (const auto& s : bs.outcome.stops) tr.log(fmt::format("search under {}: {}", b.label, s));
     runs_before += bs.outcome.runs;

@@ -16,6 +16,11 @@ namespace geometry {
 // checked first (check_layout).
 sph::Problem build_problem(const Scene& scene);
 
+// What a run of the scene costs: the built problem's particles (fluid and
+// dummies) times its planned steps (time.end / planned_dt). The farm's
+// costliest-first order (studies/cluster.hpp) sorts by it.
+double planned_particle_steps(const Scene& scene);
+
 // Kind of each body of a built problem: "wall" for the tank, "baffle" otherwise.
 std::vector<std::string> body_kinds(const sph::Problem& problem);
 

@@ -59,7 +59,9 @@ JobResult run_job_here(const geometry::Scene& scene, const RunOptions& ro, int t
 // (local(k) on a thread of this process) and every other rank. start(k) is
 // called on the main thread just before job k goes out (false: skip it);
 // done(k, result) on the main thread as each finishes, in completion order.
-// The first error stops dispatching; the jobs already out are waited for.
+// A job that throws (result.error) stops dispatching: the jobs already out
+// are waited for (done is called for those that finish), then farm throws
+// std::runtime_error with the first error.
 // Inside concurrently() farm may be called from any of its tasks: each
 // call's jobs join the one queue (calls in the order they came), and the
 // call returns when its own jobs are done.

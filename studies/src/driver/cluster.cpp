@@ -190,7 +190,7 @@ struct Batch {
   const std::function<JobResult(std::size_t)>* local = nullptr;
   const std::function<void(std::size_t, const JobResult&)>* done = nullptr;
   int outstanding = 0;   // jobs out at a slot
-  bool failed = false;   // a job threw: dispatch no more
+  std::optional<std::string> error;  // the first job that threw: dispatch no more
   bool complete = false; // set under the pump's mutex
 };
 
@@ -296,7 +296,7 @@ class Pump {
   std::optional<Slot> next() {
     for (std::size_t q = 0; q < batches_.size();) {
       Batch* b = batches_[q];
-      while (!b->failed && !b->queue.empty()) {
+      while (!b->error && !b->queue.empty()) {
         const std::size_t k = b->queue.front();
         b->queue.pop_front();
         if ((*b->start)(k)) {
@@ -311,15 +311,17 @@ class Pump {
   }
   void finish(const Slot& j, const JobResult& r) {
     Batch* b = j.first;
-    if (!r.error.empty()) b->failed = true;
-    (*b->done)(j.second, r);
+    if (r.error.empty())
+      (*b->done)(j.second, r);
+    else if (!b->error)
+      b->error = r.error;
     --b->outstanding;
     settle(b);
   }
   // A batch with nothing left to send and nothing out is complete: its
   // waiter is woken and it leaves the list. True when it left.
   bool settle(Batch* b) {
-    if (b->outstanding > 0 || (!b->failed && !b->queue.empty())) return false;
+    if (b->outstanding > 0 || (!b->error && !b->queue.empty())) return false;
     {
       std::lock_guard<std::mutex> g(mu_);
       b->complete = true;
@@ -380,11 +382,12 @@ void farm(const std::vector<Job>& jobs, const std::vector<std::size_t>& order,
     // beside the other tasks' batches.
     g_pump->submit(&b);
     g_pump->wait(&b);
-    return;
+  } else {
+    Pump pump;
+    pump.submit(&b);
+    pump.run_until([&] { return b.complete; });
   }
-  Pump pump;
-  pump.submit(&b);
-  pump.run_until([&] { return b.complete; });
+  if (b.error) throw std::runtime_error(*b.error);
 }
 
 void concurrently(const std::vector<std::function<void()>>& tasks) {

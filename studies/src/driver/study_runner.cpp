@@ -386,9 +386,7 @@ ResolvedCases resolve_cases(const Study& st, const StudyRunOptions& opt) {
     try {
       rc.scenes[i] = load_study_case(st, st.case_names[i], opt.overrides);
       if (rc.selected[i]) {
-        const sph::Problem p = geometry::build_problem(rc.scenes[i]);
-        const geometry::Scene& sc = rc.scenes[i];
-        rc.cost[i] = static_cast<double>(p.fluid.size() + p.wall.size()) * sc.time.end / geometry::planned_dt(sc);
+        rc.cost[i] = geometry::planned_particle_steps(rc.scenes[i]);
         if (cluster::farming()) {
           YAML::Node doc = case_document(st, st.case_names[i]);
           geometry::apply_overrides(doc, opt.overrides);
@@ -582,7 +580,6 @@ class CaseRunner {
     std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
       return rc_.cost[rc_.order[to_run[a]]] > rc_.cost[rc_.order[to_run[b]]];
     });
-    std::optional<std::string> failure;
     cluster::farm(
         jobs, order, [&](std::size_t q) { return begin_case(to_run[q]); },
         [&](std::size_t q) {
@@ -592,14 +589,9 @@ class CaseRunner {
           return cluster::run_job_here(rc_.scenes[rc_.order[to_run[q]]], ro, threads);
         },
         [&](std::size_t q, const cluster::JobResult& res) {
-          if (!res.error.empty()) {
-            if (!failure) failure = res.error;
-            return;
-          }
           end_case(to_run[q], res.status == "completed" ? RunStatus::completed : RunStatus::unstable, res.diagnosis,
                    res.wall_seconds, fmt::format(" on rank {}", res.rank));
         });
-    if (failure) throw std::runtime_error(*failure);
   }
 
   // Run the case at position k into its folder, unless another

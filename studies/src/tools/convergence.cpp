@@ -355,14 +355,11 @@ json run_convergence(const SceneLoader& load, const ConvergenceOptions& opt) {
     std::vector<double> cost;
     for (const std::size_t k : todo) {
       jobs.push_back({opt.document(extras[k]), opt.base_dir, dirs[k].string(), scene_hash(scenes[k]), threads, true, {}});
-      const sph::Problem p = geometry::build_problem(scenes[k]);
-      cost.push_back(static_cast<double>(p.fluid.size() + p.wall.size()) * scenes[k].time.end /
-                     geometry::planned_dt(scenes[k]));
+      cost.push_back(geometry::planned_particle_steps(scenes[k]));
     }
     std::vector<std::size_t> order(todo.size());
     for (std::size_t q = 0; q < order.size(); ++q) order[q] = q;
     std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return cost[a] > cost[b]; });
-    std::optional<std::string> failure;
     cluster::farm(
         jobs, order,
         [&](std::size_t q) {
@@ -376,14 +373,9 @@ json run_convergence(const SceneLoader& load, const ConvergenceOptions& opt) {
           return cluster::run_job_here(scenes[todo[q]], ro, threads);
         },
         [&](std::size_t q, const cluster::JobResult& res) {
-          if (!res.error.empty()) {
-            if (!failure) failure = res.error;
-            return;
-          }
           std::fprintf(stderr, "convergence: dx = %g: %s on rank %d in %.1f s\n", scenes[todo[q]].dx,
                        res.status.c_str(), res.rank, res.wall_seconds);
         });
-    if (failure) throw std::runtime_error(*failure);
   } else {
     for (const std::size_t k : todo) {
       std::fprintf(stderr, "convergence: dx = %g%s: running\n", scenes[k].dx, runs[k].second ? " (adaptive)" : "");
