@@ -510,6 +510,17 @@ motion: {type: roll, amplitude_deg: 8, omega: 3.357}
 probes: [{name: P3, x: 1.2, y: 0.15}]
 )";
 
+// A T (vertical 0.57-0.63 x 0-0.24, top 0.45-0.75 x 0.24-0.30) at dx 0.02
+// in the resonant tank, for the tests of what the guard and the
+// no-penetration condition do to particles put inside it.
+const std::string kRolledT = "[{type: T, x: 0.6, height: 0.3, top_width: 0.3, thickness: 0.06}]";
+const std::string kRolledTBase = R"(
+tank: {length: 1.2, height: 0.6}
+fluid: {depth: 0.18}
+time: {end: 1.0, dt: 1.6e-4}
+motion: {type: roll, amplitude_deg: 8, omega: 3.357}
+)";
+
 // Fluid particles of a rolled tank set and read in the tank frame, for the
 // tests of what the guard and the no-penetration condition do to them.
 struct RolledParticles {
@@ -535,15 +546,8 @@ struct RolledParticles {
 };
 
 TEST_CASE("geometry: the solid guard puts fluid found inside a plate back at the leak depth", "[geometry][health]") {
-  // A T (vertical 0.57-0.63 x 0-0.24, top 0.45-0.75 x 0.24-0.30) in a rolled
-  // tank, so that the guard must work in the tank frame.
-  const std::string base = R"(
-tank: {length: 1.2, height: 0.6}
-fluid: {depth: 0.18}
-time: {end: 1.0, dt: 1.6e-4}
-motion: {type: roll, amplitude_deg: 8, omega: 3.357}
-)";
-  geometry::Scene sc = scene("[{type: T, x: 0.6, height: 0.3, top_width: 0.3, thickness: 0.06}]", 0.02, base);
+  // The T in the rolled tank, so that the guard must work in the tank frame.
+  geometry::Scene sc = scene(kRolledT, 0.02, kRolledTBase);
   sph::Solver solver(geometry::build_problem(sc));
   while (solver.time() < 0.3) solver.step();
   const sph::Motion& m = *solver.problem().motion;
@@ -636,14 +640,7 @@ TEST_CASE("geometry: with the solid guard a run that leaked into a plate complet
 TEST_CASE("geometry: the plate no-penetration condition removes only a velocity into a plate", "[geometry][health]") {
   // The T of the guard test in the same rolled tank; the condition is called
   // directly on particles put where it must and must not act.
-  const std::string base = R"(
-tank: {length: 1.2, height: 0.6}
-fluid: {depth: 0.18}
-time: {end: 1.0, dt: 1.6e-4}
-motion: {type: roll, amplitude_deg: 8, omega: 3.357}
-physics: {plate_no_penetration: true}
-)";
-  geometry::Scene sc = scene("[{type: T, x: 0.6, height: 0.3, top_width: 0.3, thickness: 0.06}]", 0.02, base);
+  geometry::Scene sc = scene(kRolledT, 0.02, kRolledTBase + "physics: {plate_no_penetration: true}\n");
   sph::Solver solver(geometry::build_problem(sc));
   while (solver.time() < 0.3) solver.step();
   const sph::Problem& prob = solver.problem();
