@@ -38,6 +38,11 @@ else()
 endif()
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+# No fused multiply-add contraction (GCC contracts by default in C++ wherever
+# the target has FMA: the AVX-512 gather, a SLOSH_NATIVE build): a*b+c fused
+# rounds once instead of twice, so results would depend on the CPU and the
+# build. With this, every path and build gives the same bits.
+add_compile_options(-ffp-contract=off)
 if(SLOSH_SANITIZE)
   # Undefined behaviour stops the program (a test fails) instead of a line in its output.
   # Not vptr (the dynamic type of polymorphic objects): a third of the test

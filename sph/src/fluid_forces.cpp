@@ -123,6 +123,7 @@ double compute_interactions(const CellGrid& grid, const ParticleSort& sorted, co
   const GaussianKernel::Table F_of = kernel.F_view();
   const PairSide fluid_side{f.vxs.data(), f.vys.data(), f.rhos.data(), f.irho.data(), f.prho.data(), f.c.data()};
   const PairSide wall_side{wl.vx.data(), wl.vy.data(), wl.rho.data(), wl.irho.data(), wl.prho.data(), wl.c.data()};
+  const FaceTest faces{wl.nx.data(), wl.ny.data(), wl.reach.data()};  // dummy_faces, in gather's form
   double amax = 0;
   const auto threads = static_cast<std::size_t>(std::max(1, omp_get_max_threads()));
   if (scratch.size() < threads) scratch.resize(threads);
@@ -146,11 +147,8 @@ double compute_interactions(const CellGrid& grid, const ParticleSort& sorted, co
       const double xi = f.x[i], yi = f.y[i], vxi = f.vxs[i], vyi = f.vys[i];
       const double rhoi = f.rhos[i], ci = f.c[i], irhoi = f.irho[i], prhoi = f.prho[i];
       const double prhoi_wall = wall_pair_prho(prhoi, ph.wall_tension);
-      const std::size_t nf = gather(fs, fstart, f.x, f.y, st, xi, yi, s2,
-                                    [](std::uint32_t, double, double) { return true; });
-      const std::size_t nw = gather(ws, wstart, wl.x, wl.y, st, xi, yi, s2, [&](std::uint32_t j, double dx, double dy) {
-        return dummy_faces(wl, j, dx, dy);
-      });
+      const std::size_t nf = gather(fs, fstart, f.x, f.y, st, xi, yi, s2);
+      const std::size_t nw = gather(ws, wstart, wl.x, wl.y, st, xi, yi, s2, faces);
       // Pair terms first, in a loop with no reduction so that it runs on SIMD
       // lanes (and with no branch: the viscous term is selected, not jumped
       // over), then the sums in neighbour order, exactly as a sequential loop

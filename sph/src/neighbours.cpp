@@ -3,7 +3,12 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#if defined(__x86_64__) && defined(__GNUC__)
+#include <immintrin.h>
+#define SLOSH_GATHER_AVX512 1
+#endif
 
 namespace sph {
 
@@ -157,6 +162,98 @@ void ParticleSort::sort(const CellGrid& grid, FluidParticles& f, WallParticles& 
     auto [a, perm] = arrays[static_cast<std::size_t>(k)];
     permute(*a, *perm, permute_scratch_[static_cast<std::size_t>(omp_get_thread_num())]);
   }
+}
+
+namespace {
+
+template <bool kFaces>
+std::size_t gather_scalar(NeighbourScratch& s, const std::uint32_t* start, const double* x, const double* y,
+                          const Stencil& st, double xi, double yi, double s2, FaceTest f) {
+  std::size_t n = 0;
+  for (int r = 0; r < st.rows; ++r) {
+    for (std::uint32_t j = start[st.b[r]], e = start[st.e[r]]; j < e; ++j) {
+      const double dx = xi - x[j], dy = yi - y[j];
+      const double r2 = dx * dx + dy * dy;
+      s.idx[n] = j;
+      s.dx[n] = dx;
+      s.dy[n] = dy;
+      s.r2[n] = r2;
+      bool keep = r2 < s2;
+      if constexpr (kFaces) keep &= dx * f.nx[j] + dy * f.ny[j] > -f.reach[j];
+      n += static_cast<std::size_t>(keep);
+    }
+  }
+  return n;
+}
+
+#ifdef SLOSH_GATHER_AVX512
+// Eight candidates per iteration: the same sub, mul and add as the scalar
+// loop (this file is built without FMA contraction, -std=c++20), a mask of
+// those inside the support (and in front of their dummy's face), and the
+// kept lanes packed to the front of a register and stored whole. The packing
+// is done in registers rather than by a masked compress store to memory,
+// which AMD's Zen 4 runs in microcode; the whole-register stores write up to
+// 7 slots past the count, which the scratch has room for.
+__attribute__((target("avx512f,avx512vl"))) std::size_t gather_avx512(NeighbourScratch& s, const std::uint32_t* start,
+                                                                         const double* x, const double* y,
+                                                                         const Stencil& st, double xi, double yi,
+                                                                         double s2, FaceTest f) {
+  const __m512d vxi = _mm512_set1_pd(xi), vyi = _mm512_set1_pd(yi), vs2 = _mm512_set1_pd(s2);
+  const __m512d zero = _mm512_setzero_pd();
+  const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+  std::uint32_t* idx = s.idx.data();
+  double *odx = s.dx.data(), *ody = s.dy.data(), *or2 = s.r2.data();
+  std::size_t n = 0;
+  for (int r = 0; r < st.rows; ++r) {
+    const std::uint32_t e = start[st.e[r]];
+    for (std::uint32_t j = start[st.b[r]]; j < e; j += 8) {
+      const std::uint32_t left = e - j;
+      const __mmask8 live = left >= 8 ? __mmask8(0xFF) : static_cast<__mmask8>((1u << left) - 1u);
+      const __m512d dx = _mm512_sub_pd(vxi, _mm512_maskz_loadu_pd(live, x + j));
+      const __m512d dy = _mm512_sub_pd(vyi, _mm512_maskz_loadu_pd(live, y + j));
+      const __m512d r2 = _mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy));
+      __mmask8 keep = _mm512_mask_cmp_pd_mask(live, r2, vs2, _CMP_LT_OQ);
+      if (f.nx) {
+        const __m512d along = _mm512_add_pd(_mm512_mul_pd(dx, _mm512_maskz_loadu_pd(live, f.nx + j)),
+                                            _mm512_mul_pd(dy, _mm512_maskz_loadu_pd(live, f.ny + j)));
+        const __m512d back = _mm512_sub_pd(zero, _mm512_maskz_loadu_pd(live, f.reach + j));
+        keep = _mm512_mask_cmp_pd_mask(keep, along, back, _CMP_GT_OQ);
+      }
+      const __m256i J = _mm256_add_epi32(_mm256_set1_epi32(static_cast<int>(j)), lane);
+      _mm256_storeu_si256(reinterpret_cast<__m256i*>(idx + n), _mm256_maskz_compress_epi32(keep, J));
+      _mm512_storeu_pd(odx + n, _mm512_maskz_compress_pd(keep, dx));
+      _mm512_storeu_pd(ody + n, _mm512_maskz_compress_pd(keep, dy));
+      _mm512_storeu_pd(or2 + n, _mm512_maskz_compress_pd(keep, r2));
+      n += static_cast<std::size_t>(__builtin_popcount(keep));
+    }
+  }
+  return n;
+}
+
+bool cpu_has_avx512() { return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl"); }
+#else
+bool cpu_has_avx512() { return false; }
+#endif
+
+std::atomic<bool> g_vector_gather{cpu_has_avx512()};
+
+}  // namespace
+
+bool vector_gather_available() { return cpu_has_avx512(); }
+void set_vector_gather(bool on) { g_vector_gather = on && cpu_has_avx512(); }
+
+std::size_t gather(NeighbourScratch& s, const std::vector<std::uint32_t>& start, const std::vector<double>& x,
+                   const std::vector<double>& y, const Stencil& st, double xi, double yi, double s2, FaceTest faces) {
+  std::size_t cand = 0;
+  for (int r = 0; r < st.rows; ++r) cand += start[st.e[r]] - start[st.b[r]];
+  // + 8: the vector path's whole-register stores run up to 7 slots past the count.
+  if (s.idx.size() < cand + 8) s.resize(2 * cand + 8);
+#ifdef SLOSH_GATHER_AVX512
+  if (g_vector_gather.load(std::memory_order_relaxed))
+    return gather_avx512(s, start.data(), x.data(), y.data(), st, xi, yi, s2, faces);
+#endif
+  return faces.nx ? gather_scalar<true>(s, start.data(), x.data(), y.data(), st, xi, yi, s2, faces)
+                  : gather_scalar<false>(s, start.data(), x.data(), y.data(), st, xi, yi, s2, faces);
 }
 
 void NeighbourScratch::resize(std::size_t n) {

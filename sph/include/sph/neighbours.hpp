@@ -138,31 +138,30 @@ struct NeighbourScratch {
   void resize(std::size_t n);
 };
 
+// The dummy particles' face test of a gather (walls.hpp, dummy_faces): keep a
+// dummy j only when dx nx_j + dy ny_j > -reach_j. Null arrays: keep all.
+struct FaceTest {
+  const double* nx = nullptr;
+  const double* ny = nullptr;
+  const double* reach = nullptr;
+};
+
 // Collect the particles of a stencil's cells that lie within the support of
-// (xi, yi) and that `keep(j, dx, dy)` accepts, in storage order, with their
-// offsets. Branch-free: every candidate is written and the count advances only
-// for the kept ones.
-template <class Keep>
-inline std::size_t gather(NeighbourScratch& s, const std::vector<std::uint32_t>& start,
-                          const std::vector<double>& x, const std::vector<double>& y, const Stencil& st,
-                          double xi, double yi, double s2, Keep keep) {
-  std::size_t cand = 0;
-  for (int r = 0; r < st.rows; ++r) cand += start[st.e[r]] - start[st.b[r]];
-  if (s.idx.size() < cand) s.resize(2 * cand);
-  std::size_t n = 0;
-  for (int r = 0; r < st.rows; ++r) {
-    for (std::uint32_t j = start[st.b[r]], e = start[st.e[r]]; j < e; ++j) {
-      const double dx = xi - x[j], dy = yi - y[j];
-      const double r2 = dx * dx + dy * dy;
-      s.idx[n] = j;
-      s.dx[n] = dx;
-      s.dy[n] = dy;
-      s.r2[n] = r2;
-      n += static_cast<std::size_t>((r2 < s2) & keep(j, dx, dy));
-    }
-  }
-  return n;
-}
+// (xi, yi) and pass `faces`, in storage order, with their offsets (dx, dy =
+// (xi, yi) - x_j) and squared distances; returns their count. Branch-free:
+// every candidate is tested and only the count depends on the outcome. Where
+// the CPU has AVX-512 the candidates go eight at a time through a compress
+// store (neighbours.cpp); the arithmetic is the same (sub, mul, add; no FMA),
+// so both paths give the same neighbours, bit for bit, in the same order.
+std::size_t gather(NeighbourScratch& s, const std::vector<std::uint32_t>& start, const std::vector<double>& x,
+                   const std::vector<double>& y, const Stencil& st, double xi, double yi, double s2,
+                   FaceTest faces = {});
+
+// Which path gather() takes: the vector one only where the CPU has AVX-512
+// (F and VL) and it is not switched off (set_vector_gather(false), for the
+// test that compares the two).
+bool vector_gather_available();
+void set_vector_gather(bool on);
 
 // Call fn(j, dx, dy, r2) for every particle j of a set in row r of a stencil
 // within the support of (px, py), in storage order; dx, dy = p - x_j. For
