@@ -38,8 +38,9 @@ struct DensityDiffusion {
 // The pair terms of continuity and momentum (eqs. 8-10) of particle i with
 // the neighbours gathered in s, one independent evaluation per lane; the
 // caller adds them up in neighbour order. Built for AVX2 too where the CPU has
-// it (without FMA: contracting a*b+c would change the result's bits, and the
-// same scene must give the same numbers on any machine of this build).
+// it, and for AVX-512's eight lanes (without FMA, -ffp-contract=off:
+// contracting a*b+c would change the result's bits, and the same scene must
+// give the same numbers on any machine of this build).
 struct PairSelf {
   double vx, vy, rho, c, irho, prho;
 };
@@ -50,7 +51,7 @@ struct PairConst {
 };
 
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(SLOSH_NO_CLONES)
-#define SLOSH_SIMD_CLONES __attribute__((target_clones("avx2", "default")))
+#define SLOSH_SIMD_CLONES __attribute__((target_clones("avx512f", "avx2", "default")))
 #else
 #define SLOSH_SIMD_CLONES
 #endif
@@ -123,6 +124,9 @@ double compute_interactions(const CellGrid& grid, const ParticleSort& sorted, co
   const GaussianKernel::Table F_of = kernel.F_view();
   const PairSide fluid_side{f.vxs.data(), f.vys.data(), f.rhos.data(), f.irho.data(), f.prho.data(), f.c.data()};
   const PairSide wall_side{wl.vx.data(), wl.vy.data(), wl.rho.data(), wl.irho.data(), wl.prho.data(), wl.c.data()};
+  // The paper's model has no density diffusion (delta = 0): its pair term and
+  // sum are then not evaluated at all.
+  const bool diffuse = ph.delta != 0.0;
   const FaceTest faces{wl.nx.data(), wl.ny.data(), wl.reach.data()};  // dummy_faces, in gather's form
   double amax = 0;
   const auto threads = static_cast<std::size_t>(std::max(1, omp_get_max_threads()));
@@ -153,21 +157,23 @@ double compute_interactions(const CellGrid& grid, const ParticleSort& sorted, co
       // lanes (and with no branch: the viscous term is selected, not jumped
       // over), then the sums in neighbour order, exactly as a sequential loop
       // would add them: the result does not depend on the vector width.
-      pair_terms(F_of, fluid_side, true, fs, nf, {vxi, vyi, rhoi, ci, irhoi, prhoi}, {mf, viscosity, diffusion});
+      pair_terms(F_of, fluid_side, diffuse, fs, nf, {vxi, vyi, rhoi, ci, irhoi, prhoi}, {mf, viscosity, diffusion});
       pair_terms(F_of, wall_side, false, ws, nw, {vxi, vyi, rhoi, ci, irhoi, prhoi_wall}, {mw, viscosity, diffusion});
       double sdrho = 0, sdrhow = 0, sdiff = 0, sax = 0, say = 0;
       for (std::size_t k = 0; k < nf; ++k) {
         sdrho += fs.t_rho[k];
-        sdiff -= fs.t_diff[k];
         sax -= fs.t_ax[k];
         say -= fs.t_ay[k];
       }
+      if (diffuse)
+        for (std::size_t k = 0; k < nf; ++k) sdiff -= fs.t_diff[k];
       for (std::size_t k = 0; k < nw; ++k) {
         sdrhow += ws.t_rho[k];
         sax -= ws.t_ax[k];
         say -= ws.t_ay[k];
       }
-      f.drho[i] = rhoi * (mf * sdrho + mw * sdrhow) + diffusion.rate(mf, sdiff);
+      f.drho[i] = rhoi * (mf * sdrho + mw * sdrhow);
+      if (diffuse) f.drho[i] += diffusion.rate(mf, sdiff);
       f.ax[i] = sax;
       f.ay[i] = say - g;
       amax = std::max(amax, sax * sax + (say - g) * (say - g));
