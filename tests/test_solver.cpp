@@ -40,7 +40,12 @@ double mean(const std::vector<double>& v) {
 
 TEST_CASE("solver: a tank at rest settles to hydrostatic pressure", "[solver][physics][slow]") {
   const double D = 0.18;  // 30% filling
+  // At the paper's CFL number 0.2 and at 0.3, the larger step the search
+  // fidelity and the time-to-solution benchmark use (docs/performance.md).
+  const double cfl = GENERATE(0.2, 0.3);
   geometry::Scene s = coarse_scene(D, 0.015);
+  s.time.cfl = cfl;
+  s.time.dt = 0.9 * cfl * s.physics.h_factor * s.dx / s.physics.c0;
   s.probes = {{"B1", 0.3, 0.0}, {"B2", 0.6, 0.0}, {"B3", 0.9, 0.0}};
   sph::Solver solver(geometry::build_problem(s));
   std::vector<double> late;
@@ -50,7 +55,7 @@ TEST_CASE("solver: a tank at rest settles to hydrostatic pressure", "[solver][ph
       for (double p : sph::probe_pressures(solver.state())) late.push_back(p);
   }
   const double expected = s.physics.rho0 * s.physics.g * D;
-  INFO("mean bottom pressure " << mean(late) << " Pa, rho g D = " << expected << " Pa");
+  INFO("cfl " << cfl << ": mean bottom pressure " << mean(late) << " Pa, rho g D = " << expected << " Pa");
   CHECK(std::abs(mean(late) - expected) < 0.02 * expected);
   CHECK_FALSE(solver.check_health().has_value());
   // no particle outside the tank
@@ -65,7 +70,10 @@ TEST_CASE("solver: a tank at rest settles to hydrostatic pressure", "[solver][ph
   const auto cols = sph::load_columns(solver.problem());
   const auto loads = sph::loads(solver.state());
   for (std::size_t k = 0; k < cols.size(); ++k)
-    if (cols[k] == "bottom") CHECK(loads[k] == Approx(expected * s.tank.length).epsilon(0.03));
+    if (cols[k] == "bottom") {
+      INFO("cfl " << cfl << ": bottom load " << loads[k] << " N/m, weight " << expected * s.tank.length << " N/m");
+      CHECK(loads[k] == Approx(expected * s.tank.length).epsilon(0.03));
+    }
 }
 
 TEST_CASE("solver: fluid mass is conserved and no particle leaves a rolling tank", "[solver][physics][slow]") {

@@ -70,12 +70,16 @@ TEST_CASE("theory: linear roll pressure at rest, quasi-static and at resonance",
 // below resonance are in the docs.
 TEST_CASE("theory: off resonance the solver's P3 follows linear potential flow", "[theory][physics][slow]") {
   struct Case { double theta, omega; int periods; };
+  // At the paper's step (1.6e-4 s: Courant 0.16) and at 2.9e-4 s, just inside the CFL 0.3 limit (Courant 0.29),
+  // the larger step the search fidelity uses (docs/performance.md).
+  const double dt = GENERATE(1.6e-4, 2.9e-4);
   for (const Case c : {Case{4.0, 5.0, 3}, Case{8.0, 5.0, 3}}) {
     const double T = 2 * std::numbers::pi / c.omega;
     geometry::Scene s;
     s.fluid.depth = 0.18;
     s.dx = 0.02;
-    s.time.dt = 1.6e-4;
+    s.time.dt = dt;
+    s.time.cfl = 0.3;
     s.time.end = c.periods * T + 0.01;
     s.motion.type = geometry::MotionKind::roll;
     s.motion.amplitude_deg = c.theta;
@@ -88,12 +92,12 @@ TEST_CASE("theory: off resonance the solver's P3 follows linear potential flow",
     REQUIRE(run.status == studies::RunStatus::completed);
     const auto* p = run.probes.column("P3");
     REQUIRE(p != nullptr);
-    const double dt = run.probes.t[1] - run.probes.t[0];
-    const auto sph = studies::period_maxima(run.probes.t, studies::lowpass(*p, dt, 10.0), T);
+    const double dts = run.probes.t[1] - run.probes.t[0];
+    const auto sph = studies::period_maxima(run.probes.t, studies::lowpass(*p, dts, 10.0), T);
     const auto lin = studies::linear_roll(table2(c.theta, c.omega, s.time.end), p3());
     REQUIRE(sph.size() == static_cast<std::size_t>(c.periods));
     REQUIRE(lin.probes[0].period_max.size() == sph.size());
-    INFO("theta0 " << c.theta << " omega " << c.omega << ": SPH " << mean(sph) << " Pa, linear theory "
+    INFO("dt " << dt << " theta0 " << c.theta << " omega " << c.omega << ": SPH " << mean(sph) << " Pa, linear theory "
                    << mean(lin.probes[0].period_max) << " Pa");
     CHECK(mean(sph) == Approx(mean(lin.probes[0].period_max)).epsilon(0.10));
   }
