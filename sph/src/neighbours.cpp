@@ -120,37 +120,51 @@ CellGrid covering_grid(const Problem& prob, double support) {
                   kCellsPerSupport);
 }
 
-// Cell of every particle of a set into cells_; points outside the grid go to
+// Cell of every particle of a set into `cells`; points outside the grid go to
 // the extra bucket ncells.
-void ParticleSort::bin(const CellGrid& grid, const std::vector<double>& x, const std::vector<double>& y) {
+void ParticleSort::bin(const CellGrid& grid, const std::vector<double>& x, const std::vector<double>& y,
+                       std::vector<int>& cells) {
   const int nc = grid.ncells();
   const std::size_t n = x.size();
-  cells_.resize(n);
+  cells.resize(n);
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
     const int c = grid.cell_of(x[i], y[i]);
-    cells_[i] = c < 0 ? nc : c;
+    cells[i] = c < 0 ? nc : c;
   }
 }
 
 void ParticleSort::sort(const CellGrid& grid, FluidParticles& f, WallParticles& w, bool walls_moved) {
   const int nc = grid.ncells();
-  bin(grid, f.x, f.y);
-  fluid_.sort(cells_, f.id, nc + 1);
+  // The fluid and the wall sets are binned and counting-sorted at the same
+  // time, one set per thread: each counting sort is serial, and one after the
+  // other they were the part of a step two threads did not share (the
+  // neighbour phase: 7% of a step at 1 thread, 13% at 2). The order each sort
+  // gives depends on its set alone.
+#pragma omp parallel sections if (walls_moved)
+  {
+#pragma omp section
+    {
+      bin(grid, f.x, f.y, cells_);
+      fluid_.sort(cells_, f.id, nc + 1);
+      permute(f.id, fluid_.perm(), uscratch_);
+    }
+#pragma omp section
+    if (walls_moved) {
+      bin(grid, w.x, w.y, wall_cells_);
+      wall_.sort(wall_cells_, w.id, nc + 1);
+      permute(w.id, wall_.perm(), wall_uscratch_);
+      permute(w.body, wall_.perm(), bscratch_);
+    }
+  }
   auto& arrays = permute_jobs_;
   arrays.clear();
   for (auto* a : {&f.x, &f.y, &f.vx, &f.vy, &f.rho, &f.ax, &f.ay, &f.drho}) arrays.emplace_back(a, &fluid_.perm());
-  permute(f.id, fluid_.perm(), uscratch_);
-  if (walls_moved) {
-    bin(grid, w.x, w.y);
-    wall_.sort(cells_, w.id, nc + 1);
-    // Velocities, accelerations and normals are set after the sort
-    // (wall_kinematics), pressures by compute_wall_pressure: only what the
-    // body frame defines, and the positions, move with the particles.
+  // Velocities, accelerations and normals are set after the sort
+  // (wall_kinematics), pressures by compute_wall_pressure: only what the body
+  // frame defines, and the positions, move with the particles.
+  if (walls_moved)
     for (auto* a : {&w.X, &w.Y, &w.x, &w.y, &w.NX, &w.NY, &w.reach}) arrays.emplace_back(a, &wall_.perm());
-    permute(w.id, wall_.perm(), uscratch_);
-    permute(w.body, wall_.perm(), bscratch_);
-  }
   // One array per thread at a time, each with its thread's scratch buffer: a
   // serial permute of two dozen arrays was half of this phase, and the phase
   // was the part of a step that two threads did not share.

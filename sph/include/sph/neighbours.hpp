@@ -119,12 +119,12 @@ class ParticleSort {
   }
 
  private:
-  void bin(const CellGrid& grid, const std::vector<double>& x, const std::vector<double>& y);
+  void bin(const CellGrid& grid, const std::vector<double>& x, const std::vector<double>& y, std::vector<int>& cells);
   CellSort fluid_, wall_;
-  std::vector<int> cells_;
+  std::vector<int> cells_, wall_cells_;
   std::vector<std::vector<double>> permute_scratch_;  // one per thread
   std::vector<std::pair<std::vector<double>*, const std::vector<std::uint32_t>*>> permute_jobs_;
-  std::vector<std::uint32_t> uscratch_;
+  std::vector<std::uint32_t> uscratch_, wall_uscratch_;
   std::vector<std::uint16_t> bscratch_;
 };
 
