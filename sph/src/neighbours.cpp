@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstdlib>
+#include <string_view>
 #if defined(__x86_64__) && defined(__GNUC__)
 #include <immintrin.h>
 #define SLOSH_GATHER_AVX512 1
@@ -249,11 +251,20 @@ bool cpu_has_avx512() { return __builtin_cpu_supports("avx512f") && __builtin_cp
 bool cpu_has_avx512() { return false; }
 #endif
 
-std::atomic<bool> g_vector_gather{cpu_has_avx512()};
+// SLOSH_VECTOR_GATHER=0 in the environment takes the scalar path on an
+// AVX-512 machine: how the same-bits claim is checked end to end there
+// (docs/performance.md).
+bool vector_gather_wanted() {
+  const char* e = std::getenv("SLOSH_VECTOR_GATHER");
+  return cpu_has_avx512() && !(e && std::string_view(e) == "0");
+}
+
+std::atomic<bool> g_vector_gather{vector_gather_wanted()};
 
 }  // namespace
 
 bool vector_gather_available() { return cpu_has_avx512(); }
+bool vector_gather_on() { return g_vector_gather.load(std::memory_order_relaxed); }
 void set_vector_gather(bool on) { g_vector_gather = on && cpu_has_avx512(); }
 
 std::size_t gather(NeighbourScratch& s, const std::vector<std::uint32_t>& start, const std::vector<double>& x,

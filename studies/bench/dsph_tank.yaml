@@ -14,5 +14,6 @@ time: {end: 0.2, dt: adaptive}
 physics: {rho0: 1000, c0: 25, gamma: 7, alpha: 0.03, shepard_every: 20, g: 9.8}
 # benchmark 10's roll period, 1.919 s
 motion: {type: roll, amplitude_deg: 4, omega: 3.274, centre: [0.45, 0.0]}
-probes: [{name: P1, x: 0.0, y: 0.093}]
+probes: [{name: P1, x: 0.0, y: 0.02}, {name: P2, x: 0.9, y: 0.02}]
+gauges: [{name: G1, x: 0.05}, {name: G2, x: 0.85}]
 output: {snapshot_every: 0, probe_every: 1.0e-3}
