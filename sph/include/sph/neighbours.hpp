@@ -74,6 +74,27 @@ class CellGrid {
   int ring_ = 1;
 };
 
+// Inline: it is called once per particle in every sweep (perf: 4.7% of a
+// step as an out-of-line call).
+inline Stencil CellGrid::stencil(double x, double y) const {
+  if (span_.empty()) return block(x, y);
+  Stencil st;
+  const double fx = (x - x0_) * inv_cell_, fy = (y - y0_) * inv_cell_;
+  if (!(fx >= ring_ && fx < nx_ - ring_ && fy >= ring_ && fy < ny_ - ring_)) return st;
+  const int cx = static_cast<int>(fx), cy = static_cast<int>(fy);
+  st.c = cy * nx_ + cx;
+  st.rows = 2 * ring_ + 1;
+  const int i = std::min(kBins - 1, static_cast<int>((fx - cx) * kBins));
+  const int j = std::min(kBins - 1, static_cast<int>((fy - cy) * kBins));
+  const std::int8_t* sp = &span_[static_cast<std::size_t>((j * kBins + i) * st.rows * 2)];
+  for (int r = 0; r < st.rows; ++r) {
+    const int c0 = st.c + (r - ring_) * nx_;
+    st.b[r] = c0 + sp[2 * r];
+    st.e[r] = c0 + sp[2 * r + 1] + 1;
+  }
+  return st;
+}
+
 // Sorting of one particle set into the grid. After sort(), particles of cell k
 // occupy [start[k], start[k+1]) and are in increasing id inside a cell; the
 // permutation is returned so that every array of the set can follow.
