@@ -31,9 +31,13 @@ resolution:
   fine_dx: 0.006
   rerun_best: 2
   min_layers: 4
-# dt 9e-5 is 76% of the acoustic limit cfl h / c0 at dx = 0.012 (the paper's
-# 5e-5 at 0.006 is 68% of its limit); the re-runs keep the paper's 5e-5.
-time: {end: 6.0, dt: 9.0e-5}
+# dt 1.75e-4 is Courant 0.30 (c0 dt / h) at dx = 0.012, inside the CFL number
+# 0.3 measured safe (docs/performance.md, "Fewer steps"): the hydrostatic and
+# off-resonance tests hold at it, and this search at 9e-5 and at 1.75e-4 finds
+# the same best design with the same order of the best three (8 designs and
+# cases 10-12 each way). It is half the steps of the 9e-5 (Courant 0.15) this
+# study used before. The re-runs keep the paper's 5e-5 (Courant 0.17).
+time: {end: 6.0, dt: 1.75e-4, cfl: 0.3}
 fine_time: {end: 6.0, dt: 5.0e-5}
 search_scene:
   physics: {delta: 0.1}
