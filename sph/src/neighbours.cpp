@@ -245,7 +245,6 @@ std::atomic<bool> g_vector_gather{vector_gather_wanted()};
 }  // namespace
 
 bool vector_gather_available() { return cpu_has_avx512(); }
-bool vector_gather_on() { return g_vector_gather.load(std::memory_order_relaxed); }
 void set_vector_gather(bool on) { g_vector_gather = on && cpu_has_avx512(); }
 
 std::size_t gather(NeighbourScratch& s, const std::vector<std::uint32_t>& start, const std::vector<double>& x,

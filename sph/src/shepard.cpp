@@ -1,6 +1,5 @@
 #include "sph/shepard.hpp"
 
-#include "sph/neighbours.hpp"
 #include "sph/walls.hpp"
 
 namespace sph {
@@ -19,11 +18,7 @@ void shepard_filter(const CellGrid& grid, const ParticleSort& sorted, const Gaus
   const double s2 = kernel.support2();
   scratch.resize(n);
   std::vector<double>& out = scratch;
-  const FaceTest faces{wl.nx.data(), wl.ny.data(), wl.reach.data()};  // dummy_faces, in gather's form
-  const bool vector = vector_gather_on();
-  // Dynamic chunks, as for the interactions: the free surface has half the
-  // neighbours of the bulk (the row order would give one thread the bottom).
-#pragma omp parallel for schedule(dynamic, 128)
+#pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
     const Stencil st = grid.stencil(f.x[i], f.y[i]);
     if (st.c < 0) { out[i] = f.rho[i]; continue; }
@@ -41,35 +36,9 @@ void shepard_filter(const CellGrid& grid, const ParticleSort& sorted, const Gaus
     };
     // Row by row, fluid then dummies, as the sums have always been added:
     // a whole-stencil pass over each set in turn would reorder them.
-    if (vector) {
-      // Each row's neighbours through the vector gather (the face test in
-      // it), then the same terms in the same order: the same bits.
-      thread_local NeighbourScratch near;
-      for (int row = 0; row < st.rows; ++row) {
-        Stencil one;
-        one.c = st.c;
-        one.rows = 1;
-        one.b[0] = st.b[row];
-        one.e[0] = st.e[row];
-        std::size_t nn = gather(near, start, f.x, f.y, one, f.x[i], f.y[i], s2);
-        for (std::size_t q = 0; q < nn; ++q) {
-          const double w = kernel.W_inside(near.r2[q]);
-          num += w;
-          den += w / f.rho[near.idx[q]];
-        }
-        if (!with_walls) continue;
-        nn = gather(near, wstart, wl.x, wl.y, one, f.x[i], f.y[i], s2, faces);
-        for (std::size_t q = 0; q < nn; ++q) {
-          const double w = kernel.W_inside(near.r2[q]);
-          num += w;
-          den += w / wl.rho[near.idx[q]];
-        }
-      }
-    } else {
-      for (int row = 0; row < st.rows; ++row) {
-        for_each_within_row(start, f.x, f.y, st, row, f.x[i], f.y[i], s2, fluid_term);
-        if (with_walls) for_each_within_row(wstart, wl.x, wl.y, st, row, f.x[i], f.y[i], s2, dummy_term);
-      }
+    for (int row = 0; row < st.rows; ++row) {
+      for_each_within_row(start, f.x, f.y, st, row, f.x[i], f.y[i], s2, fluid_term);
+      if (with_walls) for_each_within_row(wstart, wl.x, wl.y, st, row, f.x[i], f.y[i], s2, dummy_term);
     }
     out[i] = num / den;
   }

@@ -1,7 +1,5 @@
 #include "sph/walls.hpp"
 
-#include "sph/neighbours.hpp"
-
 namespace sph {
 
 void load_walls(const Problem& prob, WallParticles& w) {
@@ -71,25 +69,12 @@ void compute_wall_pressure(const CellGrid& grid, const std::vector<std::uint32_t
       // Fluid behind the dummy is not extrapolated from; nor, for a plate's
       // far-side layer (negative reach), fluid behind the plate's mid-plane.
       const double behind = std::min(0.0, w.reach[k]);
-      auto add = [&](std::uint32_t j, double dx, double dy, double r2) {
+      for_each_within(start, f.x, f.y, st, xw, yw, s2, [&](std::uint32_t j, double dx, double dy, double r2) {
         if (dx * nwx + dy * nwy > behind) return;  // fluid behind this particle's face
         const double wk = kernel.W_inside(r2);
         num += wk * (f.p[j] + f.rhos[j] * (gax * dx + gay * dy));
         den += wk;
-      };
-      if (vector_gather_on()) {
-        // The fluid inside the support first, eight candidates at a time,
-        // then the sums over the compact list in storage order, as the
-        // candidate loop below adds them (the same bits). Without AVX-512
-        // the compaction writes every candidate of the block, most of them
-        // outside the support, and the branchy loop is cheaper (callgrind:
-        // wall pressure 642e6 -> 913e6 instructions).
-        thread_local NeighbourScratch near;
-        const std::size_t nn = gather(near, start, f.x, f.y, st, xw, yw, s2);
-        for (std::size_t q = 0; q < nn; ++q) add(near.idx[q], near.dx[q], near.dy[q], near.r2[q]);
-      } else {
-        for_each_within(start, f.x, f.y, st, xw, yw, s2, add);
-      }
+      });
     }
     if (den == 0.0) {
       // No fluid in reach (a dry wall, the roof): no fluid particle can feel

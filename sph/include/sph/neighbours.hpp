@@ -182,7 +182,6 @@ std::size_t gather(NeighbourScratch& s, const std::vector<std::uint32_t>& start,
 // (F and VL) and it is not switched off (set_vector_gather(false), for the
 // test that compares the two).
 bool vector_gather_available();
-bool vector_gather_on();
 void set_vector_gather(bool on);
 
 // Call fn(j, dx, dy, r2) for every particle j of a set in row r of a stencil
