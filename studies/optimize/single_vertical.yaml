@@ -15,8 +15,9 @@
 # 6 s at dx = 0.012. So:
 #   search: dx = 0.012, plates thinner than 4 dx run as 4 dx stand-ins (same
 #     height, centre and material as designed), delta = 0.1, 6 s (three
-#     excitation periods, three impacts on the right wall): about 65 s of one
-#     core per design, 24 designs plus the bare tank and cases 10-12 in ~32 min;
+#     excitation periods, three impacts on the right wall), dt 1.75e-4: about
+#     18 s of one idle core per design, 24 designs plus the bare tank and
+#     cases 10-12 in ~9 min;
 #   re-run: the best two, the bare tank and case 10 at the paper's dx = 0.006
 #     with the paper's model and the real plate, 6 s: ~9 min each, ~36 min.
 # Whether the coarse model ranks the best two as the fine one does is in
