@@ -124,21 +124,31 @@ void ParticleSort::sort(const CellGrid& grid, FluidParticles& f, WallParticles& 
   // other they were the part of a step two threads did not share (the
   // neighbour phase: 7% of a step at 1 thread, 13% at 2). The order each sort
   // gives depends on its set alone.
-#pragma omp parallel sections if (walls_moved)
-  {
-#pragma omp section
+  auto sort_fluid = [&] {
+    bin(grid, f.x, f.y, cells_);
+    fluid_.sort(cells_, f.id, nc + 1);
+    permute(f.id, fluid_.perm(), uscratch_);
+  };
+  auto sort_walls = [&] {
+    bin(grid, w.x, w.y, wall_cells_);
+    wall_.sort(wall_cells_, w.id, nc + 1);
+    permute(w.id, wall_.perm(), wall_uscratch_);
+    permute(w.body, wall_.perm(), bscratch_);
+  };
+  // Not `parallel sections if (walls_moved)`: a region made inactive by its
+  // if clause lets bin()'s nested parallel loop start a team of its own, and
+  // libgomp (GCC 12) then hung at that loop's barrier (a tank-at-rest test,
+  // both threads spinning for minutes).
+  if (walls_moved) {
+#pragma omp parallel sections
     {
-      bin(grid, f.x, f.y, cells_);
-      fluid_.sort(cells_, f.id, nc + 1);
-      permute(f.id, fluid_.perm(), uscratch_);
-    }
 #pragma omp section
-    if (walls_moved) {
-      bin(grid, w.x, w.y, wall_cells_);
-      wall_.sort(wall_cells_, w.id, nc + 1);
-      permute(w.id, wall_.perm(), wall_uscratch_);
-      permute(w.body, wall_.perm(), bscratch_);
+      sort_fluid();
+#pragma omp section
+      sort_walls();
     }
+  } else {
+    sort_fluid();
   }
   auto& arrays = permute_jobs_;
   arrays.clear();
