@@ -9,7 +9,11 @@
 # ef5e08c does not build as committed (studies/src/run.cpp reads two Scene
 # fields that arrive one commit later); its peak settings line is patched to
 # the defaults, which touches only post-processing.
+# WORKLOAD=sloshing times `slosh bench --warm 2.0 --steps 400` instead (case 1
+# from its sloshing state at t = 2 s, both thread counts per call; the table
+# of the second performance step, issue 18).
 #   scripts/perf_history.sh [WORKDIR]      (default /tmp/perfhist)
+#   COMMITS="c1ca5a2 532d4aa f025df1 f76256e 9857db9" WORKLOAD=sloshing scripts/perf_history.sh
 set -euo pipefail
 repo=$(cd "$(dirname "$0")/.." && pwd)
 work=${1:-/tmp/perfhist}
@@ -29,9 +33,17 @@ for c in $commits; do
   cp "$src/build/release/app/slosh" "$work/bin/slosh_$c"
   echo "built $c"
 done
+[ "${BUILD_ONLY:-}" = 1 ] && exit 0
 : > "$work/wall.txt"
 for r in $(seq "$rounds"); do
   for c in $commits; do
+    if [ "${WORKLOAD:-}" = sloshing ]; then
+      "$work/bin/slosh_$c" bench --warm 2.0 --steps 400 --repeat 1 > "$work/w.log" 2>&1
+      for t in 1 2; do
+        echo "$r $c $t $(awk -v t=$t '$1 == "case01*" && $2 == t {print $4}' "$work/w.log")" >> "$work/wall.txt"
+      done
+      continue
+    fi
     for t in 1 2; do
       OMP_WAIT_POLICY=active "$work/bin/slosh_$c" --threads $t run "$work/src_$c/studies/paper/case01.yaml" \
         --set time.end=0.05 --set output.snapshot_every=0 --out "$work/w_${c}_$t" --no-progress > "$work/w.log" 2>&1
