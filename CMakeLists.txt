@@ -41,7 +41,8 @@ add_compile_options(-Wall -Wextra -Wpedantic)
 # No fused multiply-add contraction (GCC contracts by default in C++ wherever
 # the target has FMA: the AVX-512 gather, a SLOSH_NATIVE build): a*b+c fused
 # rounds once instead of twice, so results would depend on the CPU and the
-# build. With this, every path and build gives the same bits.
+# build. With this, the AVX-512, AVX2 and default paths of the portable build
+# give the same bits (a SLOSH_NATIVE build still does not: docs/performance.md).
 add_compile_options(-ffp-contract=off)
 if(SLOSH_SANITIZE)
   # Undefined behaviour stops the program (a test fails) instead of a line in its output.
