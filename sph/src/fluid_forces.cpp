@@ -127,7 +127,7 @@ double compute_interactions(const CellGrid& grid, const ParticleSort& sorted, co
   // The paper's model has no density diffusion (delta = 0): its pair term and
   // sum are then not evaluated at all.
   const bool diffuse = ph.delta != 0.0;
-  const FaceTest faces{wl.nx.data(), wl.ny.data(), wl.reach.data()};  // dummy_faces, in gather's form
+  const FaceTest faces = dummy_face_test(wl);
   double amax = 0;
   const auto threads = static_cast<std::size_t>(std::max(1, omp_get_max_threads()));
   if (scratch.size() < threads) scratch.resize(threads);

@@ -186,7 +186,7 @@ std::size_t gather_scalar(NeighbourScratch& s, const std::uint32_t* start, const
       s.dy[n] = dy;
       s.r2[n] = r2;
       bool keep = r2 < s2;
-      if constexpr (kFaces) keep &= dx * f.nx[j] + dy * f.ny[j] > -f.reach[j];
+      if constexpr (kFaces) keep &= f.keeps(j, dx, dy);
       n += static_cast<std::size_t>(keep);
     }
   }
@@ -195,12 +195,12 @@ std::size_t gather_scalar(NeighbourScratch& s, const std::uint32_t* start, const
 
 #ifdef SLOSH_GATHER_AVX512
 // Eight candidates per iteration: the same sub, mul and add as the scalar
-// loop (this file is built without FMA contraction, -std=c++20), a mask of
-// those inside the support (and in front of their dummy's face), and the
-// kept lanes packed to the front of a register and stored whole. The packing
-// is done in registers rather than by a masked compress store to memory,
-// which AMD's Zen 4 runs in microcode; the whole-register stores write up to
-// 7 slots past the count, which the scratch has room for.
+// loop and FaceTest::keeps (the build has -ffp-contract=off, so none is
+// fused), a mask of those inside the support (and in front of their dummy's
+// face), and the kept lanes packed to the front of a register and stored
+// whole. The packing is done in registers rather than by a masked compress
+// store to memory, which AMD's Zen 4 runs in microcode; the whole-register
+// stores write up to 7 slots past the count, which the scratch has room for.
 __attribute__((target("avx512f,avx512vl"))) std::size_t gather_avx512(NeighbourScratch& s, const std::uint32_t* start,
                                                                          const double* x, const double* y,
                                                                          const Stencil& st, double xi, double yi,

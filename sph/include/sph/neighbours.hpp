@@ -159,12 +159,14 @@ struct NeighbourScratch {
   void resize(std::size_t n);
 };
 
-// The dummy particles' face test of a gather (walls.hpp, dummy_faces): keep a
-// dummy j only when dx nx_j + dy ny_j > -reach_j. Null arrays: keep all.
+// The dummy particles' face test (walls.hpp, dummy_face_test): keep a dummy j
+// only when dx nx_j + dy ny_j > -reach_j. In a gather, null arrays keep all;
+// gather's vector path evaluates keeps() eight lanes at a time.
 struct FaceTest {
   const double* nx = nullptr;
   const double* ny = nullptr;
   const double* reach = nullptr;
+  bool keeps(std::uint32_t j, double dx, double dy) const { return dx * nx[j] + dy * ny[j] > -reach[j]; }
 };
 
 // Collect the particles of a stencil's cells that lie within the support of

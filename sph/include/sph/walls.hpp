@@ -24,8 +24,9 @@ constexpr double kFaceSlack = 1.5;
 // thin plate's faces get layers of their own instead (the far-side copies of
 // geometry::baffle_dummies, whose reach ends at the mid-plane).
 // (dx, dy) = fluid - dummy.
+inline FaceTest dummy_face_test(const WallParticles& w) { return {w.nx.data(), w.ny.data(), w.reach.data()}; }
 inline bool dummy_faces(const WallParticles& w, std::uint32_t j, double dx, double dy) {
-  return dx * w.nx[j] + dy * w.ny[j] > -w.reach[j];
+  return dummy_face_test(w).keeps(j, dx, dy);
 }
 
 // The P/rho a fluid particle brings to its pairs with dummies. Without wall
