@@ -11,12 +11,13 @@
 
 namespace {
 
-// A coarse tank, fast enough for CI.
-geometry::Scene coarse_scene(double depth, double dx) {
+// A coarse tank, fast enough for CI, stepped at 0.9 of the CFL limit.
+geometry::Scene coarse_scene(double depth, double dx, double cfl = sph::TimeControl{}.cfl) {
   geometry::Scene s;
   s.fluid.depth = depth;
   s.dx = dx;
   const double h = s.physics.h_factor * dx;
+  s.time.cfl = cfl;
   s.time.dt = 0.9 * s.time.cfl * h / s.physics.c0;
   s.time.end = 1.0;
   return s;
@@ -43,9 +44,7 @@ TEST_CASE("solver: a tank at rest settles to hydrostatic pressure", "[solver][ph
   // At the paper's CFL number 0.2 and at 0.3, the larger step the search
   // fidelity and the time-to-solution benchmark use (docs/performance.md).
   const double cfl = GENERATE(0.2, 0.3);
-  geometry::Scene s = coarse_scene(D, 0.015);
-  s.time.cfl = cfl;
-  s.time.dt = 0.9 * cfl * s.physics.h_factor * s.dx / s.physics.c0;
+  geometry::Scene s = coarse_scene(D, 0.015, cfl);
   s.probes = {{"B1", 0.3, 0.0}, {"B2", 0.6, 0.0}, {"B3", 0.9, 0.0}};
   sph::Solver solver(geometry::build_problem(s));
   std::vector<double> late;

@@ -92,8 +92,8 @@ TEST_CASE("theory: off resonance the solver's P3 follows linear potential flow",
     REQUIRE(run.status == studies::RunStatus::completed);
     const auto* p = run.probes.column("P3");
     REQUIRE(p != nullptr);
-    const double dts = run.probes.t[1] - run.probes.t[0];
-    const auto sph = studies::period_maxima(run.probes.t, studies::lowpass(*p, dts, 10.0), T);
+    const double sample_dt = run.probes.t[1] - run.probes.t[0];
+    const auto sph = studies::period_maxima(run.probes.t, studies::lowpass(*p, sample_dt, 10.0), T);
     const auto lin = studies::linear_roll(table2(c.theta, c.omega, s.time.end), p3());
     REQUIRE(sph.size() == static_cast<std::size_t>(c.periods));
     REQUIRE(lin.probes[0].period_max.size() == sph.size());
