@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstring>
+#include "geometry/baffle.hpp"
 #include "geometry/build.hpp"
 #include "geometry/scene.hpp"
 #include "sph/solver.hpp"
@@ -125,6 +126,48 @@ TEST_CASE("solver: probe output is bitwise identical at 1 and 2 threads", "[solv
   double lo = a[0], hi = a[0];
   for (double v : a) { lo = std::min(lo, v); hi = std::max(hi, v); }
   CHECK(hi - lo > 100.0);
+}
+
+TEST_CASE("solver: the AVX-512 and the scalar interaction sweeps give the same history, bit for bit",
+          "[solver][determinism]") {
+  if (!sph::vector_gather_available()) {
+    WARN("this CPU has no AVX-512: only the scalar sweep runs");
+    return;
+  }
+  // A rolling tank with a T baffle (moving dummies with faces), with and
+  // without density diffusion: every branch of both sweeps.
+  for (const double delta : {0.0, 0.1}) {
+    geometry::Scene s = rolling_scene();
+    s.physics.delta = delta;
+    geometry::BaffleSpec t;
+    t.type = geometry::BaffleType::T;
+    t.x = 0.6;
+    t.height = 0.12;
+    t.thickness = geometry::Thickness{0.06};  // dx 0.02 represents no thinner plate
+    const geometry::LaidOutBaffle laid = geometry::lay_out(t, 0, geometry::site_of(s));
+    REQUIRE(laid.problem.empty());
+    s.baffles = {laid.baffle};
+    auto run = [&](bool vector) {
+      sph::set_vector_gather(vector);
+      sph::Solver solver(geometry::build_problem(s));
+      std::vector<double> out;
+      while (solver.time() < 0.4) {
+        solver.step();
+        if (solver.steps() % 10 == 0) {
+          for (double p : sph::probe_pressures(solver.state())) out.push_back(p);
+          for (double l : sph::loads(solver.state())) out.push_back(l);
+        }
+      }
+      const auto& f = solver.state().fluid;
+      out.insert(out.end(), f.x.begin(), f.x.end());
+      out.insert(out.end(), f.rho.begin(), f.rho.end());
+      return out;
+    };
+    const auto scalar = run(false), vector = run(true);
+    sph::set_vector_gather(true);
+    REQUIRE(scalar.size() == vector.size());
+    CHECK(std::memcmp(scalar.data(), vector.data(), scalar.size() * sizeof(double)) == 0);
+  }
 }
 
 TEST_CASE("solver: a fixed time step above the CFL limit is refused", "[solver][health]") {

@@ -6,6 +6,10 @@
 #include <cmath>
 #include <type_traits>
 #include "sph/walls.hpp"
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(SLOSH_NO_CLONES)
+#include <immintrin.h>
+#define SLOSH_FUSED_AVX512 1
+#endif
 
 namespace sph {
 
@@ -107,6 +111,124 @@ void pair_terms(GaussianKernel::Table F_of, PairSide b, bool diffusion, Neighbou
     sweep(std::false_type{});
 }
 
+#ifdef SLOSH_FUSED_AVX512
+// The neighbour set as the fused sweep reads it: positions and the pair
+// fields, all in cell order, and the set's cell starts.
+struct FusedSide {
+  const std::uint32_t* start;
+  const double *x, *y;
+  PairSide f;
+  FaceTest faces;
+};
+
+// gather() and pair_terms() in one pass over the stencil's candidates, eight
+// at a time, where the CPU has AVX-512 (F and VL). A row's candidates are
+// consecutive in storage, so every field is a contiguous load; the pair
+// terms are evaluated on all eight lanes, and only the terms of the lanes
+// inside the support (and in front of a dummy's face) are packed to the
+// front of a register and stored, in storage order. That is the list
+// pair_terms() fills from gather()'s, term for term: the same operations in
+// the same order on the same values (no FMA: -ffp-contract=off), so the sums
+// the caller forms from it are bit for bit the scalar path's. What it saves
+// is the pair loop's indexed loads of six fields per neighbour (perf: the
+// pair terms were a third of a step, most of it those loads) and the gather's
+// stores of index, offset and distance. Lanes outside the support look up
+// the kernel table at r^2 = 0, so the table is never read past its end.
+// The whole-register stores run up to 7 slots past the count: the scratch
+// has 8 slots of room.
+// t[2k] + frac t[2k+1] on eight lanes. Each lane's pair (t[2k], t[2k+1]) is
+// one 16-byte load; two permutes split the pairs into the two operands. The
+// hardware gather (vgatherdpd, two per block) was half of the sweep's time on
+// this AMD EPYC (perf), the loads and permutes are cheaper.
+__attribute__((target("avx512f,avx512vl"))) inline __m512d table_lookup(const double* t, __m256i k, __m512d frac) {
+  alignas(32) std::int32_t kk[8];
+  _mm256_store_si256(reinterpret_cast<__m256i*>(kk), k);
+  // 16-byte loads as four floats: _mm512_insertf32x4 is AVX-512F, the
+  // double form needs DQ; the bits are moved, not converted.
+  auto pair = [t](std::int32_t i) { return _mm_castpd_ps(_mm_loadu_pd(t + 2 * i)); };
+  __m512 a = _mm512_castps128_ps512(pair(kk[0]));
+  a = _mm512_insertf32x4(a, pair(kk[1]), 1);
+  a = _mm512_insertf32x4(a, pair(kk[2]), 2);
+  a = _mm512_insertf32x4(a, pair(kk[3]), 3);
+  __m512 b = _mm512_castps128_ps512(pair(kk[4]));
+  b = _mm512_insertf32x4(b, pair(kk[5]), 1);
+  b = _mm512_insertf32x4(b, pair(kk[6]), 2);
+  b = _mm512_insertf32x4(b, pair(kk[7]), 3);
+  const __m512i even = _mm512_setr_epi64(0, 2, 4, 6, 8, 10, 12, 14), odd = _mm512_setr_epi64(1, 3, 5, 7, 9, 11, 13, 15);
+  const __m512d A = _mm512_castps_pd(a), B = _mm512_castps_pd(b);
+  const __m512d t0 = _mm512_permutex2var_pd(A, even, B), t1 = _mm512_permutex2var_pd(A, odd, B);
+  return _mm512_add_pd(t0, _mm512_mul_pd(frac, t1));
+}
+
+__attribute__((target("avx512f,avx512vl"))) std::size_t fused_terms_avx512(
+    GaussianKernel::Table F_of, const FusedSide& b, const Stencil& st, double xi, double yi, double s2, bool diffusion,
+    NeighbourScratch& s, PairSelf a, PairConst q) {
+  const __m512d vxi = _mm512_set1_pd(xi), vyi = _mm512_set1_pd(yi), vs2 = _mm512_set1_pd(s2);
+  const __m512d zero = _mm512_setzero_pd();
+  const __m512d avx = _mm512_set1_pd(a.vx), avy = _mm512_set1_pd(a.vy), arho = _mm512_set1_pd(a.rho);
+  const __m512d ac = _mm512_set1_pd(a.c), airho = _mm512_set1_pd(a.irho), aprho = _mm512_set1_pd(a.prho);
+  const __m512d m = _mm512_set1_pd(q.m), ah = _mm512_set1_pd(q.viscosity.ah), eta2 = _mm512_set1_pd(q.viscosity.eta2);
+  const __m512d hydro = _mm512_set1_pd(q.diffusion.hydro), scale = _mm512_set1_pd(F_of.scale);
+  double *t_rho = s.t_rho.data(), *t_diff = s.t_diff.data(), *t_ax = s.t_ax.data(), *t_ay = s.t_ay.data();
+  const PairSide& f = b.f;
+  std::size_t n = 0;
+  for (int r = 0; r < st.rows; ++r) {
+    const std::uint32_t e = b.start[st.e[r]];
+    for (std::uint32_t j = b.start[st.b[r]]; j < e; j += 8) {
+      const std::uint32_t left = e - j;
+      const __mmask8 live = left >= 8 ? __mmask8(0xFF) : static_cast<__mmask8>((1u << left) - 1u);
+      // gather(): dx, dy = x_i - x_j, r^2, the support and face tests
+      const __m512d dx = _mm512_sub_pd(vxi, _mm512_maskz_loadu_pd(live, b.x + j));
+      const __m512d dy = _mm512_sub_pd(vyi, _mm512_maskz_loadu_pd(live, b.y + j));
+      const __m512d r2 = _mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy));
+      __mmask8 keep = _mm512_mask_cmp_pd_mask(live, r2, vs2, _CMP_LT_OQ);
+      if (b.faces.nx) {
+        const __m512d along = _mm512_add_pd(_mm512_mul_pd(dx, _mm512_maskz_loadu_pd(live, b.faces.nx + j)),
+                                            _mm512_mul_pd(dy, _mm512_maskz_loadu_pd(live, b.faces.ny + j)));
+        const __m512d back = _mm512_sub_pd(zero, _mm512_maskz_loadu_pd(live, b.faces.reach + j));
+        keep = _mm512_mask_cmp_pd_mask(keep, along, back, _CMP_GT_OQ);
+      }
+      if (!keep) continue;  // no store, no count: the list is the same without this block
+      // GaussianKernel::Table: u = r^2 scale, k = (int) u, F = t[2k] + (u - k) t[2k+1]
+      const __m512d u = _mm512_mul_pd(_mm512_maskz_mov_pd(keep, r2), scale);
+      // (the zero-masked forms: the plain ones pass an undefined vector that
+      // GCC 12 warns of)
+      const __m256i k = _mm512_maskz_cvttpd_epi32(0xFF, u);
+      const __m512d frac = _mm512_sub_pd(u, _mm512_maskz_cvtepi32_pd(0xFF, k));
+      const __m512d F = table_lookup(F_of.t, k, frac);
+      // pair_terms()
+      const __m512d irho = _mm512_maskz_loadu_pd(live, f.irho + j);
+      const __m512d rho = _mm512_maskz_loadu_pd(live, f.rho + j);
+      const __m512d vr = _mm512_add_pd(_mm512_mul_pd(_mm512_sub_pd(avx, _mm512_maskz_loadu_pd(live, f.vx + j)), dx),
+                                       _mm512_mul_pd(_mm512_sub_pd(avy, _mm512_maskz_loadu_pd(live, f.vy + j)), dy));
+      const __m512d trho = _mm512_mul_pd(_mm512_mul_pd(irho, vr), F);
+      // MonaghanViscosity: ah (c_i + c_j) min(vr, 0) / ((rho_i + rho_j) (r^2 + eta^2)), vr < 0 selected
+      const __m512d approach = _mm512_maskz_mov_pd(_mm512_cmp_pd_mask(vr, zero, _CMP_LT_OQ), vr);
+      const __m512d visc =
+          _mm512_div_pd(_mm512_mul_pd(_mm512_mul_pd(ah, _mm512_add_pd(ac, _mm512_maskz_loadu_pd(live, f.c + j))),
+                                      approach),
+                        _mm512_mul_pd(_mm512_add_pd(arho, rho), _mm512_add_pd(r2, eta2)));
+      const __m512d term = _mm512_sub_pd(
+          _mm512_add_pd(_mm512_mul_pd(aprho, irho), _mm512_mul_pd(_mm512_maskz_loadu_pd(live, f.prho + j), airho)),
+          visc);
+      const __m512d coef = _mm512_mul_pd(_mm512_mul_pd(m, term), F);
+      _mm512_storeu_pd(t_rho + n, _mm512_maskz_compress_pd(keep, trho));
+      _mm512_storeu_pd(t_ax + n, _mm512_maskz_compress_pd(keep, _mm512_mul_pd(coef, dx)));
+      _mm512_storeu_pd(t_ay + n, _mm512_maskz_compress_pd(keep, _mm512_mul_pd(coef, dy)));
+      if (diffusion) {  // DensityDiffusion: (1/rho_j) (rho_j - rho_i - hydro dy) F
+        const __m512d d = _mm512_mul_pd(
+            _mm512_mul_pd(irho, _mm512_sub_pd(_mm512_sub_pd(rho, arho), _mm512_mul_pd(hydro, dy))), F);
+        _mm512_storeu_pd(t_diff + n, _mm512_maskz_compress_pd(keep, d));
+      }
+      n += static_cast<std::size_t>(__builtin_popcount(keep));
+    }
+  }
+  return n;
+}
+
+bool fused_available() { return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl"); }
+#endif
+
 }  // namespace
 
 double compute_interactions(const CellGrid& grid, const ParticleSort& sorted, const GaussianKernel& kernel,
@@ -128,6 +250,14 @@ double compute_interactions(const CellGrid& grid, const ParticleSort& sorted, co
   // sum are then not evaluated at all.
   const bool diffuse = ph.delta != 0.0;
   const FaceTest faces = dummy_face_test(wl);
+#ifdef SLOSH_FUSED_AVX512
+  // The fused sweep goes with the vector gather (SLOSH_VECTOR_GATHER=0 or
+  // set_vector_gather(false) switch both off): same lists, same bits.
+  static const bool fused_cpu = fused_available();
+  const bool fused = fused_cpu && vector_gather_on();
+  const FusedSide fluid_fused{fstart.data(), f.x.data(), f.y.data(), fluid_side, {}};
+  const FusedSide wall_fused{wstart.data(), wl.x.data(), wl.y.data(), wall_side, faces};
+#endif
   double amax = 0;
   const auto threads = static_cast<std::size_t>(std::max(1, omp_get_max_threads()));
   if (scratch.size() < threads) scratch.resize(threads);
@@ -151,14 +281,28 @@ double compute_interactions(const CellGrid& grid, const ParticleSort& sorted, co
       const double xi = f.x[i], yi = f.y[i], vxi = f.vxs[i], vyi = f.vys[i];
       const double rhoi = f.rhos[i], ci = f.c[i], irhoi = f.irho[i], prhoi = f.prho[i];
       const double prhoi_wall = wall_pair_prho(prhoi, ph.wall_tension);
-      const std::size_t nf = gather(fs, fstart, f.x, f.y, st, xi, yi, s2);
-      const std::size_t nw = gather(ws, wstart, wl.x, wl.y, st, xi, yi, s2, faces);
-      // Pair terms first, in a loop with no reduction so that it runs on SIMD
-      // lanes (and with no branch: the viscous term is selected, not jumped
-      // over), then the sums in neighbour order, exactly as a sequential loop
-      // would add them: the result does not depend on the vector width.
-      pair_terms(F_of, fluid_side, diffuse, fs, nf, {vxi, vyi, rhoi, ci, irhoi, prhoi}, {mf, viscosity, diffusion});
-      pair_terms(F_of, wall_side, false, ws, nw, {vxi, vyi, rhoi, ci, irhoi, prhoi_wall}, {mw, viscosity, diffusion});
+      const PairSelf self_f{vxi, vyi, rhoi, ci, irhoi, prhoi}, self_w{vxi, vyi, rhoi, ci, irhoi, prhoi_wall};
+      const PairConst qf{mf, viscosity, diffusion}, qw{mw, viscosity, diffusion};
+      std::size_t nf, nw;
+#ifdef SLOSH_FUSED_AVX512
+      if (fused) {
+        fs.reserve_for(st, fstart);
+        ws.reserve_for(st, wstart);
+        nf = fused_terms_avx512(F_of, fluid_fused, st, xi, yi, s2, diffuse, fs, self_f, qf);
+        nw = fused_terms_avx512(F_of, wall_fused, st, xi, yi, s2, false, ws, self_w, qw);
+      } else
+#endif
+      {
+        nf = gather(fs, fstart, f.x, f.y, st, xi, yi, s2);
+        nw = gather(ws, wstart, wl.x, wl.y, st, xi, yi, s2, faces);
+        // Pair terms first, in a loop with no reduction so that it runs on
+        // SIMD lanes (and with no branch: the viscous term is selected, not
+        // jumped over), then the sums in neighbour order, exactly as a
+        // sequential loop would add them: the result does not depend on the
+        // vector width.
+        pair_terms(F_of, fluid_side, diffuse, fs, nf, self_f, qf);
+        pair_terms(F_of, wall_side, false, ws, nw, self_w, qw);
+      }
       double sdrho = 0, sdrhow = 0, sdiff = 0, sax = 0, say = 0;
       for (std::size_t k = 0; k < nf; ++k) {
         sdrho += fs.t_rho[k];

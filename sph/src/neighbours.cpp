@@ -256,13 +256,11 @@ std::atomic<bool> g_vector_gather{vector_gather_wanted()};
 
 bool vector_gather_available() { return cpu_has_avx512(); }
 void set_vector_gather(bool on) { g_vector_gather = on && cpu_has_avx512(); }
+bool vector_gather_on() { return g_vector_gather.load(std::memory_order_relaxed); }
 
 std::size_t gather(NeighbourScratch& s, const std::vector<std::uint32_t>& start, const std::vector<double>& x,
                    const std::vector<double>& y, const Stencil& st, double xi, double yi, double s2, FaceTest faces) {
-  std::size_t cand = 0;
-  for (int r = 0; r < st.rows; ++r) cand += start[st.e[r]] - start[st.b[r]];
-  // + 8: the vector path's whole-register stores run up to 7 slots past the count.
-  if (s.idx.size() < cand + 8) s.resize(2 * cand + 8);
+  s.reserve_for(st, start);
 #ifdef SLOSH_GATHER_AVX512
   if (g_vector_gather.load(std::memory_order_relaxed))
     return gather_avx512(s, start.data(), x.data(), y.data(), st, xi, yi, s2, faces);

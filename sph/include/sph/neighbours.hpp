@@ -157,6 +157,13 @@ struct NeighbourScratch {
   std::vector<double> dx, dy, r2;
   std::vector<double> t_rho, t_diff, t_ax, t_ay;
   void resize(std::size_t n);
+  // Room for every candidate of a stencil, and the 8 slots past the count
+  // that the vector paths' whole-register stores write.
+  void reserve_for(const Stencil& st, const std::vector<std::uint32_t>& start) {
+    std::size_t cand = 0;
+    for (int r = 0; r < st.rows; ++r) cand += start[st.e[r]] - start[st.b[r]];
+    if (idx.size() < cand + 8) resize(2 * cand + 8);
+  }
 };
 
 // The dummy particles' face test (walls.hpp, dummy_face_test): keep a dummy j
@@ -185,6 +192,7 @@ std::size_t gather(NeighbourScratch& s, const std::vector<std::uint32_t>& start,
 // test that compares the two).
 bool vector_gather_available();
 void set_vector_gather(bool on);
+bool vector_gather_on();
 
 // Call fn(j, dx, dy, r2) for every particle j of a set in row r of a stencil
 // within the support of (px, py), in storage order; dx, dy = p - x_j. For
