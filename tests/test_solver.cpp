@@ -3,10 +3,12 @@
 #include <omp.h>
 
 #include <cmath>
+#include <iomanip>
 #include <cstring>
 #include "geometry/baffle.hpp"
 #include "geometry/build.hpp"
 #include "geometry/scene.hpp"
+#include "sph/fluid_forces.hpp"
 #include "sph/solver.hpp"
 #include "support.hpp"
 
@@ -55,7 +57,9 @@ TEST_CASE("solver: a tank at rest settles to hydrostatic pressure", "[solver][ph
       for (double p : sph::probe_pressures(solver.state())) late.push_back(p);
   }
   const double expected = s.physics.rho0 * s.physics.g * D;
-  INFO("cfl " << cfl << ": mean bottom pressure " << mean(late) << " Pa, rho g D = " << expected << " Pa");
+  // Ten digits: scripts/precision_study.sh compares runs that differ in the sixth.
+  INFO("cfl " << cfl << ": mean bottom pressure " << std::setprecision(10) << mean(late) << " Pa, rho g D = "
+              << expected << " Pa");
   CHECK(std::abs(mean(late) - expected) < 0.02 * expected);
   CHECK_FALSE(solver.check_health().has_value());
   // no particle outside the tank
@@ -71,7 +75,8 @@ TEST_CASE("solver: a tank at rest settles to hydrostatic pressure", "[solver][ph
   const auto loads = sph::loads(solver.state());
   for (std::size_t k = 0; k < cols.size(); ++k)
     if (cols[k] == "bottom") {
-      INFO("cfl " << cfl << ": bottom load " << loads[k] << " N/m, weight " << expected * s.tank.length << " N/m");
+      INFO("cfl " << cfl << ": bottom load " << std::setprecision(10) << loads[k] << " N/m, weight "
+                  << expected * s.tank.length << " N/m");
       CHECK(loads[k] == Approx(expected * s.tank.length).epsilon(0.03));
     }
 }
@@ -167,6 +172,42 @@ TEST_CASE("solver: the AVX-512 and the scalar interaction sweeps give the same h
     sph::set_vector_gather(true);
     REQUIRE(scalar.size() == vector.size());
     CHECK(std::memcmp(scalar.data(), vector.data(), scalar.size() * sizeof(double)) == 0);
+  }
+}
+
+TEST_CASE("solver: float pair terms (the precision study's switch) move a rolling tank's history, and by little",
+          "[solver][precision]") {
+  geometry::Scene s = rolling_scene();
+  s.probes = {{"P1", 1.17, 0.0}, {"P3", 1.2, 0.15}};
+  auto run = [&](bool in_float) {
+    sph::set_float_pairs(in_float);
+    sph::Solver solver(geometry::build_problem(s));
+    std::vector<std::vector<double>> out;
+    while (solver.time() < 0.4) {
+      solver.step();
+      if (solver.steps() % 10 == 0) out.push_back(sph::probe_pressures(solver.state()));
+    }
+    return out;
+  };
+  const auto dbl = run(false), flt = run(true);
+  sph::set_float_pairs(false);
+  REQUIRE(dbl.size() == flt.size());
+  REQUIRE(!dbl.empty());
+  for (std::size_t k = 0; k < dbl[0].size(); ++k) {
+    double lo = dbl[0][k], hi = lo, worst = 0;
+    bool differs = false;
+    for (std::size_t t = 0; t < dbl.size(); ++t) {
+      lo = std::min(lo, dbl[t][k]);
+      hi = std::max(hi, dbl[t][k]);
+      worst = std::max(worst, std::abs(flt[t][k] - dbl[t][k]));
+      differs |= flt[t][k] != dbl[t][k];
+    }
+    INFO("probe " << k << ": range " << hi - lo << " Pa, largest float-double difference " << worst << " Pa");
+    CHECK(differs);  // the switch acts
+    // Rounding the terms to float (relative 6e-8) over 0.4 s from rest must
+    // stay far below this resolution's own error (several percent of the
+    // signal): 1% of the probe's range.
+    CHECK(worst < 0.01 * (hi - lo));
   }
 }
 

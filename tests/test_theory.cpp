@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iomanip>
 #include <numbers>
 #include <stdexcept>
 #include "geometry/scene.hpp"
@@ -97,8 +98,9 @@ TEST_CASE("theory: off resonance the solver's P3 follows linear potential flow",
     const auto lin = studies::linear_roll(table2(c.theta, c.omega, s.time.end), p3());
     REQUIRE(sph.size() == static_cast<std::size_t>(c.periods));
     REQUIRE(lin.probes[0].period_max.size() == sph.size());
-    INFO("dt " << dt << " theta0 " << c.theta << " omega " << c.omega << ": SPH " << mean(sph) << " Pa, linear theory "
-                   << mean(lin.probes[0].period_max) << " Pa");
+    // Ten digits: scripts/precision_study.sh compares runs that differ in the sixth.
+    INFO("dt " << dt << " theta0 " << c.theta << " omega " << c.omega << ": SPH " << std::setprecision(10)
+               << mean(sph) << " Pa, linear theory " << mean(lin.probes[0].period_max) << " Pa");
     CHECK(mean(sph) == Approx(mean(lin.probes[0].period_max)).epsilon(0.10));
   }
 }

@@ -3,7 +3,10 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <cstdlib>
+#include <string_view>
 #include <type_traits>
 #include "sph/walls.hpp"
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(SLOSH_NO_CLONES)
@@ -21,9 +24,11 @@ namespace {
 // The case is selected, not branched on, so the pair loop stays on SIMD lanes.
 struct MonaghanViscosity {
   double ah, eta2;  // alpha h, 0.01 h^2
-  double operator()(double vr, double ci, double cj, double rhoi, double rhoj, double r2) const {
-    const double approach = vr < 0 ? vr : 0.0;
-    return ah * (ci + cj) * approach / ((rhoi + rhoj) * (r2 + eta2));
+  // T: double, or float for the precision study (pair_terms)
+  template <class T>
+  T operator()(T vr, T ci, T cj, T rhoi, T rhoj, T r2) const {
+    const T approach = vr < 0 ? vr : T(0);
+    return T(ah) * (ci + cj) * approach / ((rhoi + rhoj) * (r2 + T(eta2)));
   }
 };
 
@@ -33,16 +38,16 @@ struct MonaghanViscosity {
 // over the neighbours, and the sum times m scaled by 2 delta h c0.
 struct DensityDiffusion {
   double hydro, coef;  // rho0 g / c0^2, 2 delta h c0
-  double operator()(double rhoi, double rhoj, double irhoj, double dy, double F) const {
-    return irhoj * (rhoj - rhoi - hydro * dy) * F;
+  template <class T>
+  T operator()(T rhoi, T rhoj, T irhoj, T dy, T F) const {
+    return irhoj * (rhoj - rhoi - T(hydro) * dy) * F;
   }
   double rate(double m, double sum) const { return coef * m * sum; }
 };
 
-// The pair terms of continuity and momentum (eqs. 8-10) of particle i with
-// the neighbours gathered in s, one independent evaluation per lane; the
-// caller adds them up in neighbour order. Built for AVX2 too where the CPU has
-// it, and for AVX-512's eight lanes (without FMA, -ffp-contract=off:
+// The pair terms of continuity and momentum (eqs. 8-10): particle i's own
+// fields and the constants they share. pair_terms is built for AVX2 and
+// AVX-512 too where the CPU has them (without FMA, -ffp-contract=off:
 // contracting a*b+c would change the result's bits, and the same scene must
 // give the same numbers on any machine of this build).
 struct PairSelf {
@@ -66,11 +71,18 @@ struct PairSide {
   const double *vx, *vy, *rho, *irho, *prho, *c;
 };
 
-// With `diffusion`, also the density-diffusion term into s.t_diff; there is
-// none across a wall (dummies, eqs. 14-16).
-SLOSH_SIMD_CLONES
-void pair_terms(GaussianKernel::Table F_of, PairSide b, bool diffusion, NeighbourScratch& s, std::size_t n,
-                PairSelf a, PairConst q) {
+// The pair loop in Real arithmetic. Real = double is the solver's. Real =
+// float is the precision study's (SLOSH_PAIR_PRECISION=float,
+// docs/performance.md): each input rounded to float once (the kernel value
+// after its lookup in double), the terms evaluated in float and stored back as
+// double, the sums in double; the neighbour list is the double one. With
+// Real = double every conversion is the identity, so the solver's loop is the
+// one it was. kDiffusion: also the density-diffusion term into s.t_diff (one
+// loop per case: a branch or masked store inside the loop stops it
+// vectorising).
+template <class Real, bool kDiffusion>
+[[gnu::always_inline]] inline void pair_loop(GaussianKernel::Table F_of, PairSide b, NeighbourScratch& s,
+                                             std::size_t n, PairSelf a, PairConst q) {
   const std::uint32_t* __restrict idx = s.idx.data();
   const double* __restrict pdx = s.dx.data();
   const double* __restrict pdy = s.dy.data();
@@ -87,29 +99,54 @@ void pair_terms(GaussianKernel::Table F_of, PairSide b, bool diffusion, Neighbou
   double* __restrict t_ay = s.t_ay.data();
   const MonaghanViscosity viscosity = q.viscosity;
   const DensityDiffusion diffusion_term = q.diffusion;
-  // One loop body, instantiated with and without the diffusion term: a
-  // branch (or masked store) inside the loop stops it vectorising.
-  auto sweep = [&](auto with_diffusion) {
+  const Real avx = Real(a.vx), avy = Real(a.vy), arho = Real(a.rho), ac = Real(a.c);
+  const Real airho = Real(a.irho), aprho = Real(a.prho), m = Real(q.m);
 #pragma omp simd
-    for (std::size_t k = 0; k < n; ++k) {
-      const std::uint32_t j = idx[k];
-      const double dx = pdx[k], dy = pdy[k], r2 = pr2[k];
-      const double F = F_of(r2);
-      const double vr = (a.vx - vx[j]) * dx + (a.vy - vy[j]) * dy;
-      t_rho[k] = irho[j] * vr * F;
-      if constexpr (decltype(with_diffusion)::value) t_diff[k] = diffusion_term(a.rho, rho[j], irho[j], dy, F);
-      // (P_i + P_j)/(rho_i rho_j) = (P_i/rho_i)(1/rho_j) + (P_j/rho_j)(1/rho_i)
-      const double term = a.prho * irho[j] + prho[j] * a.irho - viscosity(vr, a.c, c[j], a.rho, rho[j], r2);
-      const double coef = q.m * term * F;
-      t_ax[k] = coef * dx;
-      t_ay[k] = coef * dy;
-    }
-  };
-  if (diffusion)
-    sweep(std::true_type{});
-  else
-    sweep(std::false_type{});
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::uint32_t j = idx[k];
+    const Real dx = Real(pdx[k]), dy = Real(pdy[k]), r2 = Real(pr2[k]);
+    const Real F = Real(F_of(pr2[k]));
+    const Real vr = (avx - Real(vx[j])) * dx + (avy - Real(vy[j])) * dy;
+    const Real irhoj = Real(irho[j]), rhoj = Real(rho[j]);
+    t_rho[k] = irhoj * vr * F;
+    if constexpr (kDiffusion) t_diff[k] = diffusion_term(arho, rhoj, irhoj, dy, F);
+    // (P_i + P_j)/(rho_i rho_j) = (P_i/rho_i)(1/rho_j) + (P_j/rho_j)(1/rho_i)
+    const Real term = aprho * irhoj + Real(prho[j]) * airho - viscosity(vr, ac, Real(c[j]), arho, rhoj, r2);
+    const Real coef = m * term * F;
+    t_ax[k] = coef * dx;
+    t_ay[k] = coef * dy;
+  }
 }
+
+// The pair terms of the neighbours gathered in s, one independent
+// evaluation per lane; the caller adds them up in neighbour order. With
+// `diffusion`, also the density-diffusion term; there is none across a wall
+// (dummies, eqs. 14-16). `in_float`: the precision study's float terms.
+SLOSH_SIMD_CLONES
+void pair_terms(GaussianKernel::Table F_of, PairSide b, bool diffusion, bool in_float, NeighbourScratch& s,
+                std::size_t n, PairSelf a, PairConst q) {
+  if (in_float) {
+    if (diffusion)
+      pair_loop<float, true>(F_of, b, s, n, a, q);
+    else
+      pair_loop<float, false>(F_of, b, s, n, a, q);
+  } else if (diffusion) {
+    pair_loop<double, true>(F_of, b, s, n, a, q);
+  } else {
+    pair_loop<double, false>(F_of, b, s, n, a, q);
+  }
+}
+
+// SLOSH_PAIR_PRECISION=float in the environment: the pair terms in float
+// (pair_loop), on the scalar gather's path, for the precision study of
+// docs/performance.md. Not a scene key: it exists to measure what float
+// would cost in accuracy, and the solver's results are the double ones.
+bool float_pairs_wanted() {
+  const char* e = std::getenv("SLOSH_PAIR_PRECISION");
+  return e && std::string_view(e) == "float";
+}
+
+std::atomic<bool> g_float_pairs{float_pairs_wanted()};
 
 #ifdef SLOSH_FUSED_AVX512
 // The neighbour set as the fused sweep reads it: positions and the pair
@@ -231,6 +268,9 @@ bool fused_available() { return __builtin_cpu_supports("avx512f") && __builtin_c
 
 }  // namespace
 
+void set_float_pairs(bool on) { g_float_pairs = on; }
+bool float_pairs_on() { return g_float_pairs.load(std::memory_order_relaxed); }
+
 double compute_interactions(const CellGrid& grid, const ParticleSort& sorted, const GaussianKernel& kernel,
                             const Physics& ph, const WallParticles& wl, FluidParticles& f,
                             std::vector<ForceScratch>& scratch) {
@@ -250,11 +290,12 @@ double compute_interactions(const CellGrid& grid, const ParticleSort& sorted, co
   // sum are then not evaluated at all.
   const bool diffuse = ph.delta != 0.0;
   const FaceTest faces = dummy_face_test(wl);
+  const bool in_float = float_pairs_on();
 #ifdef SLOSH_FUSED_AVX512
   // The fused sweep goes with the vector gather (SLOSH_VECTOR_GATHER=0 or
   // set_vector_gather(false) switch both off): same lists, same bits.
   static const bool fused_cpu = fused_available();
-  const bool fused = fused_cpu && vector_gather_on();
+  const bool fused = fused_cpu && vector_gather_on() && !in_float;
   const FusedSide fluid_fused{fstart.data(), f.x.data(), f.y.data(), fluid_side, {}};
   const FusedSide wall_fused{wstart.data(), wl.x.data(), wl.y.data(), wall_side, faces};
 #endif
@@ -300,8 +341,8 @@ double compute_interactions(const CellGrid& grid, const ParticleSort& sorted, co
         // jumped over), then the sums in neighbour order, exactly as a
         // sequential loop would add them: the result does not depend on the
         // vector width.
-        pair_terms(F_of, fluid_side, diffuse, fs, nf, self_f, qf);
-        pair_terms(F_of, wall_side, false, ws, nw, self_w, qw);
+        pair_terms(F_of, fluid_side, diffuse, in_float, fs, nf, self_f, qf);
+        pair_terms(F_of, wall_side, false, in_float, ws, nw, self_w, qw);
       }
       double sdrho = 0, sdrhow = 0, sdiff = 0, sax = 0, say = 0;
       for (std::size_t k = 0; k < nf; ++k) {

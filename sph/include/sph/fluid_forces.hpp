@@ -22,4 +22,11 @@ double compute_interactions(const CellGrid& grid, const ParticleSort& sorted, co
                             const Physics& ph, const WallParticles& wl, FluidParticles& f,
                             std::vector<ForceScratch>& scratch);
 
+// The precision study's switch (docs/performance.md, scripts/precision_study.sh):
+// the pair terms in float, their sums in double, on the scalar gather's path.
+// Off by default; SLOSH_PAIR_PRECISION=float in the environment turns it on
+// for a whole run. Not a scene key: the solver's results are the double ones.
+void set_float_pairs(bool on);
+bool float_pairs_on();
+
 }  // namespace sph
