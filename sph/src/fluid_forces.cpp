@@ -309,12 +309,13 @@ double compute_interactions(const CellGrid& grid, const ParticleSort& sorted, co
     // with no distance test; the order of the sum is unchanged.
     NeighbourScratch& fs = scratch[static_cast<std::size_t>(omp_get_thread_num())].fluid;
     NeighbourScratch& ws = scratch[static_cast<std::size_t>(omp_get_thread_num())].wall;
+    Stencil st;
     // Dynamic chunks: particles at the free surface have half the neighbours
     // of those below, and static halves of the cell-ordered list split the
     // liquid into a bottom and a top part.
 #pragma omp for schedule(dynamic, 128)
     for (std::size_t i = 0; i < n; ++i) {
-      const Stencil st = grid.stencil(f.x[i], f.y[i]);
+      grid.stencil_into(f.x[i], f.y[i], st);
       if (st.c < 0) {  // escaped: no neighbours, the health check reports it
         f.ax[i] = 0; f.ay[i] = -g; f.drho[i] = 0;
         continue;

@@ -49,6 +49,10 @@ class CellGrid {
   // The stencil of a point (c = -1 when it lies outside the box); the support
   // radius is `ring` cells. Requires 2 ring + 1 <= Stencil::kMaxRows.
   Stencil stencil(double x, double y) const;
+  // The same, written into st: the interaction sweep's form (a returned
+  // Stencil was built in registers and copied to the stack, and the copy's
+  // 16-byte loads of four 4-byte stores missed store forwarding: perf).
+  void stencil_into(double x, double y, Stencil& st) const;
   // The whole (2 ring + 1)^2 block around a point's cell: no square roots, for
   // a first look at whether anything lies near at all.
   Stencil block(double x, double y) const {
@@ -77,10 +81,20 @@ class CellGrid {
 // Inline: it is called once per particle in every sweep (perf: 4.7% of a
 // step as an out-of-line call).
 inline Stencil CellGrid::stencil(double x, double y) const {
-  if (span_.empty()) return block(x, y);
   Stencil st;
+  stencil_into(x, y, st);
+  return st;
+}
+
+inline void CellGrid::stencil_into(double x, double y, Stencil& st) const {
+  if (span_.empty()) {
+    st = block(x, y);
+    return;
+  }
+  st.c = -1;
+  st.rows = 0;
   const double fx = (x - x0_) * inv_cell_, fy = (y - y0_) * inv_cell_;
-  if (!(fx >= ring_ && fx < nx_ - ring_ && fy >= ring_ && fy < ny_ - ring_)) return st;
+  if (!(fx >= ring_ && fx < nx_ - ring_ && fy >= ring_ && fy < ny_ - ring_)) return;
   const int cx = static_cast<int>(fx), cy = static_cast<int>(fy);
   st.c = cy * nx_ + cx;
   st.rows = 2 * ring_ + 1;
@@ -92,7 +106,6 @@ inline Stencil CellGrid::stencil(double x, double y) const {
     st.b[r] = c0 + sp[2 * r];
     st.e[r] = c0 + sp[2 * r + 1] + 1;
   }
-  return st;
 }
 
 // Sorting of one particle set into the grid. After sort(), particles of cell k
