@@ -158,21 +158,6 @@ struct FusedSide {
   FaceTest faces;
 };
 
-// gather() and pair_terms() in one pass over the stencil's candidates, eight
-// at a time, where the CPU has AVX-512 (F and VL). A row's candidates are
-// consecutive in storage, so every field is a contiguous load; the pair
-// terms are evaluated on all eight lanes, and only the terms of the lanes
-// inside the support (and in front of a dummy's face) are packed to the
-// front of a register and stored, in storage order. That is the list
-// pair_terms() fills from gather()'s, term for term: the same operations in
-// the same order on the same values (no FMA: -ffp-contract=off), so the sums
-// the caller forms from it are bit for bit the scalar path's. What it saves
-// is the pair loop's indexed loads of six fields per neighbour (perf: the
-// pair terms were a third of a step, most of it those loads) and the gather's
-// stores of index, offset and distance. Lanes outside the support look up
-// the kernel table at r^2 = 0, so the table is never read past its end.
-// The whole-register stores run up to 7 slots past the count: the scratch
-// has 8 slots of room.
 // t[2k] + frac t[2k+1] on eight lanes. Each lane's pair (t[2k], t[2k+1]) is
 // one 16-byte load; two permutes split the pairs into the two operands. The
 // hardware gather (vgatherdpd, two per block) was half of the sweep's time on
@@ -197,6 +182,21 @@ __attribute__((target("avx512f,avx512vl"))) inline __m512d table_lookup(const do
   return _mm512_add_pd(t0, _mm512_mul_pd(frac, t1));
 }
 
+// gather() and pair_terms() in one pass over the stencil's candidates, eight
+// at a time, where the CPU has AVX-512 (F and VL). A row's candidates are
+// consecutive in storage, so every field is a contiguous load; the pair
+// terms are evaluated on all eight lanes, and only the terms of the lanes
+// inside the support (and in front of a dummy's face) are packed to the
+// front of a register and stored, in storage order. That is the list
+// pair_terms() fills from gather()'s, term for term: the same operations in
+// the same order on the same values (no FMA: -ffp-contract=off), so the sums
+// the caller forms from it are bit for bit the scalar path's. What it saves
+// is the pair loop's indexed loads of six fields per neighbour (perf: the
+// pair terms were a third of a step, most of it those loads) and the gather's
+// stores of index, offset and distance. Lanes outside the support look up
+// the kernel table at r^2 = 0, so the table is never read past its end.
+// The whole-register stores run up to 7 slots past the count: the scratch
+// has 8 slots of room.
 __attribute__((target("avx512f,avx512vl"))) std::size_t fused_terms_avx512(
     GaussianKernel::Table F_of, const FusedSide& b, const Stencil& st, double xi, double yi, double s2, bool diffusion,
     NeighbourScratch& s, PairSelf a, PairConst q) {
@@ -304,9 +304,10 @@ double compute_interactions(const CellGrid& grid, const ParticleSort& sorted, co
   if (scratch.size() < threads) scratch.resize(threads);
 #pragma omp parallel reduction(max : amax)
   {
-    // Two passes per particle: gather the candidates inside the support into
-    // a compact list (branch-free), then evaluate the pair terms over the list
-    // with no distance test; the order of the sum is unchanged.
+    // Per particle: the pair terms of the neighbours inside the support, in
+    // storage order (the fused pass on AVX-512; elsewhere a branch-free
+    // gather into a compact list, then the pair terms over the list), then
+    // their sums in that order.
     NeighbourScratch& fs = scratch[static_cast<std::size_t>(omp_get_thread_num())].fluid;
     NeighbourScratch& ws = scratch[static_cast<std::size_t>(omp_get_thread_num())].wall;
     Stencil st;
