@@ -34,6 +34,28 @@ geometry::Scene rolling_scene() {
   return s;
 }
 
+// A scene run to t_end: every 10th step its probe pressures, gauge levels and
+// loads, in one vector, and with `end_state` the fluid's positions and
+// densities at the end (the determinism tests compare two bit for bit).
+std::vector<double> sampled_history(const geometry::Scene& s, double t_end, bool end_state = false) {
+  sph::Solver solver(geometry::build_problem(s));
+  std::vector<double> out;
+  while (solver.time() < t_end) {
+    solver.step();
+    if (solver.steps() % 10 == 0) {
+      for (double p : sph::probe_pressures(solver.state())) out.push_back(p);
+      for (double g : sph::gauge_levels(solver.state())) out.push_back(g);
+      for (double l : sph::loads(solver.state())) out.push_back(l);
+    }
+  }
+  if (end_state) {
+    const auto& f = solver.state().fluid;
+    out.insert(out.end(), f.x.begin(), f.x.end());
+    out.insert(out.end(), f.rho.begin(), f.rho.end());
+  }
+  return out;
+}
+
 double mean(const std::vector<double>& v) {
   double s = 0;
   for (double x : v) s += x;
@@ -109,17 +131,7 @@ TEST_CASE("solver: probe output is bitwise identical at 1 and 2 threads", "[solv
   s.gauges = {{"G1", 0.05}};
   auto run = [&](int threads) {
     omp_set_num_threads(threads);
-    sph::Solver solver(geometry::build_problem(s));
-    std::vector<double> out;
-    while (solver.time() < 0.8) {
-      solver.step();
-      if (solver.steps() % 10 == 0) {
-        for (double p : sph::probe_pressures(solver.state())) out.push_back(p);
-        for (double g : sph::gauge_levels(solver.state())) out.push_back(g);
-        for (double l : sph::loads(solver.state())) out.push_back(l);
-      }
-    }
-    return out;
+    return sampled_history(s, 0.8);
   };
   const int saved = omp_get_max_threads();
   const auto a = run(1), b = run(2);
@@ -154,19 +166,7 @@ TEST_CASE("solver: the AVX-512 and the scalar interaction sweeps give the same h
     s.baffles = {laid.baffle};
     auto run = [&](bool vector) {
       sph::set_vector_gather(vector);
-      sph::Solver solver(geometry::build_problem(s));
-      std::vector<double> out;
-      while (solver.time() < 0.4) {
-        solver.step();
-        if (solver.steps() % 10 == 0) {
-          for (double p : sph::probe_pressures(solver.state())) out.push_back(p);
-          for (double l : sph::loads(solver.state())) out.push_back(l);
-        }
-      }
-      const auto& f = solver.state().fluid;
-      out.insert(out.end(), f.x.begin(), f.x.end());
-      out.insert(out.end(), f.rho.begin(), f.rho.end());
-      return out;
+      return sampled_history(s, 0.4, true);
     };
     const auto scalar = run(false), vector = run(true);
     sph::set_vector_gather(true);
