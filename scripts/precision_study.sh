@@ -10,7 +10,7 @@
 # Every line is one run (one sample): the case-1 peaks are chaotic, so the
 # 8-replica spread of docs/ensembles.md (2780 +- 11 Pa for peak 1) is the
 # yardstick for a float-double difference, not zero.
-#   scripts/precision_study.sh [OUTDIR]      (default out/precision; ~12 min)
+#   scripts/precision_study.sh [OUTDIR]      (default out/precision; ~10 min)
 #   SKIP_CASE1=1 scripts/precision_study.sh  (the two tests only, ~1 min)
 #   TEST_PRECISIONS= CASE1_PRECISIONS=float scripts/precision_study.sh  (one part)
 set -euo pipefail

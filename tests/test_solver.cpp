@@ -3,8 +3,8 @@
 #include <omp.h>
 
 #include <cmath>
-#include <iomanip>
 #include <cstring>
+#include <iomanip>
 #include "geometry/baffle.hpp"
 #include "geometry/build.hpp"
 #include "geometry/scene.hpp"

@@ -7,9 +7,10 @@
 #include <cmath>
 #include <cstdlib>
 #include <string_view>
-#include <type_traits>
 #include "sph/walls.hpp"
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(SLOSH_NO_CLONES)
+// The fused pass is built where neighbours.cpp builds its vector gather, and
+// taken where that gather is on (vector_gather_on(): the CPU has AVX-512).
+#if defined(__x86_64__) && defined(__GNUC__)
 #include <immintrin.h>
 #define SLOSH_FUSED_AVX512 1
 #endif
@@ -263,7 +264,6 @@ __attribute__((target("avx512f,avx512vl"))) std::size_t fused_terms_avx512(
   return n;
 }
 
-bool fused_available() { return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl"); }
 #endif
 
 }  // namespace
@@ -292,10 +292,10 @@ double compute_interactions(const CellGrid& grid, const ParticleSort& sorted, co
   const FaceTest faces = dummy_face_test(wl);
   const bool in_float = float_pairs_on();
 #ifdef SLOSH_FUSED_AVX512
-  // The fused sweep goes with the vector gather (SLOSH_VECTOR_GATHER=0 or
-  // set_vector_gather(false) switch both off): same lists, same bits.
-  static const bool fused_cpu = fused_available();
-  const bool fused = fused_cpu && vector_gather_on() && !in_float;
+  // The fused sweep goes with the vector gather, which is on only where the
+  // CPU has AVX-512 (SLOSH_VECTOR_GATHER=0 or set_vector_gather(false) switch
+  // both off): same lists, same bits.
+  const bool fused = vector_gather_on() && !in_float;
   const FusedSide fluid_fused{fstart.data(), f.x.data(), f.y.data(), fluid_side, {}};
   const FusedSide wall_fused{wstart.data(), wl.x.data(), wl.y.data(), wall_side, faces};
 #endif
