@@ -111,13 +111,20 @@ output: {snapshot_every: 0, probe_every: 2.5e-4}
   CHECK(compared > 1000);
   CHECK(scale > 100.0);  // the record has a signal to average
   CHECK(largest <= 1e-9 * scale);
-  // And the window smooths: W's largest step-to-step change is smaller.
-  double dp = 0, dw = 0;
-  for (std::size_t i = 12; i < p.size(); ++i) {
-    dp = std::max(dp, std::abs(p[i] - p[i - 1]));
-    dw = std::max(dw, std::abs(w[i] - w[i - 1]));
-  }
-  CHECK(dw < 0.5 * dp);
+  // And the window smooths: the high-frequency part of W, the RMS of its
+  // second differences, is well under P's. (The largest first difference,
+  // the measure this used, was set by one acoustic spike of the impulsive
+  // start under the paper's Shepard form: 1108 Pa against W's 284. The
+  // hydrostatic form has no such spike, 328 Pa against 243, while W's second
+  // differences stay a quarter of P's: 4.6 against 18.1 Pa.)
+  auto rms_curvature = [](const std::vector<double>& v) {
+    double s = 0;
+    std::size_t n = 0;
+    for (std::size_t i = 12; i + 1 < v.size(); ++i, ++n) s += std::pow(v[i + 1] - 2 * v[i] + v[i - 1], 2);
+    return std::sqrt(s / static_cast<double>(n));
+  };
+  INFO("RMS second difference: point " << rms_curvature(p) << " Pa, window " << rms_curvature(w) << " Pa");
+  CHECK(rms_curvature(w) < 0.5 * rms_curvature(p));
 }
 
 TEST_CASE("sensors: bad sensor keys are one line naming the key and value; a point probe keeps its hash",

@@ -174,8 +174,8 @@ void parse_time(const YAML::Node& n, sph::TimeControl& time) {
 
 void parse_physics(const YAML::Node& n, sph::Physics& ph) {
   Section s(n, "physics", {"rho0", "c0", "gamma", "alpha", "shepard_every", "g", "h_factor",
-                           "clamp_wall_pressure", "wall_pressure_min", "shepard_walls", "wall_tension", "delta",
-                           "plate_no_penetration"});
+                           "clamp_wall_pressure", "wall_pressure_min", "shepard_walls", "shepard_form",
+                           "shepard_surface", "wall_tension", "delta", "plate_no_penetration"});
   s.read("rho0", ph.rho0);
   s.read("c0", ph.c0);
   s.read("gamma", ph.gamma);
@@ -186,6 +186,14 @@ void parse_physics(const YAML::Node& n, sph::Physics& ph) {
   s.read("clamp_wall_pressure", ph.clamp_wall_pressure);
   s.read("wall_pressure_min", ph.wall_pressure_min);
   s.read("shepard_walls", ph.shepard_walls);
+  std::string form = sph::to_string(ph.shepard_form);
+  s.read("shepard_form", form);
+  const auto shepard_form = sph::parse_shepard_form(form);
+  if (!shepard_form) fail(fmt::format("physics.shepard_form = '{}': unknown (hydrostatic or paper)", form));
+  ph.shepard_form = *shepard_form;
+  s.read("shepard_surface", ph.shepard_surface);
+  if (ph.shepard_surface < 0 || ph.shepard_surface >= 1)
+    bad_value(s.path("shepard_surface"), ph.shepard_surface, "must be in [0, 1) (0 = no free-surface particles)");
   s.read("wall_tension", ph.wall_tension);
   s.read("delta", ph.delta);
   s.read("plate_no_penetration", ph.plate_no_penetration);

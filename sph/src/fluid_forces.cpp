@@ -34,14 +34,26 @@ struct MonaghanViscosity {
 };
 
 // Density diffusion between fluid particles: psi_ij . grad W = -2 (rho_j -
-// rho_i - rho_ji^H) F, where the hydrostatic part rho_ji^H = rho0 g (y_i -
-// y_j) / c0^2 is what a fluid at rest must keep. A pair's term is summed
-// over the neighbours, and the sum times m scaled by 2 delta h c0.
+// rho_i - rho_ji^H) F, where the hydrostatic part rho_ji^H is what a fluid
+// at rest must keep. Fourtakas et al.'s is linear, rho0 g (y_i - y_j) / c0^2
+// (spread = curv = 0: the paper-form scenes). The hydrostatic Shepard form
+// takes the Tait profile to second order, as its filter does
+// (sph/shepard.cpp): dy (G_j - curv dy), G_j = hydro (1 - spread (rho_j /
+// rho0 - 1)), spread = gamma - 2, curv = -spread hydro^2 / (2 rho0); the
+// linear part alone diffuses the profile's curvature away, a steady sink
+// of density. A pair's term is summed over the neighbours, and the sum
+// times m scaled by 2 delta h c0. `bulk` (0 at the free surface, else 1)
+// takes the free surface's particles out of it, on both sides of a pair:
+// at rest their density sits above the profile by what holds them up
+// (sph/free_surface.hpp). With all bulk 1 and spread = curv = 0 every
+// extra factor is exact, so the paper-form terms keep their bits.
 struct DensityDiffusion {
   double hydro, coef;  // rho0 g / c0^2, 2 delta h c0
+  double spread = 0.0, curv = 0.0, irho0 = 0.0;
   template <class T>
-  T operator()(T rhoi, T rhoj, T irhoj, T dy, T F) const {
-    return irhoj * (rhoj - rhoi - T(hydro) * dy) * F;
+  T operator()(T rhoi, T rhoj, T irhoj, T dy, T F, T bulkj) const {
+    const T G = T(hydro) * (T(1) - T(spread) * (rhoj * T(irho0) - T(1)));
+    return irhoj * bulkj * (rhoj - rhoi - dy * (G - T(curv) * dy)) * F;
   }
   double rate(double m, double sum) const { return coef * m * sum; }
 };
@@ -70,6 +82,7 @@ struct PairConst {
 // and density) or dummy particles (prescribed velocity, extrapolated pressure).
 struct PairSide {
   const double *vx, *vy, *rho, *irho, *prho, *c;
+  const double* bulk = nullptr;  // fluid: FluidParticles::bulk, for the diffusion term
 };
 
 // The pair loop in Real arithmetic. Real = double is the solver's. Real =
@@ -94,6 +107,7 @@ template <class Real, bool kDiffusion>
   const double* __restrict irho = b.irho;
   const double* __restrict prho = b.prho;
   const double* __restrict c = b.c;
+  const double* __restrict bulk = b.bulk;
   double* __restrict t_rho = s.t_rho.data();
   double* __restrict t_diff = s.t_diff.data();
   double* __restrict t_ax = s.t_ax.data();
@@ -110,7 +124,7 @@ template <class Real, bool kDiffusion>
     const Real vr = (avx - Real(vx[j])) * dx + (avy - Real(vy[j])) * dy;
     const Real irhoj = Real(irho[j]), rhoj = Real(rho[j]);
     t_rho[k] = irhoj * vr * F;
-    if constexpr (kDiffusion) t_diff[k] = diffusion_term(arho, rhoj, irhoj, dy, F);
+    if constexpr (kDiffusion) t_diff[k] = diffusion_term(arho, rhoj, irhoj, dy, F, Real(bulk[j]));
     // (P_i + P_j)/(rho_i rho_j) = (P_i/rho_i)(1/rho_j) + (P_j/rho_j)(1/rho_i)
     const Real term = aprho * irhoj + Real(prho[j]) * airho - viscosity(vr, ac, Real(c[j]), arho, rhoj, r2);
     const Real coef = m * term * F;
@@ -207,6 +221,8 @@ __attribute__((target("avx512f,avx512vl"))) std::size_t fused_terms_avx512(
   const __m512d ac = _mm512_set1_pd(a.c), airho = _mm512_set1_pd(a.irho), aprho = _mm512_set1_pd(a.prho);
   const __m512d m = _mm512_set1_pd(q.m), ah = _mm512_set1_pd(q.viscosity.ah), eta2 = _mm512_set1_pd(q.viscosity.eta2);
   const __m512d hydro = _mm512_set1_pd(q.diffusion.hydro), scale = _mm512_set1_pd(F_of.scale);
+  const __m512d one = _mm512_set1_pd(1.0), spread = _mm512_set1_pd(q.diffusion.spread);
+  const __m512d curv = _mm512_set1_pd(q.diffusion.curv), irho0 = _mm512_set1_pd(q.diffusion.irho0);
   double *t_rho = s.t_rho.data(), *t_diff = s.t_diff.data(), *t_ax = s.t_ax.data(), *t_ay = s.t_ay.data();
   const PairSide& f = b.f;
   std::size_t n = 0;
@@ -253,9 +269,13 @@ __attribute__((target("avx512f,avx512vl"))) std::size_t fused_terms_avx512(
       _mm512_storeu_pd(t_rho + n, _mm512_maskz_compress_pd(keep, trho));
       _mm512_storeu_pd(t_ax + n, _mm512_maskz_compress_pd(keep, _mm512_mul_pd(coef, dx)));
       _mm512_storeu_pd(t_ay + n, _mm512_maskz_compress_pd(keep, _mm512_mul_pd(coef, dy)));
-      if (diffusion) {  // DensityDiffusion: (1/rho_j) (rho_j - rho_i - hydro dy) F
+      if (diffusion) {  // DensityDiffusion: (1/rho_j) bulk_j (rho_j - rho_i - dy (G_j - curv dy)) F
+        const __m512d G = _mm512_mul_pd(
+            hydro, _mm512_sub_pd(one, _mm512_mul_pd(spread, _mm512_sub_pd(_mm512_mul_pd(rho, irho0), one))));
+        const __m512d bulk = _mm512_maskz_loadu_pd(live, f.bulk + j);
+        const __m512d hyd = _mm512_mul_pd(dy, _mm512_sub_pd(G, _mm512_mul_pd(curv, dy)));
         const __m512d d = _mm512_mul_pd(
-            _mm512_mul_pd(irho, _mm512_sub_pd(_mm512_sub_pd(rho, arho), _mm512_mul_pd(hydro, dy))), F);
+            _mm512_mul_pd(_mm512_mul_pd(irho, bulk), _mm512_sub_pd(_mm512_sub_pd(rho, arho), hyd)), F);
         _mm512_storeu_pd(t_diff + n, _mm512_maskz_compress_pd(keep, d));
       }
       n += static_cast<std::size_t>(__builtin_popcount(keep));
@@ -280,11 +300,17 @@ double compute_interactions(const CellGrid& grid, const ParticleSort& sorted, co
   const double s2 = kernel.support2();
   const double h = kernel.h();
   const MonaghanViscosity viscosity{ph.alpha * h, 0.01 * h * h};
-  const DensityDiffusion diffusion{ph.rho0 * ph.g / (ph.c0 * ph.c0), 2.0 * ph.delta * h * ph.c0};
+  DensityDiffusion diffusion{ph.rho0 * ph.g / (ph.c0 * ph.c0), 2.0 * ph.delta * h * ph.c0};
+  if (ph.shepard_form == ShepardForm::hydrostatic) {
+    diffusion.spread = ph.gamma - 2.0;
+    diffusion.curv = -0.5 * diffusion.spread * diffusion.hydro * diffusion.hydro / ph.rho0;
+  }
+  diffusion.irho0 = 1.0 / ph.rho0;
   const double g = ph.g;
   const double mf = f.mass, mw = wl.mass;
   const GaussianKernel::Table F_of = kernel.F_view();
-  const PairSide fluid_side{f.vxs.data(), f.vys.data(), f.rhos.data(), f.irho.data(), f.prho.data(), f.c.data()};
+  const PairSide fluid_side{f.vxs.data(), f.vys.data(), f.rhos.data(), f.irho.data(), f.prho.data(), f.c.data(),
+                            f.bulk.data()};
   const PairSide wall_side{wl.vx.data(), wl.vy.data(), wl.rho.data(), wl.irho.data(), wl.prho.data(), wl.c.data()};
   // The paper's model has no density diffusion (delta = 0): its pair term and
   // sum are then not evaluated at all.
@@ -360,7 +386,7 @@ double compute_interactions(const CellGrid& grid, const ParticleSort& sorted, co
         say -= ws.t_ay[k];
       }
       f.drho[i] = rhoi * (mf * sdrho + mw * sdrhow);
-      if (diffuse) f.drho[i] += diffusion.rate(mf, sdiff);
+      if (diffuse) f.drho[i] += diffusion.rate(mf, sdiff) * f.bulk[i];
       f.ax[i] = sax;
       f.ay[i] = say - g;
       amax = std::max(amax, sax * sax + (say - g) * (say - g));

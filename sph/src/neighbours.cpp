@@ -153,6 +153,7 @@ void ParticleSort::sort(const CellGrid& grid, FluidParticles& f, WallParticles& 
   auto& arrays = permute_jobs_;
   arrays.clear();
   for (auto* a : {&f.x, &f.y, &f.vx, &f.vy, &f.rho, &f.ax, &f.ay, &f.drho}) arrays.emplace_back(a, &fluid_.perm());
+  if (surface_moves_) arrays.emplace_back(&f.bulk, &fluid_.perm());
   // Velocities, accelerations and normals are set after the sort
   // (wall_kinematics), pressures by compute_wall_pressure: only what the body
   // frame defines, and the positions, move with the particles.

@@ -5,6 +5,7 @@ namespace sph {
 void FluidParticles::resize(std::size_t n) {
   for (auto* a : {&x, &y, &vx, &vy, &rho, &vxs, &vys, &rhos, &p, &c, &irho, &prho, &ax, &ay, &drho}) a->assign(n, 0.0);
   id.assign(n, 0);
+  bulk.assign(n, 1.0);
 }
 
 void WallParticles::resize(std::size_t n) {

@@ -4,6 +4,7 @@
 #include <limits>
 #include <stdexcept>
 #include <fmt/format.h>
+#include "sph/free_surface.hpp"
 #include "sph/integrator.hpp"
 #include "sph/no_penetration.hpp"
 #include "sph/shepard.hpp"
@@ -52,6 +53,12 @@ Solver::Solver(Problem problem)
       if (prob_.solids[k].plate) plates_.push_back(k);
   rigid_ = prob_.motion->state(0.0);
   load_fluid(prob_, rigid_, fluid_);
+  // The free surface is looked for only where the hydrostatic Shepard form
+  // or the density diffusion leaves it out (docs/solver.md, "Shepard filter").
+  const Physics& ph = prob_.physics;
+  if (ph.shepard_form == ShepardForm::hydrostatic && ph.shepard_surface > 0 && (ph.shepard_every > 0 || ph.delta > 0))
+    surface_every_ = ph.shepard_every > 0 ? ph.shepard_every : 20;
+  sorted_.carry_surface_marks(surface_every_ > 0);
   load_walls(prob_, wall_);
   grid_ = covering_grid(prob_, kernel_.support());
   // First evaluation at t = 0 so that the first half kick has a(0), drho(0).
@@ -61,6 +68,7 @@ Solver::Solver(Problem problem)
   fluid_.rhos = fluid_.rho;
   bounds_.max_sound = update_eos_from(fluid_.rhos, eos_, fluid_);
   wall_pressure();
+  if (surface_every_ > 0) find_surface();
   fluid_forces();
   dt_ = next_dt();
 }
@@ -79,6 +87,7 @@ void Solver::step() {
   fluid_forces();
   kick(dt);
   keep_out_of_plates();
+  if (surface_every_ > 0 && step_ % surface_every_ == 0) find_surface();
   if (prob_.physics.shepard_every > 0 && step_ % prob_.physics.shepard_every == 0) shepard();
   max_courant_ = std::max(max_courant_, bounds_.max_sound * dt / kernel_.h());
   max_speed_ = std::max(max_speed_, bounds_.max_speed);
@@ -139,9 +148,19 @@ void Solver::keep_out_of_plates() {
   plate_corrections_ += sph::keep_out_of_plates(prob_, plates_, prob_.motion->frame(rigid_), fluid_);
 }
 
+// Timed with the filter, whose period it keeps.
+void Solver::find_surface() {
+  PhaseTimer timer(times_.shepard);
+  const Physics& ph = prob_.physics;
+  FreeSurfaceSettings set;
+  set.cut = ph.shepard_surface;
+  set.dry_p = shepard_settings(ph).dry_p;
+  find_free_surface(grid_, sorted_, kernel_, set, wall_, fluid_);
+}
+
 void Solver::shepard() {
   PhaseTimer timer(times_.shepard);
-  shepard_filter(grid_, sorted_, kernel_, prob_.physics.shepard_walls, wall_, fluid_, shepard_scratch_);
+  shepard_filter(grid_, sorted_, kernel_, shepard_settings(prob_.physics), wall_, fluid_, shepard_scratch_);
 }
 
 ParticleState Solver::state() const {

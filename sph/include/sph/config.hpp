@@ -1,7 +1,24 @@
 #pragma once
+#include <optional>
 #include <string>
+#include <string_view>
 
 namespace sph {
+
+// How the Shepard filter (eq. 13) averages the density (docs/solver.md,
+// "Shepard filter"). paper: rho_i = sum m W / sum (m/rho) W, the paper's
+// form, which a one-sided neighbourhood (the free surface) biases towards
+// the denser fluid below, so a tank at rest ratchets up its pressure.
+// hydrostatic: each neighbour's density is first carried to particle i's
+// height along the hydrostatic gradient rho0 g / c0^2, so a hydrostatic
+// field is a fixed point of the filter at any truncation of the kernel.
+enum class ShepardForm { paper, hydrostatic };
+inline const char* to_string(ShepardForm f) { return f == ShepardForm::paper ? "paper" : "hydrostatic"; }
+inline std::optional<ShepardForm> parse_shepard_form(std::string_view s) {
+  if (s == "paper") return ShepardForm::paper;
+  if (s == "hydrostatic") return ShepardForm::hydrostatic;
+  return std::nullopt;
+}
 
 // Physics constants of the weakly compressible model (spec section 1). The
 // defaults are the paper's values; every one is a scene parameter.
@@ -14,6 +31,13 @@ struct Physics {
   double h_factor = 1.23;     // smoothing length h = h_factor * dx
   int shepard_every = 20;     // Shepard density re-initialisation period in steps (0 = never)
   bool shepard_walls = true;
+  ShepardForm shepard_form = ShepardForm::hydrostatic;
+  // hydrostatic form: a fluid particle whose kernel sum sum_j V_j W_ij is
+  // below this belongs to the free surface's layer, which neither the filter
+  // nor the density diffusion touches. On a lattice (h = 1.23 dx) the top
+  // row sums to ~0.5, the second to ~0.96, the third to 0.998: 0.97 takes
+  // the two rows whose densities hold the surface up (docs/solver.md).
+  double shepard_surface = 0.97;
   // false: in the fluid-dummy pressure term a fluid particle's negative
   // pressure counts as zero, so a wall never pulls fluid in (docs/solver.md).
   bool wall_tension = true;
@@ -21,7 +45,7 @@ struct Physics {
   // al. 2019's hydrostatic correction): drho_i/dt += delta h c0 sum_j V_j psi_ij.
   // Not in the paper: 0 (off) reproduces its model; ~0.1 damps the acoustic
   // noise of impacts (docs/solver.md).
-  double delta = 0.0;  // include dummy particles in the Shepard sums (see solver.cpp)
+  double delta = 0.0;
   // A fluid particle that has crossed a baffle plate's surface keeps no
   // velocity into the plate (sph/no_penetration.hpp). Not in the paper: off
   // reproduces its model (docs/solver.md).

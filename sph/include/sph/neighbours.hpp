@@ -145,6 +145,9 @@ class ParticleSort {
  public:
   // The walls only when `walls_moved`: a static tank keeps its first order.
   void sort(const CellGrid& grid, FluidParticles& fluid, WallParticles& wall, bool walls_moved);
+  // The fluid's free-surface marks (FluidParticles::bulk) follow the
+  // particles only where something detects the surface.
+  void carry_surface_marks(bool on) { surface_moves_ = on; }
   const std::vector<std::uint32_t>& fluid_start() const { return fluid_.start(); }
   const std::vector<std::uint32_t>& wall_start() const { return wall_.start(); }
   // Fluid particles binned inside the grid.
@@ -160,6 +163,7 @@ class ParticleSort {
   std::vector<std::pair<std::vector<double>*, const std::vector<std::uint32_t>*>> permute_jobs_;
   std::vector<std::uint32_t> uscratch_, wall_uscratch_;
   std::vector<std::uint16_t> bscratch_;
+  bool surface_moves_ = false;
 };
 
 // Per-thread buffers of one particle's neighbours (index, offset, squared

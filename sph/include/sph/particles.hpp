@@ -17,6 +17,11 @@ struct FluidParticles {
   std::vector<double> irho, prho;  // 1/rhos and p/rhos, so the pair loop needs no division
   std::vector<double> ax, ay;      // acceleration from the last evaluation
   std::vector<double> drho;        // density rate from the last evaluation
+  // 1 inside the liquid, 0 at the free surface (sph/free_surface.hpp): a
+  // factor of the density-diffusion pairs and the Shepard filter's choice.
+  // All 1 (and never re-ordered: the same in any order) where nothing
+  // detects the surface.
+  std::vector<double> bulk;
   std::vector<std::uint32_t> id;   // persistent identity
   double mass = 0.0;               // all fluid particles carry rho0 dx^2
 

@@ -12,6 +12,7 @@
 #include "sph/particles.hpp"
 #include "sph/phase_times.hpp"
 #include "sph/problem.hpp"
+#include "sph/shepard.hpp"
 #include "sph/time_step.hpp"
 
 namespace sph {
@@ -26,7 +27,8 @@ namespace sph {
 //   walls to t(n+1); cell sort; wall pressure (eqs. 14-16) from (x, rho*, P(rho*))
 //   a(n+1), drho(n+1) from eqs. 8-10 at (x, v*, rho*)
 //   v   += dt/2 a(n+1), rho += dt/2 drho(n+1)         half kick
-//   every shepard_every steps: Shepard re-initialisation of rho (eq. 13)
+//   every shepard_every steps: the free surface found, Shepard
+//   re-initialisation of rho (eq. 13)
 // Second order in dt, one neighbour sweep per step.
 class Solver {
  public:
@@ -91,6 +93,7 @@ class Solver {
   void fluid_forces();
   void kick(double dt);
   void keep_out_of_plates();
+  void find_surface();
   void shepard();
   bool walls_move() const { return moving_ || step_ == 0; }
 
@@ -117,6 +120,7 @@ class Solver {
   std::size_t plate_corrections_ = 0;
   PhaseTimes times_;
   bool moving_ = true;
+  int surface_every_ = 0;  // steps between free-surface detections; 0: none
 };
 
 }  // namespace sph

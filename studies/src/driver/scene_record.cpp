@@ -62,6 +62,13 @@ nlohmann::json scene_record(const geometry::Scene& s) {
             {"phase_deg", s.motion.phase_deg}};
   // Only when set: scenes of the paper's model keep the hashes of their finished runs.
   if (p.plate_no_penetration) r["physics"]["plate_no_penetration"] = true;
+  // Only the new default is recorded: runs finished with the paper's filter
+  // keep their hashes under shepard_form: paper, and are rerun under the
+  // default, whose results differ (docs/solver.md, "Shepard filter").
+  if (p.shepard_form != sph::ShepardForm::paper) {
+    r["physics"]["shepard_form"] = sph::to_string(p.shepard_form);
+    r["physics"]["shepard_surface"] = p.shepard_surface;
+  }
   m["centre"] = s.motion.centre ? json(*s.motion.centre) : json(nullptr);
   // Only when set: the scenes without a ramp keep the hashes of their finished runs.
   if (s.motion.ramp > 0) m["ramp"] = s.motion.ramp;
