@@ -157,6 +157,8 @@ TEST_CASE("scene: omitted keys take the paper's defaults", "[scene]") {
   CHECK(sc.physics.g == 9.8);
   CHECK(sc.physics.h_factor == 1.23);
   CHECK(sc.physics.shepard_every == 20);
+  CHECK(sc.physics.shepard_form == sph::ShepardForm::hydrostatic);
+  CHECK(sc.physics.shepard_surface == 0.97);
   CHECK(sc.physics.clamp_wall_pressure);
   CHECK(sc.motion.type == geometry::MotionKind::none);
   CHECK_FALSE(sc.motion.centre);
@@ -310,6 +312,10 @@ TEST_CASE("scene: time and physics ranges", "[scene]") {
   expect_error("fluid: {depth: 0.12}\nphysics: {h_factor: 0.5}\n", {"physics.h_factor = 0.5", "(0.5, 3]"});
   expect_error("fluid: {depth: 0.12}\nphysics: {h_factor: 3.5}\n", {"physics.h_factor = 3.5"});
   expect_error("fluid: {depth: 0.12}\nphysics: {shepard_every: -1}\n", {"physics.shepard_every = -1"});
+  expect_error("fluid: {depth: 0.12}\nphysics: {shepard_form: exact}\n",
+               {"physics.shepard_form = 'exact'", "hydrostatic or paper"});
+  expect_error("fluid: {depth: 0.12}\nphysics: {shepard_surface: 1}\n", {"physics.shepard_surface = 1", "[0, 1)"});
+  expect_error("fluid: {depth: 0.12}\nphysics: {shepard_surface: -0.1}\n", {"physics.shepard_surface = -0.1"});
 }
 
 TEST_CASE("scene: a fixed dt above the CFL limit is refused", "[scene]") {
