@@ -597,8 +597,10 @@ TEST_CASE("geometry: the solid guard puts fluid found inside a plate back at the
 TEST_CASE("geometry: with the solid guard a run that leaked into a plate completes, unchanged up to the leak",
           "[geometry][health][physics][slow]") {
   // Case 10's plate drawn 4 spacings thick at dx = 0.012: without the guard
-  // fluid pouring over its top is driven into it at about 1.1 s.
-  geometry::Scene sc = scene(kLeakingPlate, 0.012, kLeakingPlateBase);
+  // fluid pouring over its top is driven into it at about 1.1 s under the
+  // paper's Shepard form. (Under the hydrostatic form this run no longer
+  // leaks within its 2 s; the guard is tested on the run that does.)
+  geometry::Scene sc = scene(kLeakingPlate, 0.012, kLeakingPlateBase + "physics: {shepard_form: paper}\n");
   struct Outcome {
     std::vector<double> p3;  // every health check
     std::optional<sph::HealthIssue> issue;
