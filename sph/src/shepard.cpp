@@ -31,7 +31,7 @@ namespace sph {
 //    filtered nor averaged over: without the filter the top row settles
 //    about 50 Pa above the linear profile, the offset the truncated pressure
 //    sum needs to hold it up, and a filter that smooths it away makes the
-//    top row sink onto the next, 2.6 mm in 20 s at dx = 0.02;
+//    top row sink onto the next, 0.8 mm in 10 s at dx = 0.02;
 //  - dummies whose pressure was clamped (above the liquid, or where it
 //    pulls away) continue no fluid and are left out.
 // With k = 0, no surface and no dry dummies it is the paper's form, bit for
