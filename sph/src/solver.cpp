@@ -14,6 +14,10 @@ namespace sph {
 
 namespace {
 
+// With the density diffusion on and the filter off, the free surface is
+// looked for this often (steps): the filter's default period.
+constexpr int kSurfaceEveryWithoutFilter = 20;
+
 // A fixed time.dt must keep to the CFL limit it would otherwise be held to.
 void check_problem(const Problem& prob, double h) {
   if (!prob.motion) throw std::invalid_argument("solver: problem has no motion");
@@ -57,7 +61,7 @@ Solver::Solver(Problem problem)
   // or the density diffusion leaves it out (docs/solver.md, "Shepard filter").
   const Physics& ph = prob_.physics;
   if (ph.shepard_form == ShepardForm::hydrostatic && ph.shepard_surface > 0 && (ph.shepard_every > 0 || ph.delta > 0))
-    surface_every_ = ph.shepard_every > 0 ? ph.shepard_every : 20;
+    surface_every_ = ph.shepard_every > 0 ? ph.shepard_every : kSurfaceEveryWithoutFilter;
   sorted_.carry_surface_marks(surface_every_ > 0);
   load_walls(prob_, wall_);
   grid_ = covering_grid(prob_, kernel_.support());
