@@ -18,7 +18,7 @@ void find_free_surface(const CellGrid& grid, const ParticleSort& sorted, const G
     double den = 0;
     auto fluid_term = [&](std::uint32_t j, double, double, double r2) { den += kernel.W_inside(r2) / f.rho[j]; };
     auto dummy_term = [&](std::uint32_t j, double dx, double dy, double r2) {
-      if (!dummy_faces(wl, j, dx, dy) || wl.p[j] <= set.dry_p) return;
+      if (!wetted_dummy(wl, j, dx, dy, set.dry_p)) return;
       den += kernel.W_inside(r2) / wl.rho[j];
     };
     for (int row = 0; row < st.rows; ++row) {

@@ -66,7 +66,7 @@ void shepard_filter(const CellGrid& grid, const ParticleSort& sorted, const Gaus
       lift += v * dy * (G + c * dy);
     };
     auto dummy_term = [&](std::uint32_t j, double dx, double dyij, double r2) {
-      if (!dummy_faces(wl, j, dx, dyij) || wl.p[j] <= set.dry_p) return;
+      if (!wetted_dummy(wl, j, dx, dyij, set.dry_p)) return;
       const double w = kernel.W_inside(r2);
       const double v = w / wl.rho[j];  // dummy particles carry the same mass
       const double dy = -dyij, G = k * (1.0 - spread * (wl.rho[j] / rho0 - 1.0));

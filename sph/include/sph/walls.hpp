@@ -29,6 +29,14 @@ inline bool dummy_faces(const WallParticles& w, std::uint32_t j, double dx, doub
   return dummy_face_test(w).keeps(j, dx, dy);
 }
 
+// A dummy that faces the fluid particle and continues fluid: its pressure
+// is above `dry_p`, the clamp's floor (at or below it the extrapolation was
+// clamped: above the liquid, or where it pulls away). The hydrostatic
+// Shepard form and the free-surface detection sum only these.
+inline bool wetted_dummy(const WallParticles& w, std::uint32_t j, double dx, double dy, double dry_p) {
+  return dummy_faces(w, j, dx, dy) && w.p[j] > dry_p;
+}
+
 // The P/rho a fluid particle brings to its pairs with dummies. Without wall
 // tension (physics.wall_tension = false) its own negative pressure does not
 // act against a wall: (P_i + P_w) with P_i < 0 would pull it towards the dummies.
