@@ -102,9 +102,11 @@ struct Cli {
 
 // The slosh program with arguments, stdout and stderr captured in logs/;
 // prefix goes before the program (environment assignments, or setpriv).
-inline Cli slosh_cli(const std::string& args, const std::filesystem::path& logs, const std::string& prefix = "") {
+// `binary` is another copy of the program (one another user can reach).
+inline Cli slosh_cli(const std::string& args, const std::filesystem::path& logs, const std::string& prefix = "",
+                     const std::filesystem::path& binary = SLOSH_BINARY) {
   const std::filesystem::path o = logs / "stdout.txt", e = logs / "stderr.txt";
-  const std::string cmd = prefix + " " + SLOSH_BINARY + " " + args + " >" + o.string() + " 2>" + e.string();
+  const std::string cmd = prefix + " " + binary.string() + " " + args + " >" + o.string() + " 2>" + e.string();
   const int rc = std::system(cmd.c_str());
   return {WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, slurp(o), slurp(e)};
 }

@@ -25,6 +25,7 @@
 #include <sstream>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -412,6 +413,18 @@ TEST_CASE("faults: run, study and optimize refuse a read-only folder in one line
   TempDir d("slosh_faults_");
   // Root writes through permission bits: the commands run as nobody then.
   const std::string as_user = ::geteuid() == 0 ? "setpriv --reuid=65534 --regid=65534 --clear-groups" : "";
+  // Nobody must reach the program and every file it reads: a clone in root's
+  // home (mode 700) is out of its reach, so they are copied under d, the
+  // optimization beside the study file its base names, as in the source tree.
+  const fs::path binary = d / "bin" / "slosh";
+  const fs::path optimization = d / "tests" / "data" / "optimize_tiny.yaml";
+  for (const auto& [from, to] : {std::pair{fs::path(SLOSH_BINARY), binary},
+                                 std::pair{kOptimization, optimization},
+                                 std::pair{kSource / "studies" / "paper" / "table4.yaml",
+                                           d / "studies" / "paper" / "table4.yaml"}}) {
+    fs::create_directories(to.parent_path());
+    fs::copy_file(from, to);
+  }
   const fs::path scene = d.write("scene.yaml", run_scene(0.2)), study = d.write("study.yaml", kStudy);
   const fs::path ro = d / "ro";
   fs::create_directories(ro);
@@ -433,11 +446,11 @@ TEST_CASE("faults: run, study and optimize refuse a read-only folder in one line
       {"a study into a read-only folder", fmt::format("study {} --out {} --quiet", study.string(), ro.string()),
        ro.string()},
       {"an optimization into a new folder in a read-only one",
-       fmt::format("optimize {} --out {} --quiet", kOptimization.string(), (ro / "opt").string()),
+       fmt::format("optimize {} --out {} --quiet", optimization.string(), (ro / "opt").string()),
        (ro / "opt").string()},
   };
   for (const Try& t : tries) {
-    const Cli c = slosh(t.args, d.path, as_user);
+    const Cli c = test_support::slosh_cli("--threads 1 " + t.args, d.path, as_user, binary);
     INFO(t.what << ": exit " << c.code << ", stderr: " << c.err);
     CHECK(c.code != 0);
     CHECK(one_line(c.err));
