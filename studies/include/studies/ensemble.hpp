@@ -4,30 +4,13 @@
 #include <vector>
 #include <nlohmann/json.hpp>
 #include "geometry/scene.hpp"
+#include "studies/load_stats.hpp"
 #include "studies/study_file.hpp"
 
 // Ensembles (docs/ensembles.md): replicas of one scene that differ only by a
 // seeded jitter of the initial fluid positions (geometry::EnsembleSpec), run
 // as the members of a study, and the spread of their peak statistics.
 namespace studies {
-
-// The two-sided 95 % quantile of Student's t with dof degrees of freedom
-// (t_{0.975, dof}); dof >= 1.
-double student_t975(int dof);
-
-// A sample's mean, standard deviation (n - 1) and the half-width of the 95 %
-// confidence interval of its mean, t_{0.975, n-1} sd / sqrt(n). With one
-// value the sd and the interval are not known (NaN).
-struct Spread {
-  int n = 0;
-  double mean = 0.0, sd = 0.0, ci95 = 0.0;
-};
-Spread spread(const std::vector<double>& values);
-
-// The combined uncertainty of a value measured with a resolution error and a
-// replica interval: the two in quadrature (independent sources); a NaN part
-// counts as zero.
-double combined_uncertainty(double resolution_error, double ci95);
 
 // Member k of a case's ensemble is the case "<case>.r<kk>" (two digits, three
 // past 100 replicas).

@@ -6,6 +6,7 @@
 #include <vector>
 #include <nlohmann/json.hpp>
 #include "geometry/scene.hpp"
+#include "studies/load_stats.hpp"
 #include "studies/peaks.hpp"
 
 namespace studies {
@@ -27,77 +28,6 @@ struct History {
   std::vector<std::vector<double>> values;  // values[column][sample]
   const std::vector<double>* column(const std::string& name) const;
 };
-
-// How peaks are measured (docs/peaks.md); from the scene's measurement keys.
-struct PeakSettings {
-  double filter_hz = 10.0;
-  double min_rise = 0.25;
-  // The window: peaks from max(skip_periods x period, from) on
-  // (measurement.peak_skip_periods, measurement.peak_from).
-  double skip_periods = geometry::kDefaultPeakSkipPeriods;
-  double from = 0.0;
-  double window_start(double period) const;
-  // Not scene keys: the scene hash would then have to change for every
-  // finished run; fixed definitions (docs/peaks.md) keep old runs comparable.
-  StructureOptions structure{};
-};
-PeakSettings peak_settings(const geometry::Scene& scene);
-
-// The impact peaks of one history and their structure (docs/peaks.md).
-struct PeakStats {
-  std::vector<Peak> peaks;
-  double mean_peak = 0.0, max_peak = 0.0;
-  // The largest value after T/4 (0 when there is none): what stands in for
-  // the mean peak of a history with no impact peak (a bottom force that
-  // barely moves).
-  double largest = 0.0;
-  std::vector<Impact> impacts;   // parallel to peaks
-  int double_peaks = 0;          // impacts that are double
-  double mean_secondary = 0.0;   // mean of the secondary maxima, 0 when none
-};
-
-// Peak statistics of one history column: the raw impact peaks and the same
-// on the zero-phase low-pass filtered history. Not measured when the scene
-// has no excitation period or the column is not there.
-// Whether a record has reached a periodic state: the largest value of each
-// whole excitation period, and the largest change between consecutive ones
-// over the last kSteadyPeriods periods, relative to their mean
-// (docs/peaks.md). Of the filtered history when the scene filters.
-struct SteadyState {
-  static constexpr int kSteadyPeriods = 4;
-  static constexpr double kSteadyChange = 0.05;  // "steady" below 5 %
-  std::vector<double> period_max;                // every whole period, from t = 0
-  std::optional<double> change;                  // none with fewer than kSteadyPeriods whole periods
-  bool steady() const { return change && *change < kSteadyChange; }
-};
-SteadyState steady_state(const std::vector<double>& t, const std::vector<double>& v, double period);
-
-struct PeakSummary {
-  bool measured = false;
-  PeakStats raw;
-  std::optional<PeakStats> filtered;   // when the scene filters (measurement.peak_filter_hz > 0)
-  double filter_hz = 0.0;
-  double window_start = 0.0;           // s: the first time a peak may come from
-  SteadyState steady;
-  // The filtered statistics when asked for and there, else the raw ones;
-  // nullptr when not measured.
-  const PeakStats* stats(bool want_filtered) const;
-};
-
-PeakSummary summarise_peaks(const std::vector<double>& t, const std::vector<double>& v, double period,
-                            const PeakSettings& ps);
-PeakSummary summarise_peaks(const History& h, const std::string& column, double period, const PeakSettings& ps);
-
-// A summary as summary.json holds it: "peaks" [{t, value}], "mean_peak",
-// "max_peak", "largest", "impacts" [{t, value, t_start, t_end, double,
-// secondary: {t, value} | null, dip | null}] parallel to "peaks",
-// "double_peaks", "mean_secondary", and "filtered" {filter_hz, the same
-// keys}; null when not measured.
-nlohmann::json to_json(const PeakSummary& summary);
-// to_json(summarise_peaks(...)).
-nlohmann::json peak_summary(const History& h, const std::string& column, double period, const PeakSettings& ps);
-nlohmann::json peak_summary(const std::vector<double>& t, const std::vector<double>& v, double period,
-                            const PeakSettings& ps);
 
 enum class RunStatus { completed, unstable };
 const char* to_string(RunStatus status);
