@@ -149,13 +149,12 @@ int cmd_run(const RunArgs& a) {
   return 0;
 }
 
-int cmd_validate(const ValidateArgs& a) {
-  // The paper's own SPH peaks (Table 1), for the side-by-side print.
-  static const double paper_sph[] = {3118.88, 3197.19, 3371.71, 3197.32};
-  const std::string file = a.scene.empty() ? source_root() + "/studies/paper/case01.yaml" : a.scene;
-  const geometry::Scene scene = geometry::load_scene(file, a.overrides);
+namespace {
+
+// The run of the validation scene: its summary.json reused with --reuse, or
+// the scene run into out.
+nlohmann::json validation_run(const ValidateArgs& a, const geometry::Scene& scene, const fs::path& out) {
   nlohmann::json summary;
-  const fs::path out = a.out;
   if (a.reuse && fs::exists(out / "summary.json")) {
     std::ifstream f(out / "summary.json");
     summary = nlohmann::json::parse(f);
@@ -165,11 +164,14 @@ int cmd_validate(const ValidateArgs& a) {
     opt.out = out;
     summary = studies::run_scene(scene, opt).summary;
   }
-  const auto ref = scene.reference.find("P1");
-  if (ref == scene.reference.end()) throw std::runtime_error("validate: the scene has no reference peaks for P1");
-  const auto& pj = summary["probes"]["P1"];
-  const nlohmann::json none = nlohmann::json::object();
-  const auto& pf = pj.contains("filtered") ? pj["filtered"] : none;
+  return summary;
+}
+
+// The side-by-side table of P1's filtered impact peaks against the
+// experiment's and the paper's SPH.
+void print_validation(const nlohmann::json& pj, const nlohmann::json& pf, const std::vector<double>& experiment) {
+  // The paper's own SPH peaks (Table 1), for the side-by-side print.
+  static const double paper_sph[] = {3118.88, 3197.19, 3371.71, 3197.32};
   // One peak's columns: value, error against the experiment, time; "-" when there is no such peak.
   struct PeakCells {
     std::string value = "-", error = "-", time = "-";
@@ -188,8 +190,8 @@ int cmd_validate(const ValidateArgs& a) {
               pf.contains("filter_hz") ? pf["filter_hz"].get<double>() : 0.0);
   std::printf("%-5s %13s %13s %9s | %10s %9s %7s\n", "peak", "experiment/Pa", "paper SPH/Pa", "paper err", "Slosh",
               "err", "t/s");
-  for (std::size_t k = 0; k < ref->second.peaks.size(); ++k) {
-    const double e = ref->second.peaks[k];
+  for (std::size_t k = 0; k < experiment.size(); ++k) {
+    const double e = experiment[k];
     const double ps = k < 4 ? paper_sph[k] : 0.0;
     const PeakCells filtered = cells(pf, k, e);
     std::printf("%-5zu %13.2f %13.2f %8.2f%% | %10s %9s %7s\n", k + 1, e, ps, 100.0 * (ps - e) / e,
@@ -202,44 +204,62 @@ int cmd_validate(const ValidateArgs& a) {
   for (const auto& p : pj.value("peaks", nlohmann::json::array())) raw += fmt::format(" {:.0f}", p["value"].get<double>());
   std::printf("unfiltered P1 peaks [Pa]:%s (pressure spikes of the compressible model, not comparable with the sensor)\n",
               raw.empty() ? " none" : raw.c_str());
+}
+
+// Raw and filtered P1 histories, and the experiment's peaks drawn at the
+// times of ours (the experiment's times are not published).
+void plot_validation(const std::string& plot, const fs::path& out, const nlohmann::json& pf,
+                     const std::vector<double>& experiment, const geometry::Scene& scene) {
+  const fs::path csv = out / "p1_history.csv";
+  {
+    const sph::io::CsvTable probes = sph::io::CsvTable::read(out / "probes.csv");
+    const std::vector<double> t = probes.numbers("t"), p = probes.numbers("P1");
+    const double dt = t.size() > 1 ? (t.back() - t.front()) / static_cast<double>(t.size() - 1) : 1.0;
+    const double fc = pf.contains("filter_hz") ? pf["filter_hz"].get<double>() : 0.0;
+    const std::vector<double> f = studies::lowpass(p, dt, fc);
+    std::ofstream o(csv);
+    o << "t,raw,filtered\n";
+    for (std::size_t i = 0; i < t.size(); ++i) o << fmt::format("{},{},{}\n", t[i], p[i], f[i]);
+  }
+  const fs::path ref_csv = out / "p1_experiment_peaks.csv";
+  {
+    std::ofstream o(ref_csv);
+    o << "t,experiment\n";
+    for (std::size_t k = 0; k < experiment.size() && pf.contains("peaks") && k < pf["peaks"].size(); ++k)
+      o << fmt::format("{},{}\n", pf["peaks"][k]["t"].get<double>(), experiment[k]);
+  }
+  studies::PlotSpec spec;
+  spec.title = "Case 1: pressure at P1 (20% filling, 10 deg, 2.79 rad/s, dx = 0.006 m)";
+  spec.xlabel = "t [s]";
+  spec.ylabel = "p [Pa]";
+  spec.series.push_back({csv.string(), 1, 2, "Slosh, raw", "lines lc rgb '#b0b0b0'"});
+  spec.series.push_back({csv.string(), 1, 3, fmt::format("Slosh, low-pass {:g} Hz", pf.value("filter_hz", 0.0)),
+                         "lines lw 2 lc rgb '#1f5fbf'"});
+  spec.series.push_back({ref_csv.string(), 1, 2, "experiment peak values (at our peak times)",
+                         "points pt 7 ps 1.5 lc rgb '#d62728'"});
+  spec.extra.push_back("set yrange [0:6000]");
+  spec.extra.push_back(fmt::format("set xrange [0:{}]", scene.time.end));
+  studies::plot_png(spec, plot);
+  std::printf("plot: %s\n", plot.c_str());
+}
+
+}  // namespace
+
+int cmd_validate(const ValidateArgs& a) {
+  const std::string file = a.scene.empty() ? source_root() + "/studies/paper/case01.yaml" : a.scene;
+  const geometry::Scene scene = geometry::load_scene(file, a.overrides);
+  const fs::path out = a.out;
+  nlohmann::json summary = validation_run(a, scene, out);
+  const auto ref = scene.reference.find("P1");
+  if (ref == scene.reference.end()) throw std::runtime_error("validate: the scene has no reference peaks for P1");
+  const auto& pj = summary["probes"]["P1"];
+  const nlohmann::json none = nlohmann::json::object();
+  const auto& pf = pj.contains("filtered") ? pj["filtered"] : none;
+  print_validation(pj, pf, ref->second.peaks);
   std::printf("particles %d, steps %ld, wall time %.1f s, %.3g particle-steps/s, status %s\n",
               summary["particles"].get<int>(), summary["steps"].get<long>(), summary["wall_seconds"].get<double>(),
               summary["particle_steps_per_second"].get<double>(), summary["status"].get<std::string>().c_str());
-  if (!a.plot.empty()) {
-    // Raw and filtered P1 histories, and the experiment's peaks drawn at the
-    // times of ours (the experiment's times are not published).
-    const fs::path csv = out / "p1_history.csv";
-    {
-      const sph::io::CsvTable probes = sph::io::CsvTable::read(out / "probes.csv");
-      const std::vector<double> t = probes.numbers("t"), p = probes.numbers("P1");
-      const double dt = t.size() > 1 ? (t.back() - t.front()) / static_cast<double>(t.size() - 1) : 1.0;
-      const double fc = pf.contains("filter_hz") ? pf["filter_hz"].get<double>() : 0.0;
-      const std::vector<double> f = studies::lowpass(p, dt, fc);
-      std::ofstream o(csv);
-      o << "t,raw,filtered\n";
-      for (std::size_t i = 0; i < t.size(); ++i) o << fmt::format("{},{},{}\n", t[i], p[i], f[i]);
-    }
-    const fs::path ref_csv = out / "p1_experiment_peaks.csv";
-    {
-      std::ofstream o(ref_csv);
-      o << "t,experiment\n";
-      for (std::size_t k = 0; k < ref->second.peaks.size() && pf.contains("peaks") && k < pf["peaks"].size(); ++k)
-        o << fmt::format("{},{}\n", pf["peaks"][k]["t"].get<double>(), ref->second.peaks[k]);
-    }
-    studies::PlotSpec spec;
-    spec.title = "Case 1: pressure at P1 (20% filling, 10 deg, 2.79 rad/s, dx = 0.006 m)";
-    spec.xlabel = "t [s]";
-    spec.ylabel = "p [Pa]";
-    spec.series.push_back({csv.string(), 1, 2, "Slosh, raw", "lines lc rgb '#b0b0b0'"});
-    spec.series.push_back({csv.string(), 1, 3, fmt::format("Slosh, low-pass {:g} Hz", pf.value("filter_hz", 0.0)),
-                           "lines lw 2 lc rgb '#1f5fbf'"});
-    spec.series.push_back({ref_csv.string(), 1, 2, "experiment peak values (at our peak times)",
-                           "points pt 7 ps 1.5 lc rgb '#d62728'"});
-    spec.extra.push_back("set yrange [0:6000]");
-    spec.extra.push_back(fmt::format("set xrange [0:{}]", scene.time.end));
-    studies::plot_png(spec, a.plot);
-    std::printf("plot: %s\n", a.plot.c_str());
-  }
+  if (!a.plot.empty()) plot_validation(a.plot, out, pf, ref->second.peaks, scene);
   return 0;
 }
 
