@@ -300,101 +300,132 @@ found:
   if (!spec.series.empty()) plot_png(spec, dir / "error_vs_time.png");
 }
 
+// The runs of a convergence study: one per spacing (and the adaptive step),
+// coarsest first, each scene loaded (and so checked) before any run starts,
+// so that a spacing the layout or the CFL limit rejects fails at once, not
+// an hour in.
+struct ConvergenceRuns {
+  std::vector<std::pair<double, bool>> spacing;   // dx, adaptive
+  std::vector<geometry::Scene> scenes;
+  std::vector<std::vector<std::string>> extras;   // each run's overrides, its name included
+  std::vector<fs::path> dirs;
+};
+
+ConvergenceRuns plan_runs(const SceneLoader& load, const geometry::Scene& scene, const ConvergenceOptions& opt) {
+  ConvergenceRuns r;
+  for (double dx : opt.dx) {
+    if (!(dx > 0)) throw std::invalid_argument(fmt::format("convergence: --dx {}: must be > 0", dx));
+    r.spacing.emplace_back(dx, false);
+  }
+  if (opt.adaptive_dx > 0) r.spacing.emplace_back(opt.adaptive_dx, true);
+  std::sort(r.spacing.begin(), r.spacing.end(),
+            [](auto& a, auto& b) { return a.first > b.first || (a.first == b.first && !a.second); });
+  r.spacing.erase(std::unique(r.spacing.begin(), r.spacing.end()), r.spacing.end());
+  for (const auto& [dx, adaptive] : r.spacing) {
+    std::vector<std::string> o = overrides_at(scene, dx, adaptive);
+    o.push_back(fmt::format("name={}_dx{:g}{}", scene.name, dx, adaptive ? "_adaptive" : ""));
+    r.scenes.push_back(load(o));
+    r.extras.push_back(std::move(o));
+    r.dirs.push_back(opt.out / fmt::format("dx{:g}{}", r.scenes.back().dx, adaptive ? "_adaptive" : ""));
+  }
+  return r;
+}
+
+// The runs without a finished folder, by the study runner's rule for a
+// finished run (study_runner.hpp); an unfinished or other-scene folder is
+// emptied and rerun.
+std::vector<std::size_t> runs_to_do(const ConvergenceRuns& r) {
+  std::vector<std::size_t> todo;
+  const std::size_t nrun = r.scenes.size();
+  for (std::size_t k = 0; k < nrun; ++k) {
+    const auto& s = r.scenes[k];
+    const bool adaptive = r.spacing[k].second;
+    const CaseState state = case_state(r.dirs[k], scene_hash(s));
+    if (state.done) {
+      std::fprintf(stderr, "convergence: dx = %g%s: reusing the finished run in %s\n", s.dx,
+                   adaptive ? " (adaptive)" : "", r.dirs[k].c_str());
+      continue;
+    }
+    std::fprintf(stderr, "convergence: dx = %g%s: to run (%zu of %zu): %s\n", s.dx, adaptive ? " (adaptive)" : "",
+                 k + 1, nrun, state.reason.c_str());
+    todo.push_back(k);
+  }
+  return todo;
+}
+
+void clear_folder(const fs::path& dir) {
+  std::error_code ec;
+  fs::remove_all(dir, ec);
+}
+
+// Over the MPI ranks, the finest first: with as many ranks as runs the job
+// takes as long as the finest run, and with fewer the coarse ones fill in
+// beside it.
+void farm_runs(const ConvergenceRuns& r, const std::vector<std::size_t>& todo, const ConvergenceOptions& opt) {
+  const int threads = opt.threads > 0 ? opt.threads : omp_get_max_threads();
+  std::vector<cluster::Job> jobs;
+  std::vector<double> cost;
+  for (const std::size_t k : todo) {
+    jobs.push_back({opt.document(r.extras[k]), opt.base_dir, r.dirs[k].string(), scene_hash(r.scenes[k]), threads, true, {}});
+    cost.push_back(geometry::planned_particle_steps(r.scenes[k]));
+  }
+  std::vector<std::size_t> order(todo.size());
+  for (std::size_t q = 0; q < order.size(); ++q) order[q] = q;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return cost[a] > cost[b]; });
+  cluster::farm(
+      jobs, order,
+      [&](std::size_t q) {
+        clear_folder(r.dirs[todo[q]]);
+        return true;
+      },
+      [&](std::size_t q) {
+        RunOptions ro;
+        ro.out = r.dirs[todo[q]];
+        ro.progress = false;
+        return cluster::run_job_here(r.scenes[todo[q]], ro, threads);
+      },
+      [&](std::size_t q, const cluster::JobResult& res) {
+        std::fprintf(stderr, "convergence: dx = %g: %s on rank %d in %.1f s\n", r.scenes[todo[q]].dx,
+                     res.status.c_str(), res.rank, res.wall_seconds);
+      });
+}
+
+void run_here(const ConvergenceRuns& r, const std::vector<std::size_t>& todo, const ConvergenceOptions& opt) {
+  for (const std::size_t k : todo) {
+    std::fprintf(stderr, "convergence: dx = %g%s: running\n", r.scenes[k].dx, r.spacing[k].second ? " (adaptive)" : "");
+    clear_folder(r.dirs[k]);
+    RunOptions ro;
+    ro.out = r.dirs[k];
+    ro.progress = opt.progress;
+    (void)run_scene(r.scenes[k], ro);
+  }
+}
+
+// Every row from its folder, as written: a run made now and one reused are
+// read the same way.
+std::vector<json> read_summaries(const ConvergenceRuns& r) {
+  std::vector<json> summaries;
+  for (const fs::path& dir : r.dirs) {
+    std::ifstream f(dir / "summary.json");
+    if (!f) throw std::runtime_error(fmt::format("convergence: {}: no summary.json after its run", dir.string()));
+    summaries.push_back(json::parse(f));
+  }
+  return summaries;
+}
+
 }  // namespace
 
 json run_convergence(const SceneLoader& load, const ConvergenceOptions& opt) {
   if (opt.dx.empty()) throw std::invalid_argument("convergence: no spacings given");
   const geometry::Scene scene = load({});
-  std::vector<std::pair<double, bool>> runs;
-  for (double dx : opt.dx) {
-    if (!(dx > 0)) throw std::invalid_argument(fmt::format("convergence: --dx {}: must be > 0", dx));
-    runs.emplace_back(dx, false);
-  }
-  if (opt.adaptive_dx > 0) runs.emplace_back(opt.adaptive_dx, true);
-  std::sort(runs.begin(), runs.end(), [](auto& a, auto& b) { return a.first > b.first || (a.first == b.first && !a.second); });
-  runs.erase(std::unique(runs.begin(), runs.end()), runs.end());
-  // Every spacing's scene is loaded (and so checked) before any run starts, so
-  // a spacing that the layout or the CFL limit rejects fails at once, not an
-  // hour in.
-  std::vector<geometry::Scene> scenes;
-  std::vector<std::vector<std::string>> extras;  // each run's overrides, its name included
-  for (const auto& [dx, adaptive] : runs) {
-    std::vector<std::string> o = overrides_at(scene, dx, adaptive);
-    o.push_back(fmt::format("name={}_dx{:g}{}", scene.name, dx, adaptive ? "_adaptive" : ""));
-    scenes.push_back(load(o));
-    extras.push_back(std::move(o));
-  }
+  const ConvergenceRuns runs = plan_runs(load, scene, opt);
   prepare_output_dir(opt.out);
-  const std::size_t nrun = scenes.size();
-  std::vector<fs::path> dirs;
-  std::vector<std::size_t> todo;  // runs without a finished folder
-  for (std::size_t k = 0; k < nrun; ++k) {
-    const auto& s = scenes[k];
-    dirs.push_back(opt.out / fmt::format("dx{:g}{}", s.dx, runs[k].second ? "_adaptive" : ""));
-    // The study runner's rule for a finished run (study_runner.hpp); an
-    // unfinished or other-scene folder is emptied and rerun.
-    const CaseState state = case_state(dirs[k], scene_hash(s));
-    if (state.done) {
-      std::fprintf(stderr, "convergence: dx = %g%s: reusing the finished run in %s\n", s.dx,
-                   runs[k].second ? " (adaptive)" : "", dirs[k].c_str());
-      continue;
-    }
-    std::fprintf(stderr, "convergence: dx = %g%s: to run (%zu of %zu): %s\n", s.dx, runs[k].second ? " (adaptive)" : "",
-                 k + 1, nrun, state.reason.c_str());
-    todo.push_back(k);
-  }
-  auto clear = [&](std::size_t k) {
-    std::error_code ec;
-    fs::remove_all(dirs[k], ec);
-  };
-  if (cluster::farming() && opt.document && !todo.empty()) {
-    // The finest first: with as many ranks as runs the job takes as long as
-    // the finest run, and with fewer the coarse ones fill in beside it.
-    const int threads = opt.threads > 0 ? opt.threads : omp_get_max_threads();
-    std::vector<cluster::Job> jobs;
-    std::vector<double> cost;
-    for (const std::size_t k : todo) {
-      jobs.push_back({opt.document(extras[k]), opt.base_dir, dirs[k].string(), scene_hash(scenes[k]), threads, true, {}});
-      cost.push_back(geometry::planned_particle_steps(scenes[k]));
-    }
-    std::vector<std::size_t> order(todo.size());
-    for (std::size_t q = 0; q < order.size(); ++q) order[q] = q;
-    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return cost[a] > cost[b]; });
-    cluster::farm(
-        jobs, order,
-        [&](std::size_t q) {
-          clear(todo[q]);
-          return true;
-        },
-        [&](std::size_t q) {
-          RunOptions ro;
-          ro.out = dirs[todo[q]];
-          ro.progress = false;
-          return cluster::run_job_here(scenes[todo[q]], ro, threads);
-        },
-        [&](std::size_t q, const cluster::JobResult& res) {
-          std::fprintf(stderr, "convergence: dx = %g: %s on rank %d in %.1f s\n", scenes[todo[q]].dx,
-                       res.status.c_str(), res.rank, res.wall_seconds);
-        });
-  } else {
-    for (const std::size_t k : todo) {
-      std::fprintf(stderr, "convergence: dx = %g%s: running\n", scenes[k].dx, runs[k].second ? " (adaptive)" : "");
-      clear(k);
-      RunOptions ro;
-      ro.out = dirs[k];
-      ro.progress = opt.progress;
-      (void)run_scene(scenes[k], ro);
-    }
-  }
-  // Every row from its folder, as written: a run made now and one reused
-  // are read the same way.
-  std::vector<json> summaries;
-  for (std::size_t k = 0; k < nrun; ++k) {
-    std::ifstream f(dirs[k] / "summary.json");
-    if (!f) throw std::runtime_error(fmt::format("convergence: {}: no summary.json after its run", dirs[k].string()));
-    summaries.push_back(json::parse(f));
-  }
-  json table = convergence_table(summaries);
+  const std::vector<std::size_t> todo = runs_to_do(runs);
+  if (cluster::farming() && opt.document && !todo.empty())
+    farm_runs(runs, todo, opt);
+  else
+    run_here(runs, todo, opt);
+  json table = convergence_table(read_summaries(runs));
   table["scene"] = scene.name;
   sph::io::write_text_atomic(opt.out / "convergence.json", table.dump(2) + "\n");
   sph::io::write_text_atomic(opt.out / "convergence.csv", convergence_csv(table));
