@@ -211,6 +211,104 @@ void SeriesWriter::commit() {
 
 // ---------------------------------------------------------------------------
 
+namespace {
+
+// The text of a VTK PolyData file of fluid then wall particles, one value (or
+// tuple) per line, which keeps the files diffable.
+class VtpText {
+ public:
+  VtpText(std::size_t nf, std::size_t nw) : nf_(nf), nw_(nw) {}
+
+  void put(std::string_view s) { b_.append(s.data(), s.data() + s.size()); }
+  template <typename... Args>
+  void format(fmt::format_string<Args...> f, Args&&... args) {
+    fmt::format_to(std::back_inserter(b_), f, std::forward<Args>(args)...);
+  }
+  void exact(double v) { put_exact(b_, v); }
+
+  void open_array(std::string_view type, std::string_view name, int comps) {
+    format("        <DataArray type=\"{}\"", type);
+    if (!name.empty()) format(" Name=\"{}\"", name);
+    if (comps != 1) format(" NumberOfComponents=\"{}\"", comps);
+    put(" format=\"ascii\">\n");
+  }
+  void close_array() { put("        </DataArray>\n"); }
+  void scalar_array(std::string_view name, const std::vector<double>& f, const std::vector<double>& w) {
+    open_array("Float64", name, 1);
+    for (double v : f) { exact(v); b_.push_back('\n'); }
+    for (double v : w) { exact(v); b_.push_back('\n'); }
+    close_array();
+  }
+  void vector_array(std::string_view name, const std::vector<double>& fx, const std::vector<double>& fy,
+                    const std::vector<double>& wx, const std::vector<double>& wy) {
+    open_array("Float64", name, 3);
+    for (std::size_t i = 0; i < nf_; ++i) tuple(fx[i], fy[i]);
+    for (std::size_t i = 0; i < nw_; ++i) tuple(wx[i], wy[i]);
+    close_array();
+  }
+  std::string text() const { return fmt::to_string(b_); }
+
+ private:
+  void tuple(double x, double y) {
+    exact(x); b_.push_back(' ');
+    exact(y); put(" 0\n");
+  }
+  fmt::memory_buffer b_;
+  std::size_t nf_, nw_;
+};
+
+void vtp_header(VtpText& v, double t, std::size_t n) {
+  v.put("<?xml version=\"1.0\"?>\n"
+        "<VTKFile type=\"PolyData\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
+        "  <PolyData>\n"
+        "    <FieldData>\n"
+        "      <DataArray type=\"Float64\" Name=\"TimeValue\" NumberOfTuples=\"1\" "
+        "format=\"ascii\">");
+  v.exact(t);
+  v.put("</DataArray>\n"
+        "    </FieldData>\n");
+  v.format("    <Piece NumberOfPoints=\"{0}\" NumberOfVerts=\"{0}\" NumberOfLines=\"0\" "
+           "NumberOfStrips=\"0\" NumberOfPolys=\"0\">\n",
+           n);
+}
+
+void vtp_point_data(VtpText& v, const FluidParticles& fluid, const WallParticles& walls, const std::vector<int>& codes) {
+  const std::size_t nf = fluid.x.size(), nw = walls.x.size();
+  v.put("      <PointData Scalars=\"rho\" Vectors=\"velocity\">\n");
+  v.vector_array("velocity", fluid.vx, fluid.vy, walls.vx, walls.vy);
+  v.scalar_array("rho", fluid.rho, walls.rho);
+  v.scalar_array("p", fluid.p, walls.p);
+  v.open_array("Int32", "kind", 1);
+  for (std::size_t i = 0; i < nf; ++i) v.put("0\n");
+  for (std::size_t i = 0; i < nw; ++i) v.format("{}\n", wall_kind(codes, walls.body[i]));
+  v.close_array();
+  v.open_array("Int32", "body", 1);
+  for (std::size_t i = 0; i < nf; ++i) v.put("-1\n");
+  for (std::size_t i = 0; i < nw; ++i) v.format("{}\n", walls.body[i]);
+  v.close_array();
+  v.put("      </PointData>\n");
+}
+
+// Each particle a vertex of its own.
+void vtp_points_and_verts(VtpText& v, const FluidParticles& fluid, const WallParticles& walls, std::size_t n) {
+  v.put("      <Points>\n");
+  v.vector_array("Points", fluid.x, fluid.y, walls.x, walls.y);
+  v.put("      </Points>\n"
+        "      <Verts>\n");
+  v.open_array("Int32", "connectivity", 1);
+  for (std::size_t i = 0; i < n; ++i) v.format("{}\n", i);
+  v.close_array();
+  v.open_array("Int32", "offsets", 1);
+  for (std::size_t i = 0; i < n; ++i) v.format("{}\n", i + 1);
+  v.close_array();
+  v.put("      </Verts>\n"
+        "    </Piece>\n"
+        "  </PolyData>\n"
+        "</VTKFile>\n");
+}
+
+}  // namespace
+
 void write_vtp(const fs::path& path, const FluidParticles& fluid, const WallParticles& walls,
                const BodyKinds& kinds, double t) {
   check_particles(fluid, walls);
@@ -219,84 +317,11 @@ void write_vtp(const fs::path& path, const FluidParticles& fluid, const WallPart
   if (n > static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max()))
     throw std::length_error(fmt::format("'{}': {} particles do not fit Int32 connectivity",
                                         path.string(), n));
-
-  fmt::memory_buffer b;
-  auto out = std::back_inserter(b);
-  auto put = [&](std::string_view s) { b.append(s.data(), s.data() + s.size()); };
-
-  put("<?xml version=\"1.0\"?>\n"
-      "<VTKFile type=\"PolyData\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
-      "  <PolyData>\n"
-      "    <FieldData>\n"
-      "      <DataArray type=\"Float64\" Name=\"TimeValue\" NumberOfTuples=\"1\" "
-      "format=\"ascii\">");
-  put_exact(b, t);
-  put("</DataArray>\n"
-      "    </FieldData>\n");
-  fmt::format_to(out,
-                 "    <Piece NumberOfPoints=\"{0}\" NumberOfVerts=\"{0}\" NumberOfLines=\"0\" "
-                 "NumberOfStrips=\"0\" NumberOfPolys=\"0\">\n",
-                 n);
-
-  // One value (or tuple) per line keeps the files diffable.
-  auto open_array = [&](std::string_view type, std::string_view name, int comps) {
-    fmt::format_to(out, "        <DataArray type=\"{}\"", type);
-    if (!name.empty()) fmt::format_to(out, " Name=\"{}\"", name);
-    if (comps != 1) fmt::format_to(out, " NumberOfComponents=\"{}\"", comps);
-    put(" format=\"ascii\">\n");
-  };
-  auto close_array = [&] { put("        </DataArray>\n"); };
-  auto scalar_array = [&](std::string_view name, const std::vector<double>& f,
-                          const std::vector<double>& w) {
-    open_array("Float64", name, 1);
-    for (double v : f) { put_exact(b, v); b.push_back('\n'); }
-    for (double v : w) { put_exact(b, v); b.push_back('\n'); }
-    close_array();
-  };
-  auto vector_array = [&](std::string_view name, const std::vector<double>& fx,
-                          const std::vector<double>& fy, const std::vector<double>& wx,
-                          const std::vector<double>& wy) {
-    open_array("Float64", name, 3);
-    for (std::size_t i = 0; i < nf; ++i) {
-      put_exact(b, fx[i]); b.push_back(' ');
-      put_exact(b, fy[i]); put(" 0\n");
-    }
-    for (std::size_t i = 0; i < nw; ++i) {
-      put_exact(b, wx[i]); b.push_back(' ');
-      put_exact(b, wy[i]); put(" 0\n");
-    }
-    close_array();
-  };
-
-  put("      <PointData Scalars=\"rho\" Vectors=\"velocity\">\n");
-  vector_array("velocity", fluid.vx, fluid.vy, walls.vx, walls.vy);
-  scalar_array("rho", fluid.rho, walls.rho);
-  scalar_array("p", fluid.p, walls.p);
-  open_array("Int32", "kind", 1);
-  for (std::size_t i = 0; i < nf; ++i) put("0\n");
-  for (std::size_t i = 0; i < nw; ++i) fmt::format_to(out, "{}\n", wall_kind(codes, walls.body[i]));
-  close_array();
-  open_array("Int32", "body", 1);
-  for (std::size_t i = 0; i < nf; ++i) put("-1\n");
-  for (std::size_t i = 0; i < nw; ++i) fmt::format_to(out, "{}\n", walls.body[i]);
-  close_array();
-  put("      </PointData>\n"
-      "      <Points>\n");
-  vector_array("Points", fluid.x, fluid.y, walls.x, walls.y);
-  put("      </Points>\n"
-      "      <Verts>\n");
-  open_array("Int32", "connectivity", 1);
-  for (std::size_t i = 0; i < n; ++i) fmt::format_to(out, "{}\n", i);
-  close_array();
-  open_array("Int32", "offsets", 1);
-  for (std::size_t i = 0; i < n; ++i) fmt::format_to(out, "{}\n", i + 1);
-  close_array();
-  put("      </Verts>\n"
-      "    </Piece>\n"
-      "  </PolyData>\n"
-      "</VTKFile>\n");
-
-  write_text_atomic(path, fmt::to_string(b));
+  VtpText v(nf, nw);
+  vtp_header(v, t, n);
+  vtp_point_data(v, fluid, walls, codes);
+  vtp_points_and_verts(v, fluid, walls, n);
+  write_text_atomic(path, v.text());
 }
 
 void write_particles_csv(const fs::path& path, const FluidParticles& fluid,
