@@ -58,63 +58,64 @@ GuardReport guard_solids(const Problem& prob, const RigidFrame& fr, FluidParticl
   return {moved, deepest};
 }
 
+namespace {
+
+// What is wrong with fluid particle i, in the order a diagnosis wants it
+// (a non-finite value before a position it makes meaningless); empty when
+// nothing is. X is its position in the tank's frame (when finite).
+std::string particle_fault(const Problem& prob, const FluidParticles& fluid, std::size_t i, const Vec2& X,
+                           double tol) {
+  if (!finite(fluid.x[i]) || !finite(fluid.y[i])) return "non-finite position";
+  if (!finite(fluid.vx[i]) || !finite(fluid.vy[i])) return "non-finite velocity";
+  if (!finite(fluid.rho[i])) return "non-finite density";
+  if (X.x < prob.domain_lo.x - tol || X.x > prob.domain_hi.x + tol || X.y < prob.domain_lo.y - tol ||
+      X.y > prob.domain_hi.y + tol)
+    return "fluid particle outside the tank";
+  for (const auto& b : prob.solids)
+    if (sph::inside(b, X, tol))
+      return fmt::format("fluid particle inside solid '{}'",
+                         b.body < prob.body_names.size() ? prob.body_names[b.body] : "?");
+  const double r = fluid.rho[i] / prob.physics.rho0;
+  if (r < 1.0 - prob.density_band || r > 1.0 + prob.density_band)
+    return fmt::format("density {:.4g} rho0 outside the weakly compressible band 1 +- {:g}", r, prob.density_band);
+  return {};
+}
+
+HealthIssue issue_at(const ParticleState& s, std::string what) {
+  HealthIssue hi;
+  hi.what = std::move(what);
+  hi.t = s.t;
+  hi.step = s.step;
+  return hi;
+}
+
+}  // namespace
+
 HealthReport check_health(const ParticleState& s, std::size_t inside, double dt, double max_sound) {
   const Problem& prob = s.problem;
   const FluidParticles& fluid = s.fluid;
   // The same transform as the solid guard's, so the two agree on every particle.
   const RigidFrame fr = prob.motion->frame(s.rigid);
   const double tol = prob.leak_tolerance * prob.dx;
-  const double band = prob.density_band;
-  const double rho0 = prob.physics.rho0;
   const std::size_t n = fluid.size();
   HealthReport report;
-  auto issue = [&](std::string what) {
-    HealthIssue hi;
-    hi.what = std::move(what);
-    hi.t = s.t;
-    hi.step = s.step;
-    return hi;
-  };
-  auto particle_issue = [&](std::string what, std::size_t i) {
-    HealthIssue hi = issue(std::move(what));
-    hi.particle = fluid.id[i];
-    hi.X = fr.to_tank({fluid.x[i], fluid.y[i]});
-    return hi;
-  };
   // Scan in storage order; the first offender by id is reported so the message
   // does not depend on threads.
   std::uint32_t best = std::numeric_limits<std::uint32_t>::max();
   for (std::size_t i = 0; i < n; ++i) {
-    std::string what;
-    if (!finite(fluid.x[i]) || !finite(fluid.y[i])) what = "non-finite position";
-    else if (!finite(fluid.vx[i]) || !finite(fluid.vy[i])) what = "non-finite velocity";
-    else if (!finite(fluid.rho[i])) what = "non-finite density";
-    else {
-      const Vec2 X = fr.to_tank({fluid.x[i], fluid.y[i]});
-      const double pen = std::max({prob.domain_lo.x - X.x, X.x - prob.domain_hi.x, prob.domain_lo.y - X.y,
-                                   X.y - prob.domain_hi.y, 0.0});
-      report.max_penetration = std::max(report.max_penetration, pen);
-      if (X.x < prob.domain_lo.x - tol || X.x > prob.domain_hi.x + tol || X.y < prob.domain_lo.y - tol ||
-          X.y > prob.domain_hi.y + tol) {
-        what = "fluid particle outside the tank";
-      } else {
-        for (const auto& b : prob.solids) {
-          if (sph::inside(b, X, tol)) {
-            what = fmt::format("fluid particle inside solid '{}'",
-                               b.body < prob.body_names.size() ? prob.body_names[b.body] : "?");
-            break;
-          }
-        }
-        if (what.empty()) {
-          const double r = fluid.rho[i] / rho0;
-          if (r < 1.0 - band || r > 1.0 + band)
-            what = fmt::format("density {:.4g} rho0 outside the weakly compressible band 1 +- {:g}", r, band);
-        }
-      }
-    }
+    const Vec2 X = fr.to_tank({fluid.x[i], fluid.y[i]});
+    const bool located = finite(fluid.x[i]) && finite(fluid.y[i]) && finite(fluid.vx[i]) && finite(fluid.vy[i]) &&
+                         finite(fluid.rho[i]);
+    if (located)
+      report.max_penetration = std::max(report.max_penetration,
+                                        std::max({prob.domain_lo.x - X.x, X.x - prob.domain_hi.x,
+                                                  prob.domain_lo.y - X.y, X.y - prob.domain_hi.y, 0.0}));
+    const std::string what = particle_fault(prob, fluid, i, X, tol);
     if (!what.empty() && fluid.id[i] < best) {
       best = fluid.id[i];
-      report.issue = particle_issue(what, i);
+      report.issue = issue_at(s, what);
+      report.issue->particle = fluid.id[i];
+      report.issue->X = X;
     }
   }
   if (report.issue) return report;
@@ -122,14 +123,14 @@ HealthReport check_health(const ParticleState& s, std::size_t inside, double dt,
   // exactly as long as every particle is still binned in the grid; one that
   // left it would silently stop interacting.
   if (inside != n) {
-    report.issue = issue(
-        fmt::format("fluid mass not conserved: {} of {} particles left the neighbour grid", n - inside, n));
+    report.issue = issue_at(
+        s, fmt::format("fluid mass not conserved: {} of {} particles left the neighbour grid", n - inside, n));
     return report;
   }
   const double courant = max_sound * dt / s.kernel.h();
   if (dt > 0 && courant > 2.0 * prob.time.cfl)
-    report.issue = issue(fmt::format("Courant number c dt / h = {:.3g} exceeds twice the CFL number {:g}",
-                                     courant, prob.time.cfl));
+    report.issue = issue_at(s, fmt::format("Courant number c dt / h = {:.3g} exceeds twice the CFL number {:g}",
+                                           courant, prob.time.cfl));
   return report;
 }
 
