@@ -84,43 +84,55 @@ double distance_to_plate(sph::Vec2 p, const Plate& r) {
   return std::hypot(gx, gy);
 }
 
-void check_layout(const Scene& sc) {
+namespace {
+
+// A baffle's name: it names loads.csv columns, so it must be a valid,
+// unique column name.
+void check_name(const Scene& sc, std::size_t i, std::set<std::string>& names) {
+  const Baffle& b = sc.baffles[i];
+  const std::string label = baffle_label(sc, i);
+  if (b.name.empty()) fail(fmt::format("baffles[{}].name = '': must not be empty", i));
+  if (!std::all_of(b.name.begin(), b.name.end(), valid_name_char))
+    fail(fmt::format("{}.name = '{}': use letters, digits, '_', '-' or '.' only (it names loads.csv columns)",
+                     label, b.name));
+  if (b.name == "tank") fail(fmt::format("{}.name = 'tank': reserved for the tank walls", label));
+  if (!names.insert(b.name).second) fail(fmt::format("{}.name = '{}': duplicate baffle name", label, b.name));
+  if (b.plates.empty()) fail(fmt::format("{}: has no plates", label));
+}
+
+// Each plate on its own: inside the tank, representable at this dx, and not
+// a gap to a wall that no fluid fits into.
+void check_plates(const Scene& sc, std::size_t i) {
   const double L = sc.tank.length, H = sc.tank.height, dx = sc.dx;
   const double tmin = min_plate_thickness(dx, sc.physics.h_factor);
-  std::set<std::string> names;
-  for (std::size_t i = 0; i < sc.baffles.size(); ++i) {
-    const Baffle& b = sc.baffles[i];
-    const std::string label = baffle_label(sc, i);
-    if (b.name.empty()) fail(fmt::format("baffles[{}].name = '': must not be empty", i));
-    if (!std::all_of(b.name.begin(), b.name.end(), valid_name_char))
-      fail(fmt::format("{}.name = '{}': use letters, digits, '_', '-' or '.' only (it names loads.csv columns)",
-                       label, b.name));
-    if (b.name == "tank") fail(fmt::format("{}.name = 'tank': reserved for the tank walls", label));
-    if (!names.insert(b.name).second) fail(fmt::format("{}.name = '{}': duplicate baffle name", label, b.name));
-    if (b.plates.empty()) fail(fmt::format("{}: has no plates", label));
-    for (const Plate& p : b.plates) {
-      if (!(p.x1 > p.x0) || !(p.y1 > p.y0)) fail(fmt::format("{}: {} is empty", label, show_plate(p)));
-      if (p.x0 < -kEps || p.x1 > L + kEps || p.y0 < -kEps || p.y1 > H + kEps)
-        fail(fmt::format("{}: {} is outside the tank (x 0 .. {}, y 0 .. {})", label, show_plate(p), g(L), g(H)));
-      if (p.thickness() < tmin - kEps)
-        fail(fmt::format("{}.{} = {}: thinner than {} m, the least this dx can represent (thickness + dx >= 3h, "
-                         "h = {}*dx, dx = {}: fluid on the two faces would see each other through the plate); "
-                         "a finer dx allows thinner plates",
-                         label, p.thickness_key, g(p.thickness()), g(tmin), g(sc.physics.h_factor), g(dx)));
-      if (p.length() < dx - kEps)
-        fail(fmt::format("{}.{}: {} is {} m long, less than one particle spacing dx = {}", label, p.length_key,
-                         show_plate(p), g(p.length()), g(dx)));
-      // A gap to a wall that no fluid particle fits into is a mistake: the
-      // plate was meant to be attached, or further away.
-      const struct { double gap; const char* wall; } walls[] = {
-          {p.x0, "left wall"}, {L - p.x1, "right wall"}, {p.y0, "tank bottom"}, {H - p.y1, "tank roof"}};
-      for (const auto& w : walls)
-        if (w.gap > kEps && w.gap < dx - kEps)
-          fail(fmt::format("{}: {} leaves a gap of {} m to the {}, narrower than dx = {}: no fluid fits; attach "
-                           "it to the wall or leave at least dx",
-                           label, show_plate(p), g(w.gap), w.wall, g(dx)));
-    }
+  const Baffle& b = sc.baffles[i];
+  const std::string label = baffle_label(sc, i);
+  for (const Plate& p : b.plates) {
+    if (!(p.x1 > p.x0) || !(p.y1 > p.y0)) fail(fmt::format("{}: {} is empty", label, show_plate(p)));
+    if (p.x0 < -kEps || p.x1 > L + kEps || p.y0 < -kEps || p.y1 > H + kEps)
+      fail(fmt::format("{}: {} is outside the tank (x 0 .. {}, y 0 .. {})", label, show_plate(p), g(L), g(H)));
+    if (p.thickness() < tmin - kEps)
+      fail(fmt::format("{}.{} = {}: thinner than {} m, the least this dx can represent (thickness + dx >= 3h, "
+                       "h = {}*dx, dx = {}: fluid on the two faces would see each other through the plate); "
+                       "a finer dx allows thinner plates",
+                       label, p.thickness_key, g(p.thickness()), g(tmin), g(sc.physics.h_factor), g(dx)));
+    if (p.length() < dx - kEps)
+      fail(fmt::format("{}.{}: {} is {} m long, less than one particle spacing dx = {}", label, p.length_key,
+                       show_plate(p), g(p.length()), g(dx)));
+    // A gap to a wall that no fluid particle fits into is a mistake: the
+    // plate was meant to be attached, or further away.
+    const struct { double gap; const char* wall; } walls[] = {
+        {p.x0, "left wall"}, {L - p.x1, "right wall"}, {p.y0, "tank bottom"}, {H - p.y1, "tank roof"}};
+    for (const auto& w : walls)
+      if (w.gap > kEps && w.gap < dx - kEps)
+        fail(fmt::format("{}: {} leaves a gap of {} m to the {}, narrower than dx = {}: no fluid fits; attach "
+                         "it to the wall or leave at least dx",
+                         label, show_plate(p), g(w.gap), w.wall, g(dx)));
   }
+}
+
+void check_plate_pairs(const Scene& sc) {
+  const double dx = sc.dx;
   // Pairs of plates: of different baffles they must not touch; any two that do
   // not touch must leave room for fluid between them.
   for (std::size_t i = 0; i < sc.baffles.size(); ++i) {
@@ -146,6 +158,9 @@ void check_layout(const Scene& sc) {
       }
     }
   }
+}
+
+void check_probes_clear(const Scene& sc) {
   for (std::size_t k = 0; k < sc.probes.size(); ++k) {
     const sph::Vec2 q{sc.probes[k].x, sc.probes[k].y};
     for (std::size_t i = 0; i < sc.baffles.size(); ++i)
@@ -154,6 +169,18 @@ void check_layout(const Scene& sc) {
           fail(fmt::format("probes[{}] ({}) at ({}, {}) is inside {} {}: move the probe or the baffle", k,
                            sc.probes[k].name, g(q.x), g(q.y), baffle_label(sc, i), show_plate(p)));
   }
+}
+
+}  // namespace
+
+void check_layout(const Scene& sc) {
+  std::set<std::string> names;
+  for (std::size_t i = 0; i < sc.baffles.size(); ++i) {
+    check_name(sc, i, names);
+    check_plates(sc, i);
+  }
+  check_plate_pairs(sc);
+  check_probes_clear(sc);
 }
 
 Material material(const Baffle& b) {
@@ -272,48 +299,51 @@ double exit_distance(const Baffle& b, sph::Vec2 X, sph::Vec2 u, double dx) {
   return t;
 }
 
-}  // namespace
+// The unit normal of a plate dummy at X, from the baffle's exposed faces.
+sph::Vec2 dummy_normal(const sph::Vec2& X, const std::vector<Face>& faces) {
+  // Normal of the nearest exposed face; equidistant faces (a corner)
+  // average. Where the nearest point is the end of a face (the inner
+  // corner where two joined plates meet), the direction to that point;
+  // a face as near as such an end wins over it.
+  double best = 1e300;
+  for (const Face& f : faces) {
+    bool at_end = false;
+    best = std::min(best, sph::norm(nearest_on(X, f, at_end) - X));
+  }
+  sph::Vec2 n_face{0, 0}, n_end{0, 0}, first_face{0, 0}, first_end{0, 0};
+  for (const Face& f : faces) {
+    bool at_end = false;
+    const sph::Vec2 q = nearest_on(X, f, at_end);
+    const double dist = sph::norm(q - X);
+    if (dist > best + kEps) continue;
+    if (!at_end || dist <= kEps) {
+      if (sph::norm(n_face) == 0 && sph::norm(first_face) == 0) first_face = f.n;
+      n_face = n_face + f.n;
+    } else {
+      const sph::Vec2 u = (1.0 / dist) * (q - X);
+      if (sph::norm(first_end) == 0) first_end = u;
+      n_end = n_end + u;
+    }
+  }
+  // Opposite faces at the same distance (the mid-plane of a plate with an
+  // odd number of layers) cancel: such a particle takes the first of them
+  // (faces run bottom, right, top, left), so it still has one side.
+  if (sph::norm(first_face) > 0 && sph::norm(n_face) < 1e-6) n_face = first_face;
+  if (sph::norm(first_end) > 0 && sph::norm(n_end) < 1e-6) n_end = first_end;
+  const sph::Vec2 n = sph::norm(first_face) > 0 ? n_face : n_end;
+  const double len = sph::norm(n);
+  return len > 0 ? (1.0 / len) * n : sph::Vec2{0, 0};
+}
 
-BaffleDummies baffle_dummies(const Baffle& b, const TankSpec& tank, double dx) {
-  BaffleDummies d;
-  const std::vector<Face> faces = exposed_faces(b, tank);
+// One dummy per lattice point of each plate (a point inside an earlier
+// plate of the baffle is that plate's), with its normal.
+void add_plate_dummies(const Baffle& b, const std::vector<Face>& faces, double dx, BaffleDummies& d) {
   for (std::size_t k = 0; k < b.plates.size(); ++k) {
     for (const sph::Vec2& X : plate_lattice(b.plates[k], dx)) {
       bool dup = false;
       for (std::size_t j = 0; j < k && !dup; ++j) dup = strictly_inside(X, b.plates[j]);
       if (dup) continue;
-      // Normal of the nearest exposed face; equidistant faces (a corner)
-      // average. Where the nearest point is the end of a face (the inner
-      // corner where two joined plates meet), the direction to that point;
-      // a face as near as such an end wins over it.
-      double best = 1e300;
-      for (const Face& f : faces) {
-        bool at_end = false;
-        best = std::min(best, sph::norm(nearest_on(X, f, at_end) - X));
-      }
-      sph::Vec2 n_face{0, 0}, n_end{0, 0}, first_face{0, 0}, first_end{0, 0};
-      for (const Face& f : faces) {
-        bool at_end = false;
-        const sph::Vec2 q = nearest_on(X, f, at_end);
-        const double dist = sph::norm(q - X);
-        if (dist > best + kEps) continue;
-        if (!at_end || dist <= kEps) {
-          if (sph::norm(n_face) == 0 && sph::norm(first_face) == 0) first_face = f.n;
-          n_face = n_face + f.n;
-        } else {
-          const sph::Vec2 u = (1.0 / dist) * (q - X);
-          if (sph::norm(first_end) == 0) first_end = u;
-          n_end = n_end + u;
-        }
-      }
-      // Opposite faces at the same distance (the mid-plane of a plate with an
-      // odd number of layers) cancel: such a particle takes the first of them
-      // (faces run bottom, right, top, left), so it still has one side.
-      if (sph::norm(first_face) > 0 && sph::norm(n_face) < 1e-6) n_face = first_face;
-      if (sph::norm(first_end) > 0 && sph::norm(n_end) < 1e-6) n_end = first_end;
-      const sph::Vec2 n = sph::norm(first_face) > 0 ? n_face : n_end;
-      const double len = sph::norm(n);
-      const sph::Vec2 un = len > 0 ? (1.0 / len) * n : sph::Vec2{0, 0};
+      const sph::Vec2 un = dummy_normal(X, faces);
       d.X.push_back(X);
       d.n.push_back(un);
       // Fluid up to kFaceSlack = 1.5 dx behind its own dummy still feels it (fluid turning
@@ -325,6 +355,10 @@ BaffleDummies baffle_dummies(const Baffle& b, const TankSpec& tank, double dx) {
       d.far_side.push_back(false);
     }
   }
+}
+
+void add_far_side_layers(const Baffle& b, const TankSpec& tank, const std::vector<Face>& faces, double dx,
+                         BaffleDummies& d) {
   // Far-side layers: continue each plate's lattice through its exposed faces
   // until the face has half the tank wall's layers of its own (2 of 4): what
   // each face of a 4-layer plate has, the layering that holds at the paper's
@@ -371,6 +405,15 @@ BaffleDummies baffle_dummies(const Baffle& b, const TankSpec& tank, double dx) {
       }
     }
   }
+}
+
+}  // namespace
+
+BaffleDummies baffle_dummies(const Baffle& b, const TankSpec& tank, double dx) {
+  BaffleDummies d;
+  const std::vector<Face> faces = exposed_faces(b, tank);
+  add_plate_dummies(b, faces, dx, d);
+  add_far_side_layers(b, tank, faces, dx, d);
   return d;
 }
 
