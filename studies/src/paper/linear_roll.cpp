@@ -11,8 +11,10 @@
 
 namespace studies {
 
-LinearRollResult linear_roll(const LinearRollInput& in, std::vector<LinearRollProbe> probes) {
-  const double L = in.length, D = in.depth, g = in.g, rho = in.rho;
+namespace {
+
+void check_input(const LinearRollInput& in) {
+  const double L = in.length, D = in.depth;
   if (!(L > 0)) throw std::invalid_argument(fmt::format("tank.length = {}: must be > 0", L));
   if (!(D > 0 && D < in.height))
     throw std::invalid_argument(fmt::format("fluid.depth = {}: must lie in (0, tank.height = {})", D, in.height));
@@ -20,50 +22,104 @@ LinearRollResult linear_roll(const LinearRollInput& in, std::vector<LinearRollPr
   if (in.modes < 1) throw std::invalid_argument(fmt::format("modes = {}: must be >= 1", in.modes));
   if (!(in.damping >= 0 && in.damping < 1))
     throw std::invalid_argument(fmt::format("damping = {}: must be in [0, 1)", in.damping));
+}
+
+// The sloshing modes and the rigid-body part of the potential, in
+// coordinates centred on the calm surface's midpoint (xc, zc: the roll
+// centre there).
+//
+// Psi = -(x - xc)(z - zc) + Gs, Gs = A0 + B0 z + sum_n cos(k_n (x + L/2)) (A_n cosh k_n z + B_n sinh k_n z)
+// with Gs(x, 0) = -zc (x - xc) and Gs_z(x, -D) = 2 (x - xc). The cosine
+// coefficients of x on [-L/2, L/2] are -4 L / (n pi)^2 for odd n, 0 for even.
+struct Modes {
+  std::vector<double> k, A, B, C, sig2;  // C_n = (2/L) int Psi_z(x, 0) cos(k_n (x + L/2)) dx
+  double A0 = 0.0, B0 = 0.0;
+};
+
+Modes roll_modes(double L, double D, double g, double xc, double zc, int N) {
+  Modes m;
+  m.k.resize(N), m.A.resize(N), m.B.resize(N), m.C.resize(N), m.sig2.resize(N);
+  for (int n = 1; n <= N; ++n) {
+    const double kn = n * std::numbers::pi / L;
+    const double cn = n % 2 ? -4.0 * L / (n * n * std::numbers::pi * std::numbers::pi) : 0.0;
+    m.k[n - 1] = kn;
+    m.A[n - 1] = -zc * cn;
+    m.B[n - 1] = (2.0 * cn / kn + m.A[n - 1] * std::sinh(kn * D)) / std::cosh(kn * D);
+    m.C[n - 1] = -cn + kn * m.B[n - 1];
+    m.sig2[n - 1] = g * kn * std::tanh(kn * D);
+  }
+  m.A0 = zc * xc;
+  m.B0 = -2.0 * xc;
+  return m;
+}
+
+// A probe in the modes' terms: the rigid-body potential Psi there, its
+// centred position, and each mode's shape psi_n there.
+struct At {
+  double Psi, x0, z0;
+  std::vector<double> psi;
+};
+
+At probe_at(const LinearRollProbe& p, const LinearRollInput& in, const Modes& m, double xc, double zc) {
+  const double L = in.length, D = in.depth;
+  const int N = in.modes;
+  const double x0 = p.x - L / 2, z0 = p.y - D;
+  if (!(p.x >= 0 && p.x <= L && p.y >= 0 && p.y <= D))
+    throw std::invalid_argument(fmt::format(
+        "probe {} at ({}, {}): linear theory needs it inside the liquid at rest, 0 <= x <= {}, 0 <= y <= {}",
+        p.name, p.x, p.y, L, D));
+  At a{-(x0 - xc) * (z0 - zc) + m.A0 + m.B0 * z0, x0, z0, std::vector<double>(N)};
+  for (int n = 0; n < N; ++n) {
+    const double cx = std::cos(m.k[n] * (x0 + L / 2));
+    a.Psi += cx * (m.A[n] * std::cosh(m.k[n] * z0) + m.B[n] * std::sinh(m.k[n] * z0));
+    a.psi[n] = std::cosh(m.k[n] * (z0 + D)) / std::cosh(m.k[n] * D) * cx;
+  }
+  return a;
+}
+
+// Steady periodic: a_n' = Re(i omega A_n E), E = e^{i(omega t + phase)}; at
+// a probe, sum_n a_n' psi_n = Re(S E) with S = sum_n i omega A_n psi_n.
+// Undamped at resonance the amplitude is infinite, and says so (unbounded).
+std::vector<std::complex<double>> steady_amplitudes(const LinearRollInput& in, const Modes& m,
+                                                    const std::vector<At>& at, double th0, bool& unbounded) {
+  const double w = in.omega, g = in.g, zeta = in.damping;
+  std::vector<std::complex<double>> S(at.size());
+  unbounded = false;
+  for (int n = 0; n < in.modes; ++n) {
+    const std::complex<double> den(m.sig2[n] - w * w, 2.0 * zeta * std::sqrt(m.sig2[n]) * w);
+    if (m.C[n] == 0.0) continue;
+    if (std::abs(den) == 0.0) {
+      unbounded = true;
+      continue;
+    }
+    const std::complex<double> An = -g * m.C[n] * th0 * w / den;
+    for (std::size_t q = 0; q < at.size(); ++q) S[q] += std::complex<double>(0.0, w) * An * at[q].psi[n];
+  }
+  return S;
+}
+
+}  // namespace
+
+LinearRollResult linear_roll(const LinearRollInput& in, std::vector<LinearRollProbe> probes) {
+  check_input(in);
+  const double L = in.length, D = in.depth, g = in.g, rho = in.rho;
   const double th0 = in.theta0_deg * std::numbers::pi / 180.0, ph = in.phase_deg * std::numbers::pi / 180.0;
   const double w = in.omega;
   const double xc = in.centre_x - L / 2, zc = in.centre_y - D;  // centred coordinates
   const int N = in.modes;
-
-  // Psi = -(x - xc)(z - zc) + Gs, Gs = A0 + B0 z + sum_n cos(k_n (x + L/2)) (A_n cosh k_n z + B_n sinh k_n z)
-  // with Gs(x, 0) = -zc (x - xc) and Gs_z(x, -D) = 2 (x - xc). The cosine
-  // coefficients of x on [-L/2, L/2] are -4 L / (n pi)^2 for odd n, 0 for even.
-  std::vector<double> k(N), A(N), B(N), C(N), sig2(N);
-  for (int n = 1; n <= N; ++n) {
-    const double kn = n * std::numbers::pi / L;
-    const double cn = n % 2 ? -4.0 * L / (n * n * std::numbers::pi * std::numbers::pi) : 0.0;
-    k[n - 1] = kn;
-    A[n - 1] = -zc * cn;
-    B[n - 1] = (2.0 * cn / kn + A[n - 1] * std::sinh(kn * D)) / std::cosh(kn * D);
-    C[n - 1] = -cn + kn * B[n - 1];  // (2/L) int Psi_z(x, 0) cos(k_n (x + L/2)) dx
-    sig2[n - 1] = g * kn * std::tanh(kn * D);
-  }
-  const double A0 = zc * xc, B0 = -2.0 * xc;
-
-  struct At { double Psi, x0, z0; std::vector<double> psi; };
+  const Modes m = roll_modes(L, D, g, xc, zc, N);
   std::vector<At> at;
   for (auto& p : probes) {
-    const double x0 = p.x - L / 2, z0 = p.y - D;
-    if (!(p.x >= 0 && p.x <= L && p.y >= 0 && p.y <= D))
-      throw std::invalid_argument(fmt::format(
-          "probe {} at ({}, {}): linear theory needs it inside the liquid at rest, 0 <= x <= {}, 0 <= y <= {}",
-          p.name, p.x, p.y, L, D));
-    At a{-(x0 - xc) * (z0 - zc) + A0 + B0 * z0, x0, z0, std::vector<double>(N)};
-    for (int n = 0; n < N; ++n) {
-      const double cx = std::cos(k[n] * (x0 + L / 2));
-      a.Psi += cx * (A[n] * std::cosh(k[n] * z0) + B[n] * std::sinh(k[n] * z0));
-      a.psi[n] = std::cosh(k[n] * (z0 + D)) / std::cosh(k[n] * D) * cx;
-    }
-    at.push_back(std::move(a));
+    at.push_back(probe_at(p, in, m, xc, zc));
     // Hydrostatic pressure with the surface tilted by theta0 about the centreline.
-    p.quasi_static = rho * g * (-z0 + std::abs(x0 - xc) * std::sin(std::abs(th0)));
+    p.quasi_static = rho * g * (-at.back().z0 + std::abs(at.back().x0 - xc) * std::sin(std::abs(th0)));
     p.p.clear();
     p.p_steady.clear();
   }
 
   LinearRollResult r;
   r.period = 2 * std::numbers::pi / w;
-  const double T_short = 2 * std::numbers::pi / std::sqrt(sig2[N - 1]);
+  const double T_short = 2 * std::numbers::pi / std::sqrt(m.sig2[N - 1]);
   const double dt = in.dt > 0 ? in.dt : std::min(T_short / 200.0, r.period / 2000.0);
   auto thd = [&](double t) { return th0 * w * std::cos(w * t + ph); };
   auto thdd = [&](double t) { return -th0 * w * w * std::sin(w * t + ph); };
@@ -75,23 +131,10 @@ LinearRollResult linear_roll(const LinearRollInput& in, std::vector<LinearRollPr
   const double zeta = in.damping;
   std::vector<double> a(N, 0.0), v(N, 0.0), f(N);
   auto force = [&](double t) {
-    for (int n = 0; n < N; ++n) f[n] = -sig2[n] * a[n] - 2.0 * zeta * std::sqrt(sig2[n]) * v[n] - g * C[n] * thd(t);
+    for (int n = 0; n < N; ++n) f[n] = -m.sig2[n] * a[n] - 2.0 * zeta * std::sqrt(m.sig2[n]) * v[n] - g * m.C[n] * thd(t);
   };
-  // Steady periodic: a_n' = Re(i omega A_n E), E = e^{i(omega t + phase)}; at
-  // a probe, sum_n a_n' psi_n = Re(S E) with S = sum_n i omega A_n psi_n.
-  // Undamped at resonance the amplitude is infinite, and says so.
-  std::vector<std::complex<double>> S(probes.size());
   bool unbounded = false;
-  for (int n = 0; n < N; ++n) {
-    const std::complex<double> den(sig2[n] - w * w, 2.0 * zeta * std::sqrt(sig2[n]) * w);
-    if (C[n] == 0.0) continue;
-    if (std::abs(den) == 0.0) {
-      unbounded = true;
-      continue;
-    }
-    const std::complex<double> An = -g * C[n] * th0 * w / den;
-    for (std::size_t q = 0; q < probes.size(); ++q) S[q] += std::complex<double>(0.0, w) * An * at[q].psi[n];
-  }
+  const std::vector<std::complex<double>> S = steady_amplitudes(in, m, at, th0, unbounded);
   // The hydrostatic part at a probe, its height z(t) to first order in theta.
   auto hydrostatic = [&](std::size_t q, double t) { return -rho * g * (at[q].z0 + th(t) * (at[q].x0 - xc)); };
   auto steady = [&](std::size_t q, double t) {
