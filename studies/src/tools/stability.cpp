@@ -30,6 +30,64 @@ namespace {
 
 bool expected_stopped(const std::string& name) { return name.rfind("too_large_dt", 0) == 0; }
 
+// A case's scene at the study's spacing and end-time cap (when given).
+geometry::Scene stability_scene(const Study& study, const std::string& name, const StabilityOptions& opt) {
+  std::vector<std::string> over = opt.overrides;
+  const geometry::Scene as_given = load_study_case(study, name, over);
+  if (opt.dx > 0) {
+    // The Courant number of each case is its point, so a fixed step moves with dx.
+    const auto extra = overrides_at(as_given, opt.dx, as_given.time.dt <= 0);
+    over.insert(over.end(), extra.begin(), extra.end());
+  }
+  if (opt.end_cap > 0 && as_given.time.end > opt.end_cap) over.push_back(fmt::format("time.end={:.17g}", opt.end_cap));
+  return load_study_case(study, name, over);
+}
+
+// Whether a finished run kept the invariants every run must keep: mass
+// conserved exactly, density in its band, no fluid through a wall.
+bool invariants_held(const json& h) {
+  const bool mass_ok = h["fluid_mass_initial"].get<double>() == h["fluid_mass_final"].get<double>();
+  const double dlo = h["density_min_over_rho0"], dhi = h["density_max_over_rho0"], band = h["density_band"];
+  const bool band_ok = dlo >= 1.0 - band && dhi <= 1.0 + band;
+  const bool leak_ok = h["max_wall_penetration_dx"].get<double>() <= h["leak_tolerance_dx"].get<double>();
+  return mass_ok && band_ok && leak_ok;
+}
+
+// One case run into its folder, as a row; passed is cleared when it fails
+// the suite (a non-finite value written, a completed run that broke an
+// invariant, or a case meant to be stopped that completed).
+void run_case(const Study& study, const std::string& name, const StabilityOptions& opt, json& row, bool& passed) {
+  const geometry::Scene scene = stability_scene(study, name, opt);
+  row["dx"] = scene.dx;
+  row["dt"] = scene.time.dt;
+  row["c0"] = scene.physics.c0;
+  row["end"] = scene.time.end;
+  RunOptions ro;
+  ro.out = opt.out / name;
+  ro.progress = opt.progress;
+  std::fprintf(stderr, "stability: %s ...\n", name.c_str());
+  const RunResult r = run_scene(scene, ro);
+  const json& s = r.summary;
+  row["status"] = r.status == RunStatus::completed ? "completed" : "caught";
+  if (!r.diagnosis.empty()) row["diagnosis"] = r.diagnosis;
+  row["t_reached"] = r.t_end;
+  row["steps"] = r.steps;
+  row["particles"] = r.particles;
+  row["wall_seconds"] = r.wall_seconds;
+  row["health"] = s["health"];
+  bool nonfinite = false;
+  for (const char* f : {"probes.csv", "gauges.csv", "loads.csv"}) nonfinite |= csv_has_nonfinite(ro.out / f);
+  row["nonfinite_in_output"] = nonfinite;
+  const bool held = invariants_held(s["health"]);
+  row["invariants_held"] = held;
+  if (nonfinite) passed = false;
+  if (r.status == RunStatus::completed && !held) passed = false;
+  if (r.status == RunStatus::completed && expected_stopped(name)) {
+    row["problem"] = "expected to be refused or caught, but completed";
+    passed = false;
+  }
+}
+
 }  // namespace
 
 json run_stability(const StabilityOptions& opt) {
@@ -39,48 +97,8 @@ json run_stability(const StabilityOptions& opt) {
   bool passed = true;
   for (const auto& name : study.case_names) {
     json row = {{"case", name}};
-    std::vector<std::string> over = opt.overrides;
     try {
-      const geometry::Scene as_given = load_study_case(study, name, over);
-      if (opt.dx > 0) {
-        // The Courant number of each case is its point, so a fixed step moves with dx.
-        const auto extra = overrides_at(as_given, opt.dx, as_given.time.dt <= 0);
-        over.insert(over.end(), extra.begin(), extra.end());
-      }
-      if (opt.end_cap > 0 && as_given.time.end > opt.end_cap) over.push_back(fmt::format("time.end={:.17g}", opt.end_cap));
-      const geometry::Scene scene = load_study_case(study, name, over);
-      row["dx"] = scene.dx;
-      row["dt"] = scene.time.dt;
-      row["c0"] = scene.physics.c0;
-      row["end"] = scene.time.end;
-      RunOptions ro;
-      ro.out = opt.out / name;
-      ro.progress = opt.progress;
-      std::fprintf(stderr, "stability: %s ...\n", name.c_str());
-      const RunResult r = run_scene(scene, ro);
-      const json& s = r.summary;
-      row["status"] = r.status == RunStatus::completed ? "completed" : "caught";
-      if (!r.diagnosis.empty()) row["diagnosis"] = r.diagnosis;
-      row["t_reached"] = r.t_end;
-      row["steps"] = r.steps;
-      row["particles"] = r.particles;
-      row["wall_seconds"] = r.wall_seconds;
-      row["health"] = s["health"];
-      bool nonfinite = false;
-      for (const char* f : {"probes.csv", "gauges.csv", "loads.csv"}) nonfinite |= csv_has_nonfinite(ro.out / f);
-      row["nonfinite_in_output"] = nonfinite;
-      const auto& h = s["health"];
-      const bool mass_ok = h["fluid_mass_initial"].get<double>() == h["fluid_mass_final"].get<double>();
-      const double dlo = h["density_min_over_rho0"], dhi = h["density_max_over_rho0"], band = h["density_band"];
-      const bool band_ok = dlo >= 1.0 - band && dhi <= 1.0 + band;
-      const bool leak_ok = h["max_wall_penetration_dx"].get<double>() <= h["leak_tolerance_dx"].get<double>();
-      row["invariants_held"] = mass_ok && band_ok && leak_ok;
-      if (nonfinite) passed = false;
-      if (r.status == RunStatus::completed && !(mass_ok && band_ok && leak_ok)) passed = false;
-      if (r.status == RunStatus::completed && expected_stopped(name)) {
-        row["problem"] = "expected to be refused or caught, but completed";
-        passed = false;
-      }
+      run_case(study, name, opt, row, passed);
     } catch (const geometry::InputError& e) {
       row["status"] = "refused";
       row["diagnosis"] = e.what();
