@@ -13,8 +13,9 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 #include <yaml-cpp/yaml.h>
+#include "optimize/evaluations.hpp"
 #include "optimize/journal.hpp"
-#include "optimize/loop.hpp"
+#include "optimize/search.hpp"
 #include "optimize/study.hpp"
 #include "studies/run.hpp"
 

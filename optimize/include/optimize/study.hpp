@@ -8,9 +8,10 @@
 #include <yaml-cpp/yaml.h>
 #include "geometry/scene.hpp"
 #include "optimize/design_space.hpp"
+#include "optimize/evaluations.hpp"
 #include "optimize/evaluator.hpp"
-#include "optimize/loop.hpp"
 #include "optimize/objective.hpp"
+#include "optimize/search.hpp"
 
 // Optimization study files (studies/optimize/*.yaml, docs/optimize.md): the
 // base scene, the resolutions, excitations, objective, design spaces,
