@@ -282,42 +282,10 @@ Evaluations::Result Evaluations::evaluate(const Layout& layout, const std::vecto
   const std::string run_key = fmt::format("{}|{}", fid, evkey);
   Result res;
   std::unique_lock<std::mutex> g(mu_);
-  const EvaluationRecord* have = nullptr;
   const EvaluationRecord* same = nullptr;
-  while (true) {
-    have = journal_.find(key);
-    if (have) break;
-    const auto it = runs_.find(run_key);
-    same = it != runs_.end() ? it->second : nullptr;
-    if (same || !running_.count(run_key)) break;
-    run_done_.wait(g);  // another search is running this scene: its result serves both
-  }
+  const EvaluationRecord* have = look_up(key, run_key, g, same);
   if (!have) {
-    Outcome o;
-    if (same) {
-      o = outcome_of_record(*same);
-    } else {
-      running_.insert(run_key);
-      g.unlock();
-      o = run(layout, f);  // catches what the run throws
-      g.lock();
-      running_.erase(run_key);
-      run_done_.notify_all();
-    }
-    if (same) rec.same_run_as = same->n;
-    rec.key = key;
-    rec.run_key = run_key;
-    record_outcome(rec, o, same != nullptr);
-    have = &journal_.append(std::move(rec));
-    index_run(*have);
-    if (same) {
-      res.cache_hit = true;
-      ++cache_hits;
-    } else {
-      res.fresh = true;
-      ++fresh_runs;
-      fresh_seconds += o.seconds;
-    }
+    have = &journal_outcome(std::move(rec), layout, key, run_key, same, g, res);
   } else {
     res.cache_hit = true;
     ++cache_hits;
@@ -330,6 +298,48 @@ Evaluations::Result Evaluations::evaluate(const Layout& layout, const std::vecto
   if (!res.ok) ++failed;
   if (on_result) on_result(res);
   return res;
+}
+
+const EvaluationRecord* Evaluations::look_up(const std::string& key, const std::string& run_key,
+                                             std::unique_lock<std::mutex>& g, const EvaluationRecord*& same) {
+  while (true) {
+    if (const EvaluationRecord* have = journal_.find(key)) return have;
+    const auto it = runs_.find(run_key);
+    same = it != runs_.end() ? it->second : nullptr;
+    if (same || !running_.count(run_key)) return nullptr;
+    run_done_.wait(g);  // another search is running this scene: its result serves both
+  }
+}
+
+const EvaluationRecord& Evaluations::journal_outcome(EvaluationRecord rec, const Layout& layout, const std::string& key,
+                                                     const std::string& run_key, const EvaluationRecord* same,
+                                                     std::unique_lock<std::mutex>& g, Result& res) {
+  Outcome o;
+  if (same) {
+    o = outcome_of_record(*same);
+  } else {
+    running_.insert(run_key);
+    g.unlock();
+    o = run(layout, rec.fidelity);  // catches what the run throws
+    g.lock();
+    running_.erase(run_key);
+    run_done_.notify_all();
+  }
+  if (same) rec.same_run_as = same->n;
+  rec.key = key;
+  rec.run_key = run_key;
+  record_outcome(rec, o, same != nullptr);
+  const EvaluationRecord& have = journal_.append(std::move(rec));
+  index_run(have);
+  if (same) {
+    res.cache_hit = true;
+    ++cache_hits;
+  } else {
+    res.fresh = true;
+    ++fresh_runs;
+    fresh_seconds += o.seconds;
+  }
+  return have;
 }
 
 }  // namespace optimize

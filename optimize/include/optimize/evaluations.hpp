@@ -122,6 +122,16 @@ class Evaluations {
   Result finish_invalid(EvaluationRecord rec, const Layout& layout, const std::string& reason, double value);
   // The evaluator's run; what it throws, and a non-finite part, is a failed outcome.
   Outcome run(const Layout& layout, Fidelity f);
+  // Under g: the journal's record of key; else nullptr, with same set to the
+  // journalled run of run_key when there is one. A run of run_key under way
+  // in another search is waited for: its result serves both.
+  const EvaluationRecord* look_up(const std::string& key, const std::string& run_key, std::unique_lock<std::mutex>& g,
+                                  const EvaluationRecord*& same);
+  // Under g: the new record of an evaluation, its outcome that of same or of
+  // a run now (outside the lock), journalled and counted.
+  const EvaluationRecord& journal_outcome(EvaluationRecord rec, const Layout& layout, const std::string& key,
+                                          const std::string& run_key, const EvaluationRecord* same,
+                                          std::unique_lock<std::mutex>& g, Result& res);
   // The outcome's fields of a record, its objective scored when the reference is known.
   void record_outcome(EvaluationRecord& rec, const Outcome& o, bool reused) const;
 };
