@@ -131,70 +131,67 @@ struct StartState {
   bool takes_constraints = false;
 };
 
-void eval_point(StartState& st, const double* u) {
-  const std::size_t n = st.space->size();
-  if (st.last_u.size() == n && std::equal(st.last_u.begin(), st.last_u.end(), u)) return;
-  ++st.calls;
-  const std::vector<double> uv(u, u + n);
-  auto check = [&](const std::vector<double>& uu, Layout& l) {
-    l = layout(*st.space, st.space->to_params(uu), *st.ctx);
-    return constraints(l, *st.cspec, *st.ctx);
-  };
-  Layout l;
-  auto cs = check(uv, l);
-  // NLopt is told the constraints at the point it asked for, also when a
-  // repaired point is what runs: COBYLA's model of them stays true.
-  const auto cs_asked = cs;
-  RecordExtras extra;
-  extra.space = st.space_index;
-  extra.start = st.start;
-  double repair_cost = 0.0;
-  if (st.repair && st.anchor && worst_violation(cs, st.cspec->tolerance)) {
-    // Pull the point back along the line to the (feasible) anchor until the
-    // rounded layout is feasible, run it there, and charge the distance: the
-    // extended objective is continuous and never below the constrained
-    // optimum, so the local algorithms converge to the boundary without a
-    // tuned penalty (docs/optimize.md).
-    const std::vector<double>& a = *st.anchor;
-    double lo = 0.0, hi = 1.0;
-    Layout trial;
-    for (int it = 0; it < 40; ++it) {
-      const double mid = 0.5 * (lo + hi);
-      std::vector<double> um(n);
-      for (std::size_t i = 0; i < n; ++i) um[i] = a[i] + mid * (uv[i] - a[i]);
-      if (worst_violation(check(um, trial), st.cspec->tolerance)) hi = mid; else lo = mid;
-    }
-    std::vector<double> up(n);
-    double d2 = 0.0;
-    for (std::size_t i = 0; i < n; ++i) {
-      up[i] = a[i] + lo * (uv[i] - a[i]);
-      d2 += (uv[i] - up[i]) * (uv[i] - up[i]);
-    }
-    repair_cost = st.takes_constraints ? 0.0 : st.repair_slope * std::sqrt(d2);
-    NamedValues from;
-    const auto xs = st.space->to_params(uv);
-    for (std::size_t i = 0; i < n; ++i) from[st.space->free[i].name] = xs[i];
-    extra.repaired_from = from;
-    cs = check(up, l);
+// The layout at a point of the unit space, and its constraints.
+std::vector<ConstraintValue> check(const StartState& st, const std::vector<double>& uu, Layout& l) {
+  l = layout(*st.space, st.space->to_params(uu), *st.ctx);
+  return constraints(l, *st.cspec, *st.ctx);
+}
+
+// Pull the point back along the line to the (feasible) anchor until the
+// rounded layout is feasible, run it there, and charge the distance: the
+// extended objective is continuous and never below the constrained
+// optimum, so the local algorithms converge to the boundary without a
+// tuned penalty (docs/optimize.md). Returns the charge; l, cs and
+// extra.repaired_from become the repaired point's.
+double pull_back(const StartState& st, const std::vector<double>& uv, Layout& l, std::vector<ConstraintValue>& cs,
+                 RecordExtras& extra) {
+  const std::size_t n = uv.size();
+  const std::vector<double>& a = *st.anchor;
+  double lo = 0.0, hi = 1.0;
+  Layout trial;
+  for (int it = 0; it < 40; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    std::vector<double> um(n);
+    for (std::size_t i = 0; i < n; ++i) um[i] = a[i] + mid * (uv[i] - a[i]);
+    if (worst_violation(check(st, um, trial), st.cspec->tolerance)) hi = mid; else lo = mid;
   }
-  const Evaluations::Result r = st.evals->evaluate(l, cs, Fidelity::search, "design", extra);
+  std::vector<double> up(n);
+  double d2 = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    up[i] = a[i] + lo * (uv[i] - a[i]);
+    d2 += (uv[i] - up[i]) * (uv[i] - up[i]);
+  }
+  const double repair_cost = st.takes_constraints ? 0.0 : st.repair_slope * std::sqrt(d2);
+  NamedValues from;
+  const auto xs = st.space->to_params(uv);
+  for (std::size_t i = 0; i < n; ++i) from[st.space->free[i].name] = xs[i];
+  extra.repaired_from = from;
+  cs = check(st, up, l);
+  return repair_cost;
+}
+
+// Ties keep the earlier design, so the best is the same on every replay.
+bool better(const Evaluations& evals, const EvaluationRecord& rec, const EvaluationRecord* have) {
+  return !have || evals.objective_of(rec) < evals.objective_of(*have);
+}
+
+// The evaluation in this space's account: the designs run, the ok ones, its best.
+void note_in_space(StartState& st, const Evaluations::Result& r) {
   const EvaluationRecord& rec = *r.record;
   if (r.ran) st.space_seen->insert(rec.key);
-  // Ties keep the earlier design, so the best is the same on every replay.
-  auto better = [&](const EvaluationRecord* have) {
-    return !have || st.evals->objective_of(rec) < st.evals->objective_of(*have);
-  };
   if (r.ok) {
     if (st.space_ok_keys->insert(rec.key).second) st.space_ok->push_back(&rec);
-    if (better(*st.space_best)) *st.space_best = &rec;
+    if (better(*st.evals, rec, *st.space_best)) *st.space_best = &rec;
   }
-  st.last_u.assign(u, u + n);
-  st.last_value = r.value + repair_cost;
-  st.last_c.clear();
-  for (const auto& c : cs_asked) st.last_c.push_back(c.value);
+}
+
+// The evaluation in the whole search's account (shared by the spaces), the
+// progress, and the stop when this start's budget is spent.
+void note_in_search(StartState& st, const Evaluations::Result& r) {
+  const EvaluationRecord& rec = *r.record;
   std::lock_guard<std::mutex> g(*st.shared_mu);
   if (r.ran) st.all_seen->insert(rec.key);
-  if (r.ok && better(*st.best)) *st.best = &rec;
+  if (r.ok && better(*st.evals, rec, *st.best)) *st.best = &rec;
   if (st.progress && *st.progress) {
     SearchProgress p;
     p.family = st.space->family;
@@ -208,6 +205,30 @@ void eval_point(StartState& st, const double* u) {
     (*st.progress)(p);
   }
   if (st.space_seen->size() >= st.stop_at) nlopt_force_stop(st.opt);
+}
+
+void eval_point(StartState& st, const double* u) {
+  const std::size_t n = st.space->size();
+  if (st.last_u.size() == n && std::equal(st.last_u.begin(), st.last_u.end(), u)) return;
+  ++st.calls;
+  const std::vector<double> uv(u, u + n);
+  Layout l;
+  auto cs = check(st, uv, l);
+  // NLopt is told the constraints at the point it asked for, also when a
+  // repaired point is what runs: COBYLA's model of them stays true.
+  const auto cs_asked = cs;
+  RecordExtras extra;
+  extra.space = st.space_index;
+  extra.start = st.start;
+  double repair_cost = 0.0;
+  if (st.repair && st.anchor && worst_violation(cs, st.cspec->tolerance)) repair_cost = pull_back(st, uv, l, cs, extra);
+  const Evaluations::Result r = st.evals->evaluate(l, cs, Fidelity::search, "design", extra);
+  note_in_space(st, r);
+  st.last_u.assign(u, u + n);
+  st.last_value = r.value + repair_cost;
+  st.last_c.clear();
+  for (const auto& c : cs_asked) st.last_c.push_back(c.value);
+  note_in_search(st, r);
 }
 
 double objective_cb(unsigned n, const double* u, double* grad, void* data) {
@@ -260,13 +281,161 @@ struct OptHandle {
   ~OptHandle() { nlopt_destroy(o); }
 };
 
+
+// What the spaces' searches share; all_seen and best under mu, as the spaces
+// may be searched at once (cluster::concurrently).
+struct Shared {
+  Shared(const Context& c, const ConstraintSpec& cs, Evaluations& e, const LoopOptions& o,
+         const std::function<void(const SearchProgress&)>& p)
+      : ctx(c), cspec(cs), evals(e), opt(o), progress(p) {}
+  const Context& ctx;
+  const ConstraintSpec& cspec;
+  Evaluations& evals;
+  const LoopOptions& opt;
+  const std::function<void(const SearchProgress&)>& progress;
+  std::mutex mu;
+  std::set<std::string> all_seen;
+  const EvaluationRecord* best = nullptr;
+};
+
+struct SpaceOut {
+  const EvaluationRecord* best = nullptr;
+  std::vector<const EvaluationRecord*> ok;
+  std::set<std::string> ok_keys, seen;
+  std::vector<std::string> stops;
+  int calls = 0;
+};
+
+// Start k of space si, to end when it has run `budget` new designs.
+StartState start_state(Shared& sh, const DesignSpace& space, int si, SpaceOut& so, int k, int budget) {
+  StartState st;
+  st.space = &space;
+  st.ctx = &sh.ctx;
+  st.cspec = &sh.cspec;
+  st.evals = &sh.evals;
+  st.space_index = si;
+  st.start = k;
+  st.starts = sh.opt.starts;
+  st.space_seen = &so.seen;
+  st.all_seen = &sh.all_seen;
+  st.budget_total = sh.opt.max_evals;
+  st.stop_at = so.seen.size() + static_cast<std::size_t>(budget);
+  st.space_ok = &so.ok;
+  st.space_ok_keys = &so.ok_keys;
+  st.best = &sh.best;
+  st.space_best = &so.best;
+  st.progress = &sh.progress;
+  st.shared_mu = &sh.mu;
+  return st;
+}
+
+// NLopt's settings for a start: the unit box, the stopping rules, the first
+// step, the population and the seed.
+void set_up(nlopt_opt o, const AlgorithmInfo& alg, const LoopOptions& opt, unsigned n, int budget, const char* label,
+            int si, int k) {
+  const std::vector<double> lo(n, 0.0), hi(n, 1.0);
+  nlopt_set_lower_bounds(o, lo.data());
+  nlopt_set_upper_bounds(o, hi.data());
+  const std::vector<double> xtol(n, opt.xtol);
+  nlopt_set_xtol_abs(o, xtol.data());
+  if (opt.ftol > 0) nlopt_set_ftol_abs(o, opt.ftol);
+  nlopt_set_maxeval(o, opt.max_calls > 0 ? opt.max_calls : 40 * budget + 100);
+  if (!alg.global) {
+    // A polish starts where the global search left off: a smaller first step.
+    const std::vector<double> step(n, std::string(label) == "polish" ? 0.25 * opt.initial_step : opt.initial_step);
+    nlopt_set_initial_step(o, step.data());
+  }
+  if (opt.population > 0 && alg.global) nlopt_set_population(o, static_cast<unsigned>(opt.population));
+  // NLopt seeds its generator from the clock unless told: a fixed seed per
+  // start makes the stochastic algorithms replay exactly on resume.
+  nlopt_srand(static_cast<unsigned long>(opt.seed) * 1000003ul + static_cast<unsigned long>(si) * 1009ul +
+              static_cast<unsigned long>(k));
+}
+
+// One NLopt run from u0 until it converges or has run `budget` new designs.
+void run_start(Shared& sh, const DesignSpace& space, int si, SpaceOut& so, const AlgorithmInfo& alg, int k,
+               std::vector<double> u, int budget, const char* label) {
+  const unsigned n = static_cast<unsigned>(space.size());
+  OptHandle h{nlopt_create(alg.alg, n)};
+  if (!h.o) throw std::runtime_error("NLopt: cannot create the optimizer");
+  StartState st = start_state(sh, space, si, so, k, budget);
+  st.opt = h.o;
+  set_up(h.o, alg, sh.opt, n, budget, label, si, k);
+  nlopt_set_min_objective(h.o, objective_cb, &st);
+  for (double& v : u) v = std::clamp(v, 0.0, 1.0);
+  const std::vector<double> anchor = u;
+  st.repair = alg.repair;
+  st.repair_slope = sh.opt.repair_slope;
+  st.takes_constraints = alg.constraints;
+  const auto cs0 = constraints(layout(space, space.to_params(u), sh.ctx), sh.cspec, sh.ctx);
+  if (!worst_violation(cs0, sh.cspec.tolerance)) st.anchor = &anchor;
+  if (alg.constraints) {
+    const std::vector<double> tol(cs0.size(), 0.0);
+    nlopt_add_inequality_mconstraint(h.o, static_cast<unsigned>(cs0.size()), constraints_cb, &st, tol.data());
+  }
+  double f = 0.0;
+  const nlopt_result r = nlopt_optimize(h.o, u.data(), &f);
+  if (st.error) std::rethrow_exception(st.error);
+  so.calls += st.calls;
+  so.stops.push_back(fmt::format("{} {} {} ({}): {} after {} calls; {} designs run in this space", space.family,
+                                 label, k, alg.name, stop_text(r, so.seen.size() >= st.stop_at), st.calls,
+                                 so.seen.size()));
+}
+
+// Space si's starts, then (a global algorithm) a polish from its best design.
+void search_space(Shared& sh, const DesignSpace& space, int si, int nspaces, const AlgorithmInfo& main_alg,
+                  SpaceOut& so) {
+  const LoopOptions& opt = sh.opt;
+  // The budget is shared evenly between spaces, then between starts; what a
+  // start leaves unused (it converged) goes to the starts after it.
+  const int share = opt.max_evals / nspaces + (si < opt.max_evals % nspaces ? 1 : 0);
+  const int polish_share = main_alg.global ? static_cast<int>(std::floor(opt.polish * share)) : 0;
+  const std::set<std::string>& space_seen = so.seen;
+
+  const int search_share = share - polish_share;
+  for (int k = 0; k < opt.starts; ++k) {
+    const int left = search_share - static_cast<int>(space_seen.size());
+    if (left <= 0) break;
+    const int start_share = (left + (opt.starts - k) - 1) / (opt.starts - k);
+    run_start(sh, space, si, so, main_alg, k, space.to_unit(start_point(space, k, opt.seed, sh.ctx, sh.cspec)),
+              start_share, "start");
+  }
+  if (polish_share > 0 && so.best) {
+    std::vector<double> x;
+    for (const auto& p : space.free) x.push_back(so.best->params.at(p.name));
+    const int left = share - static_cast<int>(space_seen.size());
+    if (left > 0) run_start(sh, space, si, so, info("cobyla"), opt.starts, space.to_unit(x), left, "polish");
+  }
+}
+
+// The spaces' results, merged in space order.
+SearchOutcome merged(const std::vector<SpaceOut>& per, const Evaluations::Moved& moved, const Evaluations& evals,
+                     int runs) {
+  SearchOutcome out;
+  std::set<std::string> ranked_keys;
+  for (const SpaceOut& so : per) {
+    const EvaluationRecord* b = moved(so.best);
+    if (b && (!out.best || evals.objective_of(*b) < evals.objective_of(*out.best))) out.best = b;
+    for (const EvaluationRecord* r : so.ok)
+      if (ranked_keys.insert(moved(r)->key).second) out.ranked.push_back(moved(r));
+    out.calls += so.calls;
+    out.stops.insert(out.stops.end(), so.stops.begin(), so.stops.end());
+  }
+  out.runs = runs;
+  // In the order the designs were first evaluated (space by space), so ties
+  // keep the earlier design, as the best does.
+  std::stable_sort(out.ranked.begin(), out.ranked.end(), [&](const EvaluationRecord* a, const EvaluationRecord* b) {
+    return evals.objective_of(*a) < evals.objective_of(*b);
+  });
+  return out;
+}
+
 }  // namespace
 
 SearchOutcome search(const std::vector<DesignSpace>& spaces, const Context& ctx, const ConstraintSpec& cspec,
                      Evaluations& evals, const LoopOptions& opt,
                      const std::function<void(const SearchProgress&)>& progress) {
   const AlgorithmInfo& main_alg = info(opt.algorithm);
-  const AlgorithmInfo& polish_alg = info("cobyla");
   const int nspaces = static_cast<int>(spaces.size());
   for (const DesignSpace& space : spaces)
     if (opt.algorithm == "bobyqa" && space.size() < 2)
@@ -279,123 +448,16 @@ SearchOutcome search(const std::vector<DesignSpace>& spaces, const Context& ctx,
   // searched at once (under MPI, studies::cluster::concurrently) with the
   // answer of a serial search: the best is merged in space order, ties to
   // the earlier space, as the serial order has it.
-  struct SpaceOut {
-    const EvaluationRecord* best = nullptr;
-    std::vector<const EvaluationRecord*> ok;
-    std::set<std::string> ok_keys, seen;
-    std::vector<std::string> stops;
-    int calls = 0;
-  };
   std::vector<SpaceOut> per(spaces.size());
-  std::mutex shared_mu;
-  std::set<std::string> all_seen;
-  const EvaluationRecord* best_so_far = nullptr;
-  auto search_space = [&](int si) {
-    const DesignSpace& space = spaces[static_cast<std::size_t>(si)];
-    SpaceOut& so = per[static_cast<std::size_t>(si)];
-    const unsigned n = static_cast<unsigned>(space.size());
-    // The budget is shared evenly between spaces, then between starts; what a
-    // start leaves unused (it converged) goes to the starts after it.
-    const int share = opt.max_evals / nspaces + (si < opt.max_evals % nspaces ? 1 : 0);
-    const int polish_share = main_alg.global ? static_cast<int>(std::floor(opt.polish * share)) : 0;
-    std::set<std::string>& space_seen = so.seen;
-
-    // One NLopt run from u0 until it converges or has run `budget` new designs.
-    auto run_start = [&](const AlgorithmInfo& alg, int k, std::vector<double> u, int budget, const char* label) {
-      OptHandle h{nlopt_create(alg.alg, n)};
-      if (!h.o) throw std::runtime_error("NLopt: cannot create the optimizer");
-      StartState st;
-      st.space = &space;
-      st.ctx = &ctx;
-      st.cspec = &cspec;
-      st.evals = &evals;
-      st.space_index = si;
-      st.start = k;
-      st.starts = opt.starts;
-      st.space_seen = &space_seen;
-      st.all_seen = &all_seen;
-      st.budget_total = opt.max_evals;
-      st.stop_at = space_seen.size() + static_cast<std::size_t>(budget);
-      st.space_ok = &so.ok;
-      st.space_ok_keys = &so.ok_keys;
-      st.best = &best_so_far;
-      st.space_best = &so.best;
-      st.progress = &progress;
-      st.shared_mu = &shared_mu;
-      st.opt = h.o;
-      const std::vector<double> lo(n, 0.0), hi(n, 1.0);
-      nlopt_set_lower_bounds(h.o, lo.data());
-      nlopt_set_upper_bounds(h.o, hi.data());
-      const std::vector<double> xtol(n, opt.xtol);
-      nlopt_set_xtol_abs(h.o, xtol.data());
-      if (opt.ftol > 0) nlopt_set_ftol_abs(h.o, opt.ftol);
-      nlopt_set_maxeval(h.o, opt.max_calls > 0 ? opt.max_calls : 40 * budget + 100);
-      if (!alg.global) {
-        // A polish starts where the global search left off: a smaller first step.
-        const std::vector<double> step(n, std::string(label) == "polish" ? 0.25 * opt.initial_step : opt.initial_step);
-        nlopt_set_initial_step(h.o, step.data());
-      }
-      if (opt.population > 0 && alg.global) nlopt_set_population(h.o, static_cast<unsigned>(opt.population));
-      // NLopt seeds its generator from the clock unless told: a fixed seed per
-      // start makes the stochastic algorithms replay exactly on resume.
-      nlopt_srand(static_cast<unsigned long>(opt.seed) * 1000003ul + static_cast<unsigned long>(si) * 1009ul +
-                  static_cast<unsigned long>(k));
-      nlopt_set_min_objective(h.o, objective_cb, &st);
-      for (double& v : u) v = std::clamp(v, 0.0, 1.0);
-      const std::vector<double> anchor = u;
-      st.repair = alg.repair;
-      st.repair_slope = opt.repair_slope;
-      st.takes_constraints = alg.constraints;
-      const auto cs0 = constraints(layout(space, space.to_params(u), ctx), cspec, ctx);
-      if (!worst_violation(cs0, cspec.tolerance)) st.anchor = &anchor;
-      if (alg.constraints) {
-        const std::vector<double> tol(cs0.size(), 0.0);
-        nlopt_add_inequality_mconstraint(h.o, static_cast<unsigned>(cs0.size()), constraints_cb, &st, tol.data());
-      }
-      double f = 0.0;
-      const nlopt_result r = nlopt_optimize(h.o, u.data(), &f);
-      if (st.error) std::rethrow_exception(st.error);
-      so.calls += st.calls;
-      so.stops.push_back(fmt::format("{} {} {} ({}): {} after {} calls; {} designs run in this space", space.family,
-                                      label, k, alg.name, stop_text(r, space_seen.size() >= st.stop_at), st.calls,
-                                      space_seen.size()));
-    };
-
-    const int search_share = share - polish_share;
-    for (int k = 0; k < opt.starts; ++k) {
-      const int left = search_share - static_cast<int>(space_seen.size());
-      if (left <= 0) break;
-      const int start_share = (left + (opt.starts - k) - 1) / (opt.starts - k);
-      run_start(main_alg, k, space.to_unit(start_point(space, k, opt.seed, ctx, cspec)), start_share, "start");
-    }
-    if (polish_share > 0 && so.best) {
-      std::vector<double> x;
-      for (const auto& p : space.free) x.push_back(so.best->params.at(p.name));
-      const int left = share - static_cast<int>(space_seen.size());
-      if (left > 0) run_start(polish_alg, opt.starts, space.to_unit(x), left, "polish");
-    }
-  };
+  Shared sh(ctx, cspec, evals, opt, progress);
   std::vector<std::function<void()>> tasks;
-  for (int si = 0; si < nspaces; ++si) tasks.push_back([&, si] { search_space(si); });
+  for (int si = 0; si < nspaces; ++si)
+    tasks.push_back([&, si] {
+      const auto i = static_cast<std::size_t>(si);
+      search_space(sh, spaces[i], si, nspaces, main_alg, per[i]);
+    });
   const Evaluations::Moved moved = evals.concurrently(tasks);
-
-  SearchOutcome out;
-  std::set<std::string> ranked_keys;
-  for (const SpaceOut& so : per) {
-    const EvaluationRecord* b = moved(so.best);
-    if (b && (!out.best || evals.objective_of(*b) < evals.objective_of(*out.best))) out.best = b;
-    for (const EvaluationRecord* r : so.ok)
-      if (ranked_keys.insert(moved(r)->key).second) out.ranked.push_back(moved(r));
-    out.calls += so.calls;
-    out.stops.insert(out.stops.end(), so.stops.begin(), so.stops.end());
-  }
-  out.runs = static_cast<int>(all_seen.size());
-  // In the order the designs were first evaluated (space by space), so ties
-  // keep the earlier design, as the best does.
-  std::stable_sort(out.ranked.begin(), out.ranked.end(), [&](const EvaluationRecord* a, const EvaluationRecord* b) {
-    return evals.objective_of(*a) < evals.objective_of(*b);
-  });
-  return out;
+  return merged(per, moved, evals, static_cast<int>(sh.all_seen.size()));
 }
 
 }  // namespace optimize
