@@ -10,6 +10,43 @@ namespace optimize::detail {
 
 namespace fs = std::filesystem;
 
+namespace {
+
+// Case n of study cs (key: where it is listed), but for whether it is re-run fine.
+CompareCase read_case(const Reader& rd, const ScenePlan& plan, const studies::Study& cs, const YAML::Node& n,
+                      const std::string& key) {
+  CompareCase cc;
+  cc.name = rd.text(n, key);
+  YAML::Node doc;
+  try {
+    doc = studies::case_document(cs, cc.name);
+  } catch (const geometry::InputError& e) {
+    rd.fail(fmt::format("{} = '{}': {}", key, cc.name, e.what()));
+  }
+  cc.baffles = doc["baffles"] ? YAML::Clone(doc["baffles"]) : YAML::Node(YAML::NodeType::Sequence);
+  if (!cc.baffles.IsSequence() || cc.baffles.size() == 0)
+    rd.fail(fmt::format("{} = '{}': the case has no baffles to compare with", key, cc.name));
+  cc.family = cc.baffles.size() == 1 && cc.baffles[0]["type"] ? cc.baffles[0]["type"].Scalar() : "mixed";
+  // Plates (for the material) from a parse at a dx fine enough for any
+  // plate: a design too thin for the search dx is still a layout, and its
+  // evaluation records that it cannot be represented there.
+  try {
+    // The plates as designed, not their stand-ins.
+    YAML::Node doc = plan.document(Fidelity::search, 0);
+    doc["resolution"]["dx"] = 0.001;
+    doc["time"]["dt"] = "adaptive";
+    const geometry::Scene parsed =
+        geometry::with_baffles(geometry::parse_scene(doc, plan.base_dir), geometry::read_baffles(cc.baffles));
+    cc.layout = given_layout(cc.family, cc.baffles, parsed);
+  } catch (const geometry::SceneError& e) {
+    rd.fail(fmt::format("{} = '{}': its baffles do not fit this study's scene: {}", key, cc.name, e.what()));
+  }
+  cc.layout.family = cc.family;
+  return cc;
+}
+
+}  // namespace
+
 // The designs to compare with (before constraints: a budget may name one).
 void read_compare(const Reader& rd, const YAML::Node& root, OptimizationStudy& st) {
   const ScenePlan& plan = st.plan;
@@ -37,35 +74,8 @@ void read_compare(const Reader& rd, const YAML::Node& root, OptimizationStudy& s
         fine_set.insert(rd.text(c["fine_cases"][k], fmt::format("compare.fine_cases[{}]", k)));
     }
     for (std::size_t k = 0; k < c["cases"].size(); ++k) {
-      const std::string key = fmt::format("compare.cases[{}]", k);
-      CompareCase cc;
-      cc.name = rd.text(c["cases"][k], key);
-      YAML::Node doc;
-      try {
-        doc = studies::case_document(cs, cc.name);
-      } catch (const geometry::InputError& e) {
-        rd.fail(fmt::format("{} = '{}': {}", key, cc.name, e.what()));
-      }
-      cc.baffles = doc["baffles"] ? YAML::Clone(doc["baffles"]) : YAML::Node(YAML::NodeType::Sequence);
-      if (!cc.baffles.IsSequence() || cc.baffles.size() == 0)
-        rd.fail(fmt::format("{} = '{}': the case has no baffles to compare with", key, cc.name));
-      cc.family = cc.baffles.size() == 1 && cc.baffles[0]["type"] ? cc.baffles[0]["type"].Scalar() : "mixed";
+      CompareCase cc = read_case(rd, plan, cs, c["cases"][k], fmt::format("compare.cases[{}]", k));
       cc.fine = plan.fine_dx > 0 && (!fine_given || fine_set.count(cc.name));
-      // Plates (for the material) from a parse at a dx fine enough for any
-      // plate: a design too thin for the search dx is still a layout, and its
-      // evaluation records that it cannot be represented there.
-      try {
-        // The plates as designed, not their stand-ins.
-        YAML::Node doc = plan.document(Fidelity::search, 0);
-        doc["resolution"]["dx"] = 0.001;
-        doc["time"]["dt"] = "adaptive";
-        const geometry::Scene parsed =
-            geometry::with_baffles(geometry::parse_scene(doc, plan.base_dir), geometry::read_baffles(cc.baffles));
-        cc.layout = given_layout(cc.family, cc.baffles, parsed);
-      } catch (const geometry::SceneError& e) {
-        rd.fail(fmt::format("{} = '{}': its baffles do not fit this study's scene: {}", key, cc.name, e.what()));
-      }
-      cc.layout.family = cc.family;
       st.compare.push_back(std::move(cc));
     }
     for (const auto& n : fine_set)
