@@ -285,25 +285,9 @@ void log_tradeoff_end(const OptimizationStudy& st, const Evaluations& ev, const 
                        held["holds"].get<bool>() ? "holds" : "does not hold", held["rerun"].get<int>()));
 }
 
-}  // namespace
-
-json run_tradeoff(const OptimizationStudy& st, const StudyRunOptions& opt) {
-  if (!st.tradeoff) throw StudyError(fmt::format("{}: not a trade-off study (no 'tradeoff' key)", st.file.string()));
-  StudySession session(st, opt);
-  const std::string& resumed_other = session.resumed_other;
-  Evaluator* evaluator = session.evaluator;
-  Journal& journal = session.journal;
-  Evaluations& ev = session.ev;
+void log_tradeoff_start(const OptimizationStudy& st, const Journal& journal, const std::string& resumed_other,
+                        const Tracker& tr) {
   const auto& budgets = st.tradeoff->budgets;
-  Tracker tr;
-  tr.st = &st;
-  tr.opt = &opt;
-  tr.ev = &ev;
-  tr.budget = st.optimizer.max_evals * static_cast<int>(budgets.size());
-  tr.fine_cost = evaluator->relative_cost(Fidelity::fine);
-  tr.after_planned = static_cast<double>(st.compare.size()) +
-                     (st.tradeoff->fine == "none" ? 0.0 : (1.0 + static_cast<double>(budgets.size())) * tr.fine_cost);
-  ev.on_result = [&](const Evaluations::Result& r) { tr.record(r); };
   if (journal.loaded() > 0)
     tr.log(fmt::format("resuming from {}: {} evaluations journalled{}{}", journal.file().string(), journal.loaded(),
                        journal.dropped_partial_line() ? " (a partial last line, from a kill mid-write, was dropped)" : "",
@@ -312,59 +296,54 @@ json run_tradeoff(const OptimizationStudy& st, const StudyRunOptions& opt) {
                      st.description.empty() ? "-" : st.description, st.spaces.size(), budgets.size(),
                      st.optimizer.algorithm, st.optimizer.max_evals, st.plan.search_dx,
                      st.tradeoff->fine == "none" ? "" : fmt::format(", {} re-run at dx {}", st.tradeoff->fine, st.plan.fine_dx)));
+}
 
-  // 1. The bare tank; 2. the search under each budget, smallest first.
-  const EvaluationRecord& bare = ev.reference(Fidelity::search);
-  std::vector<BudgetSearch> searches;
-  int runs_before = 0;
-  for (const Budget& b : budgets) {
-    BudgetSearch bs;
-    bs.budget = b;
-    ConstraintSpec c = st.constraints;
-    c.material_area = b.area;
-    std::vector<DesignSpace> spaces;
-    for (const DesignSpace& sp : st.spaces) {
-      if (!no_feasible_start(sp, st.optimizer.seed, st.context, c)) {
-        spaces.push_back(warm_started(sp, ev, searches));
-        bs.searched.push_back(sp.family);
-      } else {
-        bs.without_feasible.push_back(sp.family);
-      }
+// One budget's search: the spaces with a feasible point under it, each
+// warm-started from the smaller budgets' searches (done).
+BudgetSearch search_budget(const OptimizationStudy& st, Evaluations& ev, Tracker& tr, const Budget& b,
+                           const std::vector<BudgetSearch>& done, int runs_before) {
+  BudgetSearch bs;
+  bs.budget = b;
+  ConstraintSpec c = st.constraints;
+  c.material_area = b.area;
+  std::vector<DesignSpace> spaces;
+  for (const DesignSpace& sp : st.spaces) {
+    if (!no_feasible_start(sp, st.optimizer.seed, st.context, c)) {
+      spaces.push_back(warm_started(sp, ev, done));
+      bs.searched.push_back(sp.family);
+    } else {
+      bs.without_feasible.push_back(sp.family);
     }
-    tr.log(fmt::format("budget {} ({:.5g} m^2/m): searching {}{}", b.label, b.area,
-                       bs.searched.empty() ? "nothing" : fmt::format("{}", fmt::join(bs.searched, ", ")),
-                       bs.without_feasible.empty()
-                           ? ""
-                           : fmt::format("; no feasible {} under it", fmt::join(bs.without_feasible, ", "))));
-    // The designs met, by space and in each space's order (the order of a
-    // serial search, also when the spaces are searched at once), as keys
-    // until the search's journal order is final.
-    std::vector<std::pair<int, std::string>> met;  // space, key
-    if (!spaces.empty())
-      bs.outcome = search(spaces, st.context, c, ev, st.optimizer, [&](const SearchProgress& p) {
-        if (p.result->record->status == Status::ok)
-          met.emplace_back(p.space, p.result->record->key);
-        SearchProgress q = p;
-        q.runs += runs_before;
-        q.budget = tr.budget;
-        log_progress(tr, ev, q);
-      });
-    std::stable_sort(met.begin(), met.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-    for (const auto& [space, key] : met) bs.history.push_back(ev.journal().find(key)->n);
-    if (!spaces.empty()) tr.best = bs.outcome.best;  // the progress's pointer may name another entry after the reorder
-    for (const auto& s : bs.outcome.stops) tr.log(fmt::format("search under {}: {}", b.label, s));
-    runs_before += bs.outcome.runs;
-    tr.budget -= st.optimizer.max_evals - bs.outcome.runs;  // a search that converged early leaves nothing to wait for
-    searches.push_back(std::move(bs));
   }
-  // 3. The compared designs; the front; 4. the fine re-runs.
-  const std::vector<const EvaluationRecord*> compare = compare_at_search(st, ev);
-  Front f = make_front(st, ev, searches, compare);
-  rerun_fine(st, ev, f);
-  const json held = front_held(ev, f);
+  tr.log(fmt::format("budget {} ({:.5g} m^2/m): searching {}{}", b.label, b.area,
+                     bs.searched.empty() ? "nothing" : fmt::format("{}", fmt::join(bs.searched, ", ")),
+                     bs.without_feasible.empty()
+                         ? ""
+                         : fmt::format("; no feasible {} under it", fmt::join(bs.without_feasible, ", "))));
+  // The designs met, by space and in each space's order (the order of a
+  // serial search, also when the spaces are searched at once), as keys
+  // until the search's journal order is final.
+  std::vector<std::pair<int, std::string>> met;  // space, key
+  if (!spaces.empty())
+    bs.outcome = search(spaces, st.context, c, ev, st.optimizer, [&](const SearchProgress& p) {
+      if (p.result->record->status == Status::ok)
+        met.emplace_back(p.space, p.result->record->key);
+      SearchProgress q = p;
+      q.runs += runs_before;
+      q.budget = tr.budget;
+      log_progress(tr, ev, q);
+    });
+  std::stable_sort(met.begin(), met.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  for (const auto& [space, key] : met) bs.history.push_back(ev.journal().find(key)->n);
+  if (!spaces.empty()) tr.best = bs.outcome.best;  // the progress's pointer may name another entry after the reorder
+  for (const auto& s : bs.outcome.stops) tr.log(fmt::format("search under {}: {}", b.label, s));
+  return bs;
+}
 
-  // 5. Outputs.
-  const Spent sp = spent_of(journal);
+// front.json: the study, each budget's search, the points, whether the front
+// held at the fine dx, and the whole journal's counts.
+json front_json(const OptimizationStudy& st, const Evaluations& ev, const Journal& journal, const EvaluationRecord& bare,
+                const std::vector<BudgetSearch>& searches, const Front& f, const json& held, const Spent& sp) {
   json out;
   out["study"] = st.name;
   out["description"] = st.description;
@@ -388,14 +367,9 @@ json run_tradeoff(const OptimizationStudy& st, const StudyRunOptions& opt) {
     if (f.recommended.count(bs.budget.label)) b["scene"] = "recommended/" + budget_file(bs.budget) + ".yaml";
     out["budgets"].push_back(b);
   }
-  std::vector<const Point*> front_rows, design_rows;
   json jfront = json::array(), jdesigns = json::array(), jpaper = json::array();
-  for (std::size_t i : f.front) front_rows.push_back(&f.points[i]);
-  for (const Point* p : front_rows) jfront.push_back(point_json(ev, f, *p));
-  for (const Point& p : f.points) {
-    design_rows.push_back(&p);
-    (p.source == "paper" ? jpaper : jdesigns).push_back(point_json(ev, f, p));
-  }
+  for (std::size_t i : f.front) jfront.push_back(point_json(ev, f, f.points[i]));
+  for (const Point& p : f.points) (p.source == "paper" ? jpaper : jdesigns).push_back(point_json(ev, f, p));
   out["front"] = jfront;
   out["designs"] = jdesigns;
   out["paper"] = jpaper;
@@ -409,9 +383,17 @@ json run_tradeoff(const OptimizationStudy& st, const StudyRunOptions& opt) {
   out["evaluations"] = {{"journal_entries", journal.entries().size()}, {"solver_runs", sp.runs},
                         {"invalid_points", sp.invalid}, {"failed_or_unstable", sp.failed}};
   out["solver_seconds"] = sp.solver_seconds;
+  return out;
+}
 
+// DIR/recommended/<budget>.yaml, front.json, front.csv, designs.csv and summary.json.
+void write_tradeoff(const OptimizationStudy& st, const StudyRunOptions& opt, const Evaluations& ev, const Journal& journal,
+                    const Tracker& tr, const Front& f, const json& out, const Spent& sp) {
+  std::vector<const Point*> front_rows, design_rows;
+  for (std::size_t i : f.front) front_rows.push_back(&f.points[i]);
+  for (const Point& p : f.points) design_rows.push_back(&p);
   fs::create_directories(opt.out / "recommended");
-  for (const Budget& b : budgets)
+  for (const Budget& b : st.tradeoff->budgets)
     if (f.recommended.count(b.label)) {
       const Point& p = f.points[f.recommended.at(b.label)];
       write_design_yaml(st, ev, *p.search, p.fine, fmt::format("Recommended design under budget {} ({:.5g} m^2/m)", b.label, b.area),
@@ -430,6 +412,47 @@ json run_tradeoff(const OptimizationStudy& st, const StudyRunOptions& opt) {
                   {"front", "front.json"},
                   {"provenance", provenance(opt)}};
   sph::io::write_text_atomic(opt.out / "summary.json", summary.dump(2) + "\n");
+}
+
+}  // namespace
+
+json run_tradeoff(const OptimizationStudy& st, const StudyRunOptions& opt) {
+  if (!st.tradeoff) throw StudyError(fmt::format("{}: not a trade-off study (no 'tradeoff' key)", st.file.string()));
+  StudySession session(st, opt);
+  Journal& journal = session.journal;
+  Evaluations& ev = session.ev;
+  const auto& budgets = st.tradeoff->budgets;
+  Tracker tr;
+  tr.st = &st;
+  tr.opt = &opt;
+  tr.ev = &ev;
+  tr.budget = st.optimizer.max_evals * static_cast<int>(budgets.size());
+  tr.fine_cost = session.evaluator->relative_cost(Fidelity::fine);
+  tr.after_planned = static_cast<double>(st.compare.size()) +
+                     (st.tradeoff->fine == "none" ? 0.0 : (1.0 + static_cast<double>(budgets.size())) * tr.fine_cost);
+  ev.on_result = [&](const Evaluations::Result& r) { tr.record(r); };
+  log_tradeoff_start(st, journal, session.resumed_other, tr);
+
+  // 1. The bare tank; 2. the search under each budget, smallest first.
+  const EvaluationRecord& bare = ev.reference(Fidelity::search);
+  std::vector<BudgetSearch> searches;
+  int runs_before = 0;
+  for (const Budget& b : budgets) {
+    BudgetSearch bs = search_budget(st, ev, tr, b, searches, runs_before);
+    runs_before += bs.outcome.runs;
+    tr.budget -= st.optimizer.max_evals - bs.outcome.runs;  // a search that converged early leaves nothing to wait for
+    searches.push_back(std::move(bs));
+  }
+  // 3. The compared designs; the front; 4. the fine re-runs.
+  const std::vector<const EvaluationRecord*> compare = compare_at_search(st, ev);
+  Front f = make_front(st, ev, searches, compare);
+  rerun_fine(st, ev, f);
+  const json held = front_held(ev, f);
+
+  // 5. Outputs.
+  const Spent sp = spent_of(journal);
+  json out = front_json(st, ev, journal, bare, searches, f, held, sp);
+  write_tradeoff(st, opt, ev, journal, tr, f, out, sp);
   log_tradeoff_end(st, ev, tr, f, searches, held, sp);
   return out;
 }
