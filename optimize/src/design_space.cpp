@@ -88,15 +88,15 @@ std::vector<double> DesignSpace::to_unit(const std::vector<double>& x) const {
   return u;
 }
 
-DesignSpace make_space(const std::string& family, std::vector<Param> free, std::map<std::string, double> fixed,
-                       const std::string& wall, const std::vector<std::string>& plates, const std::string& where) {
+namespace {
+
+// The family is known, and a plate list or a wall is given only to the
+// families that take one.
+void check_family(const std::string& family, const std::string& wall, const std::vector<std::string>& plates,
+                  const std::string& where) {
   const auto& names = family_names();
   if (std::find(names.begin(), names.end(), family) == names.end())
     fail(fmt::format("{}.family = '{}': unknown family ({})", where, family, fmt::join(names, ", ")));
-  DesignSpace s;
-  s.family = family;
-  s.wall = wall;
-  s.plates = plates;
   if (family == "plates") {
     if (plates.empty()) fail(fmt::format("{}.plates: the plate-list family needs a list of orientations, e.g. [vertical, horizontal]", where));
     for (std::size_t k = 0; k < plates.size(); ++k)
@@ -112,7 +112,16 @@ DesignSpace make_space(const std::string& family, std::vector<Param> free, std::
   } else if (wall != "both") {
     fail(fmt::format("{}.wall: only for families with wall shelves (horizontal, vertical_horizontal, double_vertical_horizontal)", where));
   }
-  s.defs = family_params(family, plates);
+}
+
+bool may_be_zero(const std::string& name) {
+  return name == "centre" || name == "x" || name.ends_with("_x") || name.ends_with("_y");
+}
+
+// The free and fixed parameters against the family's (s.defs).
+void check_params(const DesignSpace& s, const std::vector<Param>& free, const std::map<std::string, double>& fixed,
+                  const std::string& where) {
+  const std::string& family = s.family;
   auto known = [&](const std::string& n) {
     return std::any_of(s.defs.begin(), s.defs.end(), [&](const ParamDef& d) { return d.name == n; });
   };
@@ -125,17 +134,17 @@ DesignSpace make_space(const std::string& family, std::vector<Param> free, std::
     if (!(p.lo < p.hi)) fail(fmt::format("{} = [{}, {}]: min must be below max", key, num(p.lo), num(p.hi)));
     if (p.start < p.lo || p.start > p.hi)
       fail(fmt::format("{}.start = {}: outside [{}, {}]", key, num(p.start), num(p.lo), num(p.hi)));
-    const bool may_be_zero = p.name == "centre" || p.name == "x" || p.name.ends_with("_x") || p.name.ends_with("_y");
-    if (p.lo < 0 || (!may_be_zero && p.lo <= 0))
-      fail(fmt::format("{}.min = {}: must be {}", key, num(p.lo), may_be_zero ? ">= 0" : "> 0"));
+    const bool zero_ok = may_be_zero(p.name);
+    if (p.lo < 0 || (!zero_ok && p.lo <= 0))
+      fail(fmt::format("{}.min = {}: must be {}", key, num(p.lo), zero_ok ? ">= 0" : "> 0"));
     for (const Param& q : free)
       if (&q != &p && q.name == p.name) fail(fmt::format("{}: listed twice", key));
   }
   for (const auto& [name, v] : fixed) {
     const std::string key = fmt::format("{}.fixed.{}", where, name);
     if (!known(name)) fail(fmt::format("{}: not a parameter of family {} ({})", key, family, fmt::join(all, ", ")));
-    const bool may_be_zero = name == "centre" || name == "x" || name.ends_with("_x") || name.ends_with("_y");
-    if (v < 0 || (!may_be_zero && v <= 0)) fail(fmt::format("{} = {}: must be {}", key, num(v), may_be_zero ? ">= 0" : "> 0"));
+    const bool zero_ok = may_be_zero(name);
+    if (v < 0 || (!zero_ok && v <= 0)) fail(fmt::format("{} = {}: must be {}", key, num(v), zero_ok ? ">= 0" : "> 0"));
   }
   if (family == "plates") {
     // A plate's place has no useful default: every plate parameter is given.
@@ -145,6 +154,19 @@ DesignSpace make_space(const std::string& family, std::vector<Param> free, std::
         fail(fmt::format("{}: parameter {} of the plate list is neither free nor fixed", where, d.name));
   }
   if (free.empty()) fail(fmt::format("{}.params: no free parameter to search", where));
+}
+
+}  // namespace
+
+DesignSpace make_space(const std::string& family, std::vector<Param> free, std::map<std::string, double> fixed,
+                       const std::string& wall, const std::vector<std::string>& plates, const std::string& where) {
+  check_family(family, wall, plates, where);
+  DesignSpace s;
+  s.family = family;
+  s.wall = wall;
+  s.plates = plates;
+  s.defs = family_params(family, plates);
+  check_params(s, free, fixed, where);
   s.free = std::move(free);
   s.fixed = std::move(fixed);
   return s;
@@ -320,11 +342,19 @@ struct Worst {
 
 std::string g(double v) { return fmt::format("{:.4g}", v); }
 
-}  // namespace
+struct Ref { std::size_t body, plate; const geometry::Plate* p; };
 
-std::vector<ConstraintValue> constraints(const Layout& l, const ConstraintSpec& sp, const Context& c) {
-  std::vector<ConstraintValue> out;
-  const double D = c.D > 0 ? c.D : c.H;
+std::string name(const Ref& r) { return fmt::format("baffle {} plate {} ({})", r.body, r.plate, r.p->role); }
+
+// Plates of one body joined at a seam (a T's top on its vertical) have no gap to keep.
+bool joined(const Layout& l, const Ref& a, const Ref& b) {
+  return std::any_of(l.joined.begin(), l.joined.end(), [&](const auto& j) {
+    const std::pair<std::size_t, std::size_t> pa{a.body, a.plate}, pb{b.body, b.plate};
+    return (j.first == pa && j.second == pb) || (j.first == pb && j.second == pa);
+  });
+}
+
+void material_budgets(const Layout& l, const ConstraintSpec& sp, std::vector<ConstraintValue>& out) {
   const MaterialUse mu = material_of(l);
   if (sp.material_area > 0)
     out.push_back({"material_area", (mu.area - sp.material_area) / sp.material_area,
@@ -332,12 +362,18 @@ std::vector<ConstraintValue> constraints(const Layout& l, const ConstraintSpec& 
   if (sp.material_length > 0)
     out.push_back({"material_length", (mu.length - sp.material_length) / sp.material_length,
                    fmt::format("length {} m, budget {}", g(mu.length), g(sp.material_length))});
+}
 
-  struct Ref { std::size_t body, plate; const geometry::Plate* p; };
+}  // namespace
+
+std::vector<ConstraintValue> constraints(const Layout& l, const ConstraintSpec& sp, const Context& c) {
+  std::vector<ConstraintValue> out;
+  const double D = c.D > 0 ? c.D : c.H;
+  material_budgets(l, sp, out);
+
   std::vector<Ref> all;
   for (std::size_t i = 0; i < l.bodies.size(); ++i)
     for (std::size_t k = 0; k < l.bodies[i].size(); ++k) all.push_back({i, k, &l.bodies[i][k]});
-  auto name = [](const Ref& r) { return fmt::format("baffle {} plate {} ({})", r.body, r.plate, r.p->role); };
 
   // The geometry layer refuses a gap narrower than dx, and the thinnest plate
   // and shortest plate the search dx can represent; the study's clearances and
@@ -378,11 +414,7 @@ std::vector<ConstraintValue> constraints(const Layout& l, const ConstraintSpec& 
   }
   for (std::size_t a = 0; a < all.size(); ++a)
     for (std::size_t b = a + 1; b < all.size(); ++b) {
-      const bool joined = std::any_of(l.joined.begin(), l.joined.end(), [&](const auto& j) {
-        const std::pair<std::size_t, std::size_t> pa{all[a].body, all[a].plate}, pb{all[b].body, all[b].plate};
-        return (j.first == pa && j.second == pb) || (j.first == pb && j.second == pa);
-      });
-      if (joined) continue;
+      if (joined(l, all[a], all[b])) continue;
       const double d = gap(*all[a].p, *all[b].p);
       pair.item((plate_c - d) / D, fmt::format("{} and {} are {} m apart", name(all[a]), name(all[b]), g(d)));
     }
