@@ -5,7 +5,7 @@
 
 Replays the journal (in the serial order every run leaves it in) through the
 rules `slosh optimize` and `slosh tradeoff` follow under MPI
-(optimize/src/loop.cpp, driver.cpp, tradeoff.cpp; studies/cluster.hpp):
+(optimize/src/search.cpp and optimize/src/evaluations.cpp, driver.cpp, tradeoff.cpp; studies/cluster.hpp):
 
 - stages run one after another: the bare tank; each search (an optimization
   has one, a trade-off one per budget, smallest first); the compared cases;
