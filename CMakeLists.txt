@@ -9,6 +9,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(SLOSH_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 option(SLOSH_NATIVE "Tune for this machine's CPU (-march=native)" OFF)
 option(SLOSH_FUZZ "Build the libFuzzer targets (clang; ASan and UBSan on everything)" OFF)
+option(SLOSH_TSAN "Build with ThreadSanitizer (the MPI pump's threads, scripts/tsan.sh)" OFF)
 
 # Every dependency comes from a Debian package; nothing is fetched at build time.
 find_package(OpenMP REQUIRED COMPONENTS CXX)
@@ -52,6 +53,17 @@ if(SLOSH_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize=vptr -fno-sanitize-recover=undefined
                       -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
+endif()
+if(SLOSH_TSAN)
+  # The threads a study starts (cluster::farm's pump, its local slot and the
+  # client threads of concurrently(), the parallel cases) checked for races.
+  # OpenMP's own threads are not: libgomp is not built with TSan and its
+  # barriers would read as races, so scripts/tsan.sh runs one OpenMP thread.
+  if(SLOSH_SANITIZE)
+    message(FATAL_ERROR "SLOSH_TSAN and SLOSH_SANITIZE: ThreadSanitizer cannot be combined with AddressSanitizer")
+  endif()
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
 endif()
 if(SLOSH_FUZZ)
   include(CheckCXXSourceCompiles)
