@@ -20,6 +20,18 @@ struct Cell {
 struct Row {
   std::vector<Cell> cells;
   bool highlight = false;   // drawn shaded (a design on the front)
+  std::string key;          // data-key: what the row is of (a journal entry), so a test can find its CSV row
+};
+// A column's header: words and unit for the reader, and (data-column) the
+// name of the CSV column it shows, so that a test compares the cell with the
+// CSV file whatever the words say.
+struct Column {
+  std::string text;
+  std::string source;
+};
+// A term of a table's glossary and what it means.
+struct Term {
+  std::string term, meaning;
 };
 
 class Page {
@@ -29,8 +41,13 @@ class Page {
   void h3(std::string_view text);
   void para(std::string_view text, std::string_view cls = "");
   void list(const std::vector<std::string>& items);
-  // A table with a header row; id names it for tests and links.
+  // A table with a header row, in its own box that scrolls sideways on a
+  // narrow screen; id names it for tests and links. A plain header names
+  // its columns by their CSV names.
+  void table(const std::vector<Column>& header, const std::vector<Row>& rows, std::string_view id = "");
   void table(const std::vector<std::string>& header, const std::vector<Row>& rows, std::string_view id = "");
+  // What a table's headers and values mean, under it.
+  void glossary(const std::vector<Term>& terms);
   // An image beside the page (src relative to it) with its caption.
   void figure(std::string_view src, std::string_view caption);
   void pre(std::string_view text);
