@@ -1,7 +1,7 @@
 find_package(Catch2 2 REQUIRED)
 include(Catch)
 file(GLOB TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
-add_executable(slosh_tests main.cpp ${TEST_SOURCES})
+add_executable(slosh_tests main.cpp print_check.cpp ${TEST_SOURCES})
 target_link_libraries(slosh_tests PRIVATE slosh_studies slosh_geometry slosh_sph Catch2::Catch2 fmt::fmt yaml-cpp nlohmann_json::nlohmann_json)
 if(TARGET slosh_optimize)
   target_link_libraries(slosh_tests PRIVATE slosh_optimize)

@@ -10,6 +10,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <cmath>
@@ -21,12 +22,14 @@
 #include <regex>
 #include <thread>
 #include <fmt/format.h>
+#include "print_check.hpp"
 #include "sph/csv.hpp"
 #include "support.hpp"
 
 namespace fs = std::filesystem;
 using test_support::slurp;
 using test_support::TempDir;
+namespace print = test_support::print_check;
 
 namespace {
 
@@ -221,4 +224,73 @@ TEST_CASE("report: the page's text is escaped once, in one function", "[report_h
   const std::string html = slurp(dir / "s" / "report" / "index.html");
   CHECK(html.find("&lt;b&gt;&amp;&quot;x&quot;&lt;/b&gt;") != std::string::npos);
   CHECK(html.find("<b>&") == std::string::npos);
+}
+
+namespace {
+
+// Three tables, each cut one way on paper: too wide to fit beside A4, rows
+// taller than what is left of a page and free to break, and a header row
+// that is a plain row (not repeated).
+std::string badly_printing_page() {
+  std::string html = "<!DOCTYPE html><html><head><style>@page{size:A4;margin:14mm 12mm}td{white-space:nowrap}"
+                     "#tall td{white-space:normal;vertical-align:top}#tall td+td{width:60px}</style></head><body>\n"
+                     "<table id=\"wide\"><thead><tr>";
+  for (int c = 0; c < 40; ++c) html += fmt::format("<th>column {}</th>", c);
+  html += "</tr></thead><tbody><tr>";
+  for (int c = 0; c < 40; ++c) html += fmt::format("<td>value {}</td>", c);
+  html += "</tr></tbody></table>\n<table id=\"tall\"><thead><tr><th>a</th><th>b</th></tr></thead><tbody>\n";
+  for (int r = 0; r < 6; ++r) {
+    html += fmt::format("<tr><td>first {}</td><td>", r);
+    for (int w = 0; w < 40; ++w) html += fmt::format("word{} ", w);
+    html += "</td></tr>\n";
+  }
+  html += "</tbody></table>\n<table id=\"plain\"><thead style=\"display:table-row-group\"><tr><th>head</th></tr></thead><tbody>\n";
+  for (int r = 0; r < 120; ++r) html += fmt::format("<tr><td>row {}</td></tr>\n", r);
+  html += "</tbody></table></body></html>\n";
+  return html;
+}
+
+}  // namespace
+
+TEST_CASE("report: the print check finds a table cut at the side, a row cut by a page break and a header not repeated, "
+          "and none on a page of the report's",
+          "[report_html]") {
+  if (print::chromium().empty()) {
+    WARN("chromium not found (Debian package chromium): the print check is skipped");
+    return;
+  }
+  TempDir dir;
+  const std::string html = badly_printing_page();
+  const auto bad = print::mark(html);
+  dir.write("bad.html", bad.html);
+  REQUIRE(print::print_to_pdf(dir / "bad.html", dir / "bad.pdf"));
+  const auto problems = print::cut_problems(bad.marks, print::read_pdf(slurp(dir / "bad.pdf")));
+  const auto found = [&](const std::string& a, const std::string& b) {
+    return std::any_of(problems.begin(), problems.end(),
+                       [&](const std::string& p) { return p.find(a) != std::string::npos && p.find(b) != std::string::npos; });
+  };
+  CHECK(found("table wide ", "not in the PDF"));
+  CHECK(found("table tall row ", "cut by a page break"));
+  CHECK(found("table plain: page ", "not its header row"));
+  CHECK_FALSE(found("table tall", "header"));  // a header repeated is not taken for one missing
+
+  // The report's own stylesheet: a study's long table of twelve columns
+  // prints whole, its header on every page. Its notes wrap to more lines
+  // than widows and orphans (2 each) keep together, so that only the
+  // stylesheet's break-inside keeps its rows whole.
+  fs::create_directories(dir / "s");
+  std::ofstream csv(dir / "s" / "summary.csv");
+  csv << "case,note,a,b,c,d,e,f,g,h,i,j\n";
+  std::string note;
+  for (int w = 0; w < 15; ++w) note += "a note long enough to wrap ";
+  for (int r = 0; r < 40; ++r)
+    csv << fmt::format("case{:03d},{},{}\n", r, note, fmt::join(std::vector<double>(10, 1234.5678 + r), ","));
+  csv.close();
+  REQUIRE(run_slosh(fmt::format("report {} --html --no-plots", (dir / "s").string()), dir / "log.txt") == 0);
+  const auto good = print::mark(slurp(dir / "s" / "report" / "index.html"));
+  dir.write("good.html", good.html);
+  REQUIRE(print::print_to_pdf(dir / "good.html", dir / "good.pdf"));
+  const auto layout = print::read_pdf(slurp(dir / "good.pdf"));
+  CHECK(layout.pages.size() >= 3);
+  for (const auto& p : print::cut_problems(good.marks, layout)) FAIL_CHECK(p);
 }
