@@ -26,7 +26,13 @@ namespace slosh::pages {
 using html::Cell;
 using html::Row;
 
-std::string num(double v) { return std::isfinite(v) ? fmt::format("{:.4g}", v) : std::string("-"); }
+std::string num(double v) {
+  if (!std::isfinite(v)) return "-";
+  // 1234 s reads better as 1230 than as 1.23e+03: the same three digits.
+  const double a = std::abs(v);
+  if (a >= 1000 && a < 1e15) return fmt::format("{:.0f}", std::stod(fmt::format("{:.3g}", v)));
+  return fmt::format("{:.3g}", v);
+}
 std::string num(const json& v) { return v.is_number() ? num(v.get<double>()) : std::string("-"); }
 Cell ncell(const json& v) { return {num(v), "num"}; }
 Cell ncell(double v) { return {num(v), "num"}; }

@@ -16,7 +16,9 @@ namespace slosh::pages {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-// Numbers on the page: four significant digits (the CSV files keep six).
+// Numbers on the page: three significant digits, what an engineer reads off
+// a one-sample score whose resolution error is a few per cent (the CSV files
+// keep six).
 std::string num(double v);
 std::string num(const json& v);
 html::Cell ncell(const json& v);

@@ -71,9 +71,21 @@ double parse_number(const std::string& s, bool& ok) {
   return v;
 }
 
+// Whether a number on the page is the CSV file's to the page's three
+// significant digits: within half a unit of the CSV value's third digit
+// (that is 5e-3 of it for a leading 1, 5e-4 for a leading 9). Rounding moves
+// a number no further; a wrong third digit does, where a flat 5e-3 of the
+// value would let 0.638 stand for 0.636. The CSV's six digits of the value
+// the page rounded add the 1e-5.
+bool same_to_three_digits(double page, double csv) {
+  if (csv == 0) return page == 0;
+  const double half_unit = 0.5 * std::pow(10.0, std::floor(std::log10(std::abs(csv))) - 2);
+  return std::abs(page - csv) <= half_unit + 1e-5 * std::abs(csv);
+}
+
 // Every numeric cell of an HTML table equals the CSV's value in the column of
 // the same name (units in brackets aside), in the row of the same journal
-// entry, to the page's four significant digits. Returns the cells compared.
+// entry, to the page's three significant digits. Returns the cells compared.
 int check_table_against_csv(const fs::path& page, const std::string& id, const sph::io::CsvTable& csv) {
   const std::string table = fmt::format("//table[@id='{}']", id);
   const int rows = std::stoi(xpath(page, fmt::format("count({}/tbody/tr)", table)));
@@ -106,7 +118,7 @@ int check_table_against_csv(const fs::path& page, const std::string& id, const s
         continue;
       }
       REQUIRE(html_num);
-      CHECK(std::abs(h - w) <= 5e-4 * std::abs(w) + 1e-12);
+      CHECK(same_to_three_digits(h, w));
       ++compared;
     }
   }
