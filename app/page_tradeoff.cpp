@@ -3,13 +3,16 @@
 // each budget and the searches behind them. Each section is its own function.
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <map>
+#include <optional>
 #include <set>
 #include <fmt/format.h>
 #include "commands.hpp"
 #include "report_pages.hpp"
 #include "studies/gnuplot.hpp"
 #include "studies/report.hpp"
+#include "tradeoff_words.hpp"
 
 namespace slosh::pages {
 
@@ -91,70 +94,114 @@ std::vector<std::string> ratio_columns(const json& front) {
   return {cols.begin(), cols.end()};
 }
 
+// Every design of front.json, the searched and the compared, by journal entry.
+std::map<int, const json*> points_by_entry(const json& front) {
+  std::map<int, const json*> by_n;
+  for (const char* list : {"designs", "paper"})
+    for (const auto& p : front[list]) by_n[p["journal_n"].get<int>()] = &p;
+  return by_n;
+}
+
+Row design_row(const json& p, const std::string& rank, const std::vector<std::string>& ratios) {
+  Row row;
+  row.highlight = p.value("on_front", false);
+  row.key = std::to_string(p["journal_n"].get<int>());
+  row.cells = {{rank, "num"},
+               {row.key, "num"},
+               {source_words(p), ""},
+               {p.value("family", ""), ""},
+               {params_text(p["params"]), ""},
+               ncell(p["material"]["area"]),
+               ncell(p.value("objective", json(nullptr)))};
+  for (const auto& c : ratios) row.cells.push_back(ncell(p.contains("ratios") && p["ratios"].contains(c) ? p["ratios"][c] : json(nullptr)));
+  const double secs = p.value("seconds", 0.0) + (p.contains("fine") ? p["fine"].value("seconds", 0.0) : 0.0);
+  row.cells.push_back(ncell(p.value("fine_objective", json(nullptr))));
+  row.cells.push_back(ncell(p["uncertainty"]));
+  row.cells.push_back({p.value("uncertainty_source", ""), "dim"});
+  row.cells.push_back(ncell(secs));
+  row.cells.push_back({p.value("status", ""), ""});
+  row.cells.push_back({p.contains("guarded") ? std::to_string(p["guarded"].get<long>()) : "-", "num"});
+  row.cells.push_back({p.value("on_front", false) ? "yes" : "no", ""});
+  row.cells.push_back({fmt::format("{}", fmt::join(p.value("recommended_for", std::vector<std::string>{}), ";")), ""});
+  return row;
+}
+
 // The design table: every searched design and the paper's, ranked by the
 // search score with ties where the uncertainties overlap.
-void design_table(Report& r, const std::vector<std::string>& ratios, const std::string& id,
+void design_table(Report& r, const json& front, const std::vector<std::string>& ratios, const std::string& id,
                   const std::vector<const json*>& points) {
   std::vector<double> score, err;
   for (const json* p : points) {
     score.push_back(p->value("objective", INFINITY));
     err.push_back((*p)["uncertainty"].is_number() ? (*p)["uncertainty"].get<double>() : 0.0);
   }
-  const auto ranked = studies::rank_with_ties(score, err);
-  std::vector<std::string> header = {"rank", "journal_n", "source", "family", "params", "material_area [m^2/m]",
-                                     "objective"};
-  for (const auto& c : ratios) header.push_back(c + " ratio");
-  for (const char* h : {"fine_objective", "uncertainty", "uncertainty_source", "seconds", "status", "guarded",
-                        "on_front", "recommended_for"})
-    header.push_back(h);
   std::vector<Row> rows;
-  for (const auto& k : ranked) {
-    const json& p = *points[k.index];
-    Row row;
-    row.highlight = p.value("on_front", false);
-    row.cells = {{k.label, "num"},
-                 {std::to_string(p["journal_n"].get<int>()), "num"},
-                 {p["source"] == "paper" ? p.value("label", "paper") : "search", ""},
-                 {p.value("family", ""), ""},
-                 {params_text(p["params"]), ""},
-                 ncell(p["material"]["area"]),
-                 ncell(p.value("objective", json(nullptr)))};
-    for (const auto& c : ratios) row.cells.push_back(ncell(p.contains("ratios") && p["ratios"].contains(c) ? p["ratios"][c] : json(nullptr)));
-    const double secs = p.value("seconds", 0.0) + (p.contains("fine") ? p["fine"].value("seconds", 0.0) : 0.0);
-    row.cells.push_back(ncell(p.value("fine_objective", json(nullptr))));
-    row.cells.push_back(ncell(p["uncertainty"]));
-    row.cells.push_back({p.value("uncertainty_source", ""), "dim"});
-    row.cells.push_back(ncell(secs));
-    row.cells.push_back({p.value("status", ""), ""});
-    row.cells.push_back({p.contains("guarded") ? std::to_string(p["guarded"].get<long>()) : "-", "num"});
-    row.cells.push_back({p.value("on_front", false) ? "yes" : "no", ""});
-    row.cells.push_back({fmt::format("{}", fmt::join(p.value("recommended_for", std::vector<std::string>{}), ";")), ""});
-    rows.push_back(std::move(row));
-  }
-  r.page.table(header, rows, id);
+  for (const auto& k : studies::rank_with_ties(score, err)) rows.push_back(design_row(*points[k.index], k.label, ratios));
+  r.page.table(design_columns(ratios, front["excitations"].size()), rows, id);
 }
 
-// Each budget's recommended design against the bare tank.
-std::string budget_answers(const json& front) {
-  std::map<int, const json*> by_n;
-  for (const auto& p : front["designs"]) by_n[p["journal_n"].get<int>()] = &p;
-  std::string s;
-  for (const auto& b : front["budgets"]) {
-    const std::string head = fmt::format("Under {} ({} m^2/m of plate)", b["label"].get<std::string>(), num(b["material_area"]));
-    if (b["recommended"].is_null()) {
-      s += head + " no feasible design completed. ";
-      continue;
-    }
-    const json& p = *by_n.at(b["recommended"].get<int>());
-    const double v = p["objective"].get<double>();
-    s += fmt::format("{} the best design found is the {} {} ({} m^2/m): score {}{} at the search dx, a {:.0f} % load "
-                     "reduction against the bare tank{}. ",
-                     head, p["family"].get<std::string>(), params_text(p["params"]), num(p["material"]["area"]), num(v),
-                     p["uncertainty"].is_number() ? fmt::format(" +- {} ({})", num(p["uncertainty"]), p["uncertainty_source"].get<std::string>()) : "",
-                     100.0 * (1.0 - v),
-                     p["fine_objective"].is_number() ? fmt::format(" ({} at the fine dx {})", num(p["fine_objective"]), num(front["fine_dx"])) : "");
+// A budget's scene (recommended/budget_<label>.yaml), when it can be read.
+std::optional<geometry::Scene> budget_scene(const Report& r, const json& b) {
+  if (!b.contains("scene")) return std::nullopt;
+  try {
+    return load_scene_or_case((r.dir / b["scene"].get<std::string>()).string(), "", {});
+  } catch (const std::exception&) {
+    return std::nullopt;  // the page names the design by its parameters instead
   }
-  return s;
+}
+
+// Whether a budget's scene is of design p: its first line names the journal
+// entry it was written for (a folder of an older version of the study may
+// hold another design's).
+bool scene_is_of(const Report& r, const json& b, const json& p) {
+  std::ifstream in(r.dir / b.value("scene", ""));
+  std::string head;
+  std::getline(in, head);
+  const std::string entry = fmt::format("journal entry {}", p["journal_n"].get<int>());
+  return head.size() >= entry.size() && head.compare(head.size() - entry.size(), entry.size(), entry) == 0;
+}
+
+// A recommended design in words: its scene's baffles, or what front.json
+// says of it when the scene cannot be read or is another design's.
+std::string design_words(const Report& r, const json& b, const json& p) {
+  const auto scene = scene_is_of(r, b, p) ? budget_scene(r, b) : std::nullopt;
+  if (scene) return layout_words(*scene);
+  if (p.value("source", "") == "paper") return fmt::format("the paper's {} ({})", p.value("label", ""), p.value("family", ""));
+  return fmt::format("{} {}", p.value("family", ""), params_text(p["params"]));
+}
+
+std::string score_with_uncertainty(const json& p) {
+  return num(p["objective"]) + (p["uncertainty"].is_number() ? " ± " + num(p["uncertainty"]) : std::string());
+}
+
+// One budget's row of the answer: its recommended design against the bare tank.
+Row answer_row(const Report& r, const json& front, const json& b, const json* p) {
+  Row row;
+  row.cells = {{b["label"].get<std::string>(), ""}, ncell(b["material_area"])};
+  if (!p) {
+    row.cells.push_back({"none: no feasible design completed", "dim"});
+    row.cells.resize(answer_columns(front).size(), {"-", "dim"});
+    return row;
+  }
+  row.key = std::to_string((*p)["journal_n"].get<int>());
+  const double v = (*p)["objective"].get<double>();
+  for (html::Cell c : {html::Cell{design_words(r, b, *p), ""}, {found_by(front, *p), ""}, ncell((*p)["material"]["area"]),
+                       {score_with_uncertainty(*p), "num"}, ncell(100.0 * (1.0 - v)),
+                       ncell(p->value("fine_objective", json(nullptr)))})
+    row.cells.push_back(c);
+  return row;
+}
+
+// The answer table: each budget's recommended design, however it was found.
+void answer_table(Report& r, const json& front) {
+  const auto by_n = points_by_entry(front);
+  std::vector<Row> rows;
+  for (const auto& b : front["budgets"]) {
+    const auto it = b["recommended"].is_number() ? by_n.find(b["recommended"].get<int>()) : by_n.end();
+    rows.push_back(answer_row(r, front, b, it == by_n.end() ? nullptr : it->second));
+  }
+  r.page.table(answer_columns(front), rows, "recommendations");
+  r.page.glossary(answer_glossary(front));
 }
 
 // The paper's recommended double T (case 19) against the front.
@@ -198,15 +245,14 @@ std::string sample_caveat(const json& front) {
   return s;
 }
 
-// The answer paragraph: each budget's recommended design against the bare
-// tank, and the paper's recommended double T (case 19) against the front.
-std::string tradeoff_answer(const json& front) {
-  return budget_answers(front) + paper_design_answer(front) + sample_caveat(front);
-}
-
+// The answer: each budget's recommended design against the bare tank, and the
+// paper's recommended double T (case 19) against the front.
 void answer_section(Report& r, const json& front) {
   r.page.h2("The answer", "answer");
-  r.page.para(tradeoff_answer(front), "answer");
+  answer_table(r, front);
+  const std::string paper = paper_design_answer(front);
+  if (!paper.empty()) r.page.para(paper, "answer");
+  r.page.para(sample_caveat(front), "dim");
 }
 
 // The front against every design searched and the paper's, one panel per
@@ -235,31 +281,39 @@ void front_section(Report& r, const json& front, const std::vector<std::string>&
   r.page.h2("The front", "front-table");
   std::vector<const json*> fp;
   for (const auto& p : front["front"]) fp.push_back(&p);
-  design_table(r, ratios, "front", fp);
+  design_table(r, front, ratios, "front", fp);
+  r.page.glossary(design_glossary(front));
 }
 
 void designs_section(Report& r, const json& front, const std::vector<std::string>& ratios) {
   r.page.h2("Every design", "designs-table");
-  r.page.para("Ranked by the search score; designs whose scores differ by less than their combined uncertainty "
-              "(sqrt(u_a^2 + u_b^2)) share a rank (\"3=\"). Shaded rows are on the front. Run time is solver seconds, "
-              "search and fine runs together; guarded counts the particles the solid guard moved (docs/solver.md).");
+  r.page.para("The searched designs and the paper's compared ones, ranked by the score at the search dx; shaded rows "
+              "are on the front.");
   std::vector<const json*> all;
   for (const auto& p : front["designs"]) all.push_back(&p);
   for (const auto& p : front["paper"]) all.push_back(&p);
-  design_table(r, ratios, "designs", all);
+  design_table(r, front, ratios, "designs", all);
+  r.page.glossary(design_glossary(front));
 }
 
 // One budget's recommended design p: its layout, and its histories and
 // snapshot when its fine run was kept.
-void recommended_design(Report& r, const json& b, const json* p, const fs::path& bare_run) {
+void recommended_design(Report& r, const json& front, const json& b, const json* p, const fs::path& bare_run) {
   const std::string label = b["label"].get<std::string>();
-  r.page.h3(fmt::format("Budget {}: {} {}", label, (*p)["family"].get<std::string>(), params_text((*p)["params"])));
+  r.page.h3(fmt::format("Budget {}: {}", label, design_words(r, b, *p)));
+  const std::string params = params_text((*p)["params"]);
+  r.page.para(fmt::format("{}; journal entry {}, {}{}.", found_by(front, *p), (*p)["journal_n"].get<int>(),
+                          p->value("family", ""), params.empty() ? "" : " " + params),
+              "dim");
   // Pictures are named after the budget's scene file, whose name the trade-off already made safe.
   const fs::path scene = r.dir / b.value("scene", "");
   const std::string safe = scene.stem().string();
-  r.picture("layout_" + safe + ".png", "The layout to scale as run at the fine dx (probes marked).", [&](const fs::path& out) {
-    draw_layout_png(load_scene_or_case(scene.string(), "", {}), out, 1200);
-  });
+  if (scene_is_of(r, b, *p))
+    r.picture("layout_" + safe + ".png", "The layout to scale as run at the fine dx (probes marked).", [&](const fs::path& out) {
+      draw_layout_png(load_scene_or_case(scene.string(), "", {}), out, 1200);
+    });
+  else
+    r.page.para(fmt::format("No layout: {} is not of this design.", b.value("scene", "(no scene)")), "dim");
   const fs::path run = p->contains("fine") ? fine_run(r.dir, (*p)["fine"]) : fs::path();
   if (run.empty()) {
     r.page.para("No kept run at the fine dx (output.keep_runs: fine keeps them): no histories or snapshot.", "dim");
@@ -279,12 +333,11 @@ void recommended_section(Report& r, const json& front) {
   r.page.h2("The recommended designs", "recommended");
   std::set<int> shown;
   const fs::path bare_run = fine_run(r.dir, front.value("bare_fine", json(nullptr)));
+  const auto by_n = points_by_entry(front);
   for (const auto& b : front["budgets"]) {
-    if (b["recommended"].is_null() || !shown.insert(b["recommended"].get<int>()).second) continue;
-    const json* p = nullptr;
-    for (const auto& d : front["designs"])
-      if (d["journal_n"] == b["recommended"]) p = &d;
-    recommended_design(r, b, p, bare_run);
+    if (!b["recommended"].is_number() || !shown.insert(b["recommended"].get<int>()).second) continue;
+    const auto it = by_n.find(b["recommended"].get<int>());
+    if (it != by_n.end()) recommended_design(r, front, b, it->second, bare_run);
   }
 }
 
@@ -317,13 +370,29 @@ void sources_section(Report& r, const json& front, const json& summary) {
   r.page.para("Tables for a spreadsheet: front.csv and designs.csv beside this page.");
 }
 
+// What was studied: the tank, its filling and its motion, read from the first
+// budget's scene (every budget's designs are put into the same base scene);
+// the study's name when no budget has one.
+std::string study_title(const Report& r, const json& front) {
+  for (const auto& b : front["budgets"])
+    if (const auto scene = budget_scene(r, b)) {
+      // A scene holds its excitation's motion; with several, the page names them in its plots.
+      const std::size_t n = front["excitations"].size();
+      return fmt::format("Baffle trade-off: {}, {}", tank_words(*scene),
+                         n > 1 ? fmt::format("{} excitations", n) : motion_words(scene->motion));
+    }
+  return fmt::format("Baffle trade-off: study {}", front["study"].get<std::string>());
+}
+
 }  // namespace
 
 void tradeoff_page(Report& r) {
   const json front = read_json(r.dir / "front.json");
   const json summary = fs::exists(r.dir / "summary.json") ? read_json(r.dir / "summary.json") : json::object();
-  r.page = html::Page(fmt::format("Trade-off {}: plate material against load", front["study"].get<std::string>()));
-  r.page.para(front.value("description", ""), "dim");
+  r.page = html::Page(study_title(r, front));
+  r.page.para(fmt::format("Study {} ({}): {}", front["study"].get<std::string>(), front["file"].get<std::string>(),
+                          front.value("description", "")),
+              "dim");
   answer_section(r, front);
   material_section(r, front);
   const auto ratios = ratio_columns(front);

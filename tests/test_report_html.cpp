@@ -2,8 +2,8 @@
 // families, two budgets) run through the command line, killed at a seeded
 // random moment and resumed, and its HTML report looked at the way a
 // reviewing engineer would: the page parses as HTML (libxml2's parser,
-// xmllint), every picture it shows exists and is a PNG, and every number in
-// its front and design tables is the number in front.csv / designs.csv.
+// xmllint), every picture it shows exists and is a PNG, every number in its
+// answer, front and design tables is the number in designs.csv / front.csv.
 #include <catch2/catch.hpp>
 
 #include <signal.h>
@@ -22,6 +22,7 @@
 #include <regex>
 #include <thread>
 #include <fmt/format.h>
+#include <nlohmann/json.hpp>
 #include "print_check.hpp"
 #include "sph/csv.hpp"
 #include "support.hpp"
@@ -83,57 +84,79 @@ bool same_to_three_digits(double page, double csv) {
   return std::abs(page - csv) <= half_unit + 1e-5 * std::abs(csv);
 }
 
-// Every numeric cell of an HTML table equals the CSV's value in the column of
-// the same name (units in brackets aside), in the row of the same journal
-// entry, to the page's three significant digits. Returns the cells compared.
+struct Column {
+  std::string text, source;   // the header's words; the CSV column it shows (data-column), or ""
+};
+
+std::vector<Column> columns_of(const fs::path& page, const std::string& table) {
+  const int n = std::stoi(xpath(page, fmt::format("count({}/thead/tr/th)", table)));
+  std::vector<Column> cols;
+  for (int c = 1; c <= n; ++c)
+    cols.push_back({xpath(page, fmt::format("string({}/thead/tr/th[{}])", table, c)),
+                    xpath(page, fmt::format("string({}/thead/tr/th[{}]/@data-column)", table, c))});
+  return cols;
+}
+
+std::vector<std::string> split(const std::string& s, const std::string& sep) {
+  std::vector<std::string> out;
+  std::size_t from = 0;
+  for (std::size_t at; (at = s.find(sep, from)) != std::string::npos; from = at + sep.size()) out.push_back(s.substr(from, at - from));
+  out.push_back(s.substr(from));
+  return out;
+}
+
+// One cell against the CSV row: a column of "x ± y" holds "a ± b" (or "a"
+// when y has no value). Returns the numbers compared.
+int compare_cell(const std::string& html, const std::string& source, const sph::io::CsvTable& csv, std::size_t row) {
+  const auto names = split(source, " ± "), parts = split(html, " ± ");
+  int compared = 0;
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    const auto col = csv.find(names[i]);
+    if (!col) continue;
+    const std::string got = i < parts.size() ? parts[i] : "", want = csv.cell(row, *col);
+    bool html_num = false, csv_num = false;
+    const double h = parse_number(got, html_num), w = parse_number(want, csv_num);
+    INFO("column " << names[i] << ": page '" << got << "', csv '" << want << "'");
+    if (!csv_num) {
+      if (want.empty()) CHECK_FALSE(html_num);  // no value is not shown as a number
+      continue;
+    }
+    REQUIRE(html_num);
+    CHECK(same_to_three_digits(h, w));
+    ++compared;
+  }
+  return compared;
+}
+
+// Every numeric cell of an HTML table equals the CSV's value in the column
+// its header names (data-column: the words on the page are for the reader),
+// in the row of the same journal entry (the row's data-key). Returns the
+// numbers compared.
 int check_table_against_csv(const fs::path& page, const std::string& id, const sph::io::CsvTable& csv) {
   const std::string table = fmt::format("//table[@id='{}']", id);
   const int rows = std::stoi(xpath(page, fmt::format("count({}/tbody/tr)", table)));
-  const int cols = std::stoi(xpath(page, fmt::format("count({}/thead/tr/th)", table)));
-  std::vector<std::string> header;
-  for (int c = 1; c <= cols; ++c) {
-    std::string h = xpath(page, fmt::format("string({}/thead/tr/th[{}])", table, c));
-    if (const auto b = h.find(" ["); b != std::string::npos) h = h.substr(0, b);
-    header.push_back(h);
-  }
-  const auto jn = std::find(header.begin(), header.end(), "journal_n");
-  REQUIRE(jn != header.end());
+  const auto cols = columns_of(page, table);
   std::map<std::string, std::size_t> csv_row;
   for (std::size_t r = 0; r < csv.rows(); ++r) csv_row[csv.cell(r, csv.column("journal_n"))] = r;
   int compared = 0;
   for (int r = 1; r <= rows; ++r) {
-    auto cell = [&](std::size_t c) { return xpath(page, fmt::format("string({}/tbody/tr[{}]/td[{}])", table, r, c + 1)); };
-    const std::string n = cell(static_cast<std::size_t>(jn - header.begin()));
+    const std::string n = xpath(page, fmt::format("string({}/tbody/tr[{}]/@data-key)", table, r));
+    if (n.empty()) continue;  // a budget with no design
     REQUIRE(csv_row.count(n) == 1);
-    const std::size_t row = csv_row.at(n);
-    for (std::size_t c = 0; c < header.size(); ++c) {
-      const auto col = csv.find(header[c]);
-      if (!col || header[c] == "journal_n") continue;
-      const std::string html = cell(c), want = csv.cell(row, *col);
-      bool html_num = false, csv_num = false;
-      const double h = parse_number(html, html_num), w = parse_number(want, csv_num);
-      INFO(id << " row " << r << " (journal entry " << n << "), column " << header[c] << ": page '" << html << "', csv '" << want << "'");
-      if (!csv_num) {
-        if (want.empty()) CHECK_FALSE(html_num);  // no value is not shown as a number
-        continue;
-      }
-      REQUIRE(html_num);
-      CHECK(same_to_three_digits(h, w));
-      ++compared;
+    for (std::size_t c = 0; c < cols.size(); ++c) {
+      if (cols[c].source.empty()) continue;
+      INFO(id << " row " << r << " (journal entry " << n << "), header '" << cols[c].text << "'");
+      compared += compare_cell(xpath(page, fmt::format("string({}/tbody/tr[{}]/td[{}])", table, r, c + 1)), cols[c].source, csv,
+                               csv_row.at(n));
     }
   }
   return compared;
 }
 
-}  // namespace
-
-TEST_CASE("report: a tiny trade-off, killed and resumed, and its HTML page checked against its CSV files", "[slow][report_html]") {
-  TempDir dir;
-  // Uninterrupted.
-  REQUIRE(run_slosh(fmt::format("tradeoff {} --out {} --quiet", kTiny.string(), (dir / "whole").string()), dir / "whole.log") == 0);
-  // Killed at a seeded random moment after its first evaluation was
-  // journalled (before it, a kill leaves nothing to resume), then the same
-  // command again.
+// The tiny trade-off killed at a seeded random moment after its first
+// evaluation was journalled (before it, a kill leaves nothing to resume),
+// then the same command again: the same front and designs as the whole run.
+void kill_and_resume(const TempDir& dir) {
   std::mt19937 rng(20261215);
   const int kill_ms = std::uniform_int_distribution<int>(0, 4000)(rng);
   std::fflush(nullptr);
@@ -157,8 +180,8 @@ TEST_CASE("report: a tiny trade-off, killed and resumed, and its HTML page check
   CHECK_FALSE(fs::exists(dir / "killed" / "front.csv"));
   REQUIRE(run_slosh(fmt::format("tradeoff {} --out {} --quiet", kTiny.string(), (dir / "killed").string()), dir / "resumed.log") == 0);
   CHECK(slurp(dir / "resumed.log").find("resuming from") != std::string::npos);
-  // The same front and designs. Two runs of one scene give the same numbers
-  // but not the same wall time: every column but the run time is compared.
+  // Two runs of one scene give the same numbers but not the same wall time:
+  // every column but the run time is compared.
   for (const char* f : {"front.csv", "designs.csv"}) {
     const auto a = sph::io::CsvTable::read(dir / "killed" / f), b = sph::io::CsvTable::read(dir / "whole" / f);
     REQUIRE(a.header() == b.header());
@@ -170,15 +193,10 @@ TEST_CASE("report: a tiny trade-off, killed and resumed, and its HTML page check
           CHECK(a.cell(r, c) == b.cell(r, c));
         }
   }
+}
 
-  // The report.
-  REQUIRE(run_slosh(fmt::format("report {} --html", (dir / "whole").string()), dir / "report.log") == 0);
-  const fs::path page = dir / "whole" / "report" / "index.html";
-  REQUIRE(fs::exists(page));
-  if (!xmllint_or_warn()) return;
-  // It parses: libxml2's HTML parser reports nothing.
-  CHECK(output_of(fmt::format("xmllint --html --noout {} 2>&1", page.string())).empty());
-  // Every picture exists beside it and is a non-empty PNG.
+// Every picture exists beside the page and is a non-empty PNG; how many.
+int check_pictures(const fs::path& page) {
   const std::string srcs = xpath(page, "//img/@src");
   std::regex src_re("src=\"([^\"]+)\"");
   int images = 0;
@@ -190,31 +208,98 @@ TEST_CASE("report: a tiny trade-off, killed and resumed, and its HTML page check
     CHECK(slurp(img).rfind("\x89PNG\r\n", 0) == 0);
     ++images;
   }
-  CHECK(images >= 6);  // the trade-off plot, the history, and a layout, histories and snapshot per recommended design
-  // Its numbers are the CSV files'.
-  const auto front = sph::io::CsvTable::read(dir / "whole" / "front.csv");
-  const auto designs = sph::io::CsvTable::read(dir / "whole" / "designs.csv");
-  CHECK(std::stoi(xpath(page, "count(//table[@id='front']/tbody/tr)")) == static_cast<int>(front.rows()));
-  CHECK(std::stoi(xpath(page, "count(//table[@id='designs']/tbody/tr)")) == static_cast<int>(designs.rows()));
-  CHECK(check_table_against_csv(page, "front", front) >= 5 * static_cast<int>(front.rows()));
-  CHECK(check_table_against_csv(page, "designs", designs) >= 5 * static_cast<int>(designs.rows()));
-  // The front in the CSV is non-dominated: material up, score down.
-  for (std::size_t r = 1; r < front.rows(); ++r) {
-    CHECK(front.number(r, front.column("material_area")) > front.number(r - 1, front.column("material_area")));
-    CHECK(front.number(r, front.column("objective")) < front.number(r - 1, front.column("objective")));
+  return images;
+}
+
+// The title says what was studied (tests/data/tradeoff_tiny.yaml's base: the
+// paper's tank at 30 % filling, case 6's roll), and the tables' headers are
+// words, not CSV column names.
+void check_words(const fs::path& page) {
+  CHECK(xpath(page, "string(//h1)") == "Baffle trade-off: 1.2 m x 0.6 m tank, 30 % filling, roll 8 deg at 3.36 rad/s");
+  for (const char* id : {"recommendations", "front", "designs"}) {
+    const std::string table = fmt::format("//table[@id='{}']", id);
+    for (const auto& c : columns_of(page, table)) {
+      INFO(id << " header '" << c.text << "' (" << c.source << ")");
+      CHECK(c.text.find('_') == std::string::npos);
+      CHECK(c.text.find(" ratio") == std::string::npos);
+    }
+    CHECK(std::stoi(xpath(page, fmt::format("count({}/following::dl[1][@class='glossary']/dt)", table))) >= 4);
   }
-  // The answer names a design and its reduction.
-  CHECK(xpath(page, "string(//p[@class='answer'])").find("load reduction") != std::string::npos);
-  // And a browser draws it (scripts/report_screenshot.sh, headless Chromium).
-  if (std::system("command -v chromium >/dev/null 2>&1") != 0) {
+}
+
+// The answer: a row per budget, each the design designs.csv recommends for
+// that budget, said how it was found, its numbers the CSV's.
+void check_answer(const fs::path& page, const fs::path& out, const sph::io::CsvTable& designs) {
+  const auto front = nlohmann::json::parse(slurp(out / "front.json"));
+  const std::string table = "//table[@id='recommendations']";
+  REQUIRE(std::stoi(xpath(page, fmt::format("count({}/tbody/tr)", table))) == static_cast<int>(front["budgets"].size()));
+  const auto cols = columns_of(page, table);
+  const auto found_col = std::find_if(cols.begin(), cols.end(), [](const Column& c) { return c.text == "found by"; }) - cols.begin();
+  REQUIRE(found_col < static_cast<long>(cols.size()));
+  int with_design = 0;
+  for (std::size_t r = 1; r <= front["budgets"].size(); ++r) {
+    const auto cell = [&](long c) { return xpath(page, fmt::format("string({}/tbody/tr[{}]/td[{}])", table, r, c + 1)); };
+    const std::string n = xpath(page, fmt::format("string({}/tbody/tr[{}]/@data-key)", table, r));
+    if (n.empty()) continue;
+    ++with_design;
+    std::size_t row = designs.rows();
+    for (std::size_t k = 0; k < designs.rows(); ++k)
+      if (designs.cell(k, designs.column("journal_n")) == n) row = k;
+    REQUIRE(row < designs.rows());
+    INFO("answer row " << r << ", journal entry " << n);
+    const auto budgets = split(designs.cell(row, designs.column("recommended_for")), ";");
+    CHECK(std::find(budgets.begin(), budgets.end(), cell(0)) != budgets.end());
+    const std::string source = designs.cell(row, designs.column("source"));
+    CHECK(cell(found_col).rfind(source == "paper" ? "compared: the paper's " : "searched: the ", 0) == 0);
+  }
+  CHECK(with_design >= 1);
+  CHECK(check_table_against_csv(page, "recommendations", designs) >= 2 * with_design);
+}
+
+// Drawn by headless Chromium (scripts/report_screenshot.sh).
+void check_in_browser(const fs::path& out, const TempDir& dir) {
+  if (print::chromium().empty()) {
     WARN("chromium not found (Debian package chromium): the headless-browser screenshot check is skipped");
     return;
   }
   const fs::path shot = dir / "shot.png";
   CHECK(std::system(fmt::format("bash {}/scripts/report_screenshot.sh {} {} 1400 2000 >/dev/null", SLOSH_SOURCE_DIR,
-                                (dir / "whole").string(), shot.string()).c_str()) == 0);
+                                out.string(), shot.string()).c_str()) == 0);
   REQUIRE(fs::exists(shot));
   CHECK(fs::file_size(shot) > 50000);  // a drawn page, not a blank one
+}
+
+}  // namespace
+
+TEST_CASE("report: a tiny trade-off, killed and resumed, and its HTML page checked against its CSV files", "[slow][report_html]") {
+  TempDir dir;
+  const fs::path out = dir / "whole";
+  REQUIRE(run_slosh(fmt::format("tradeoff {} --out {} --quiet", kTiny.string(), out.string()), dir / "whole.log") == 0);
+  kill_and_resume(dir);
+
+  REQUIRE(run_slosh(fmt::format("report {} --html", out.string()), dir / "report.log") == 0);
+  const fs::path page = out / "report" / "index.html";
+  REQUIRE(fs::exists(page));
+  if (!xmllint_or_warn()) return;
+  // It parses: libxml2's HTML parser reports nothing.
+  CHECK(output_of(fmt::format("xmllint --html --noout {} 2>&1", page.string())).empty());
+  // The trade-off plot, the history, and a layout, histories and snapshot per recommended design.
+  CHECK(check_pictures(page) >= 6);
+  check_words(page);
+  // Its numbers are the CSV files'.
+  const auto front = sph::io::CsvTable::read(out / "front.csv");
+  const auto designs = sph::io::CsvTable::read(out / "designs.csv");
+  CHECK(std::stoi(xpath(page, "count(//table[@id='front']/tbody/tr)")) == static_cast<int>(front.rows()));
+  CHECK(std::stoi(xpath(page, "count(//table[@id='designs']/tbody/tr)")) == static_cast<int>(designs.rows()));
+  CHECK(check_table_against_csv(page, "front", front) >= 5 * static_cast<int>(front.rows()));
+  CHECK(check_table_against_csv(page, "designs", designs) >= 5 * static_cast<int>(designs.rows()));
+  check_answer(page, out, designs);
+  // The front in the CSV is non-dominated: material up, score down.
+  for (std::size_t r = 1; r < front.rows(); ++r) {
+    CHECK(front.number(r, front.column("material_area")) > front.number(r - 1, front.column("material_area")));
+    CHECK(front.number(r, front.column("objective")) < front.number(r - 1, front.column("objective")));
+  }
+  check_in_browser(out, dir);
 }
 
 TEST_CASE("report: a folder that is no slosh output is refused in one line", "[report_html]") {

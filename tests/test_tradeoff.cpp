@@ -269,3 +269,32 @@ TEST_CASE("tradeoff: several excitations are scored apart and combined, and the 
   const unsigned height = (byte(20) << 24) | (byte(21) << 16) | (byte(22) << 8) | byte(23);
   CHECK(height == 3 * 620);
 }
+
+TEST_CASE("tradeoff: the report shows a compared design recommended for a budget as one of the compared designs", "[tradeoff]") {
+  // front.json as a trade-off writes it once a budget's recommendation may be
+  // any design scored in the same scene, the paper's compared ones included.
+  test_support::TempDir dir;
+  Analytic an;
+  an.f = bowl;
+  json front = run(load(dir), dir / "out", an);
+  REQUIRE_FALSE(front["paper"].empty());
+  json& paper = front["paper"][0];
+  json& budget = front["budgets"][0];
+  budget["recommended"] = paper["journal_n"];
+  paper["recommended_for"] = {budget["label"]};
+  std::ofstream(dir / "out" / "front.json") << front.dump(1);
+  const std::string cmd = fmt::format("{} report {} --html --no-plots > {} 2>&1", SLOSH_BINARY, (dir / "out").string(),
+                                      (dir / "log").string());
+  REQUIRE(std::system(cmd.c_str()) == 0);
+  const std::string html = slurp(dir / "out" / "report" / "index.html");
+  const std::string label = paper["label"].get<std::string>();
+  INFO(html);
+  // The answer's first row is that design, said to be the paper's; its
+  // recommended-design section names it, and draws no layout from the
+  // budget's scene, which is of the searched design.
+  CHECK(html.find(fmt::format("<tr data-key=\"{}\"><td>{}</td>", paper["journal_n"].get<int>(), budget["label"].get<std::string>())) !=
+        std::string::npos);
+  CHECK(html.find("compared: the paper&#39;s " + label) != std::string::npos);
+  CHECK(html.find(fmt::format("<h3>Budget {}: the paper&#39;s {}", budget["label"].get<std::string>(), label)) != std::string::npos);
+  CHECK(html.find("is not of this design") != std::string::npos);
+}
