@@ -3,7 +3,8 @@
 // random moment and resumed, and its HTML report looked at the way a
 // reviewing engineer would: the page parses as HTML (libxml2's parser,
 // xmllint), every picture it shows exists and is a PNG, every number in its
-// answer, front and design tables is the number in designs.csv / front.csv.
+// answer, front and design tables is the number in designs.csv / front.csv,
+// and it prints on A4 with no table or picture cut (print_check.hpp).
 #include <catch2/catch.hpp>
 
 #include <signal.h>
@@ -256,10 +257,39 @@ void check_answer(const fs::path& page, const fs::path& out, const sph::io::CsvT
   CHECK(check_table_against_csv(page, "recommendations", designs) >= 2 * with_design);
 }
 
-// Drawn by headless Chromium (scripts/report_screenshot.sh).
+// Printed to A4 by headless Chromium (scripts/report_screenshot.sh with a
+// .pdf): a few pages, nothing cut (print_check.hpp).
+void check_print(const fs::path& out, const TempDir& dir) {
+  const fs::path page = out / "report" / "index.html", pdf = dir / "page.pdf";
+  const std::string said = output_of(fmt::format("bash {}/scripts/report_screenshot.sh {} {}", SLOSH_SOURCE_DIR, out.string(), pdf.string()));
+  const auto printed = print::read_pdf(slurp(pdf));
+  const std::size_t pages = printed.pages.size();
+  INFO(said);
+  CHECK(said.find(fmt::format("({} A4 pages)", pages)) != std::string::npos);
+  CHECK(pages >= 3);
+  for (const auto& m : printed.pages) CHECK((std::abs(m[2] - 595) < 2 && std::abs(m[3] - 842) < 2));  // A4 portrait, in points
+  const auto marked = print::mark(slurp(page));
+  // Every picture and the cells of every table are marked, or the check would pass on what it did not see.
+  const auto marks_in = [&](const std::string& table) {
+    return std::count_if(marked.marks.begin(), marked.marks.end(), [&](const print::Mark& m) { return m.table == table; });
+  };
+  CHECK(marks_in("") == std::stoi(xpath(page, "count(//img)")));
+  for (const char* id : {"recommendations", "front", "designs"})
+    CHECK(marks_in(id) >= 5 * std::stoi(xpath(page, fmt::format("count(//table[@id='{}']/tbody/tr)", id))));
+  const fs::path copy = page.parent_path() / "print_check.html";  // beside the page, for its pictures
+  std::ofstream(copy) << marked.html;
+  REQUIRE(print::print_to_pdf(copy, dir / "marked.pdf"));
+  const auto layout = print::read_pdf(slurp(dir / "marked.pdf"));
+  CHECK(layout.pages.size() == pages);  // the links moved nothing
+  const auto problems = print::cut_problems(marked.marks, layout);
+  for (std::size_t i = 0; i < problems.size() && i < 20; ++i) FAIL_CHECK(problems[i]);
+  CHECK(problems.empty());
+}
+
+// Drawn (scripts/report_screenshot.sh) and printed by headless Chromium.
 void check_in_browser(const fs::path& out, const TempDir& dir) {
   if (print::chromium().empty()) {
-    WARN("chromium not found (Debian package chromium): the headless-browser screenshot check is skipped");
+    WARN("chromium not found (Debian package chromium): the headless-browser screenshot and print checks are skipped");
     return;
   }
   const fs::path shot = dir / "shot.png";
@@ -267,6 +297,7 @@ void check_in_browser(const fs::path& out, const TempDir& dir) {
                                 out.string(), shot.string()).c_str()) == 0);
   REQUIRE(fs::exists(shot));
   CHECK(fs::file_size(shot) > 50000);  // a drawn page, not a blank one
+  check_print(out, dir);
 }
 
 }  // namespace
