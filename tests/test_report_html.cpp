@@ -21,6 +21,7 @@
 #include <memory>
 #include <random>
 #include <regex>
+#include <set>
 #include <thread>
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -314,8 +315,14 @@ TEST_CASE("report: a tiny trade-off, killed and resumed, and its HTML page check
   if (!xmllint_or_warn()) return;
   // It parses: libxml2's HTML parser reports nothing.
   CHECK(output_of(fmt::format("xmllint --html --noout {} 2>&1", page.string())).empty());
-  // The trade-off plot, the history, and a layout, histories and snapshot per recommended design.
-  CHECK(check_pictures(page) >= 6);
+  // The trade-off plot, the history, and a layout, histories and snapshot per
+  // recommended design (one design may be recommended under several budgets).
+  std::set<int> recommended;
+  const nlohmann::json front_json = nlohmann::json::parse(slurp(out / "front.json"));
+  for (const auto& b : front_json["budgets"])
+    if (b["recommended"].is_number()) recommended.insert(b["recommended"].get<int>());
+  REQUIRE_FALSE(recommended.empty());
+  CHECK(check_pictures(page) == 2 + 3 * static_cast<int>(recommended.size()));
   check_words(page);
   // Its numbers are the CSV files'.
   const auto front = sph::io::CsvTable::read(out / "front.csv");

@@ -118,15 +118,18 @@ TEST_CASE("tradeoff: one search per budget in one journal, the front and each bu
       CHECK_FALSE(dominates({d["material"]["area"].get<double>(), d["objective"].get<double>()},
                             {f["material"]["area"].get<double>(), f["objective"].get<double>()}));
   }
-  // Each budget's recommended design: within the budget, and the best of every design within it.
+  // Each budget's recommended design: within the budget, and the best of every design within it,
+  // searched or compared (here the bowl keeps the paper's designs off the top).
+  std::vector<json> known(designs.begin(), designs.end());
+  for (const auto& p : front["paper"]) known.push_back(p);
   for (const auto& b : front["budgets"]) {
     REQUIRE_FALSE(b["recommended"].is_null());
     const double area = b["material_area"].get<double>();
     double best = INFINITY;
-    for (const auto& d : designs)
+    for (const auto& d : known)
       if (d["material"]["area"].get<double>() <= area * (1 + 1e-9)) best = std::min(best, d["objective"].get<double>());
-    const auto rec = std::find_if(designs.begin(), designs.end(), [&](const json& d) { return d["journal_n"] == b["recommended"]; });
-    REQUIRE(rec != designs.end());
+    const auto rec = std::find_if(known.begin(), known.end(), [&](const json& d) { return d["journal_n"] == b["recommended"]; });
+    REQUIRE(rec != known.end());
     CHECK((*rec)["material"]["area"].get<double>() <= area * (1 + 1e-9));
     CHECK((*rec)["objective"].get<double>() == best);
     CHECK((*rec)["on_front"] == true);
@@ -297,4 +300,44 @@ TEST_CASE("tradeoff: the report shows a compared design recommended for a budget
   CHECK(html.find("compared: the paper&#39;s " + label) != std::string::npos);
   CHECK(html.find(fmt::format("<h3>Budget {}: the paper&#39;s {}", budget["label"].get<std::string>(), label)) != std::string::npos);
   CHECK(html.find("is not of this design") != std::string::npos);
+}
+
+TEST_CASE("tradeoff: a compared design that scores best within a budget is on the front and recommended for it",
+          "[tradeoff]") {
+  // The paper's case 11 scores far below anything the search can reach (no
+  // searched plate is exactly its layout): a recommendation is the best known
+  // design within the budget, whichever way it was found.
+  test_support::TempDir dir;
+  const OptimizationStudy st = load(dir);
+  Analytic an;
+  an.f = [](const Layout& l, Fidelity fid) {
+    const bool case11 = std::abs(dim(l, "height") - 0.144) < 1e-12 && std::abs(dim(l, "x") - 0.6) < 1e-12;
+    return case11 ? 0.05 : bowl(l, fid);
+  };
+  const json front = run(st, dir / "out", an);
+  const auto paper = std::find_if(front["paper"].begin(), front["paper"].end(),
+                                  [](const json& p) { return p["label"] == "case11"; });
+  REQUIRE(paper != front["paper"].end());
+  CHECK((*paper)["on_front"] == true);
+  CHECK((*paper)["dominated_by"].is_null());
+  const double area = (*paper)["material"]["area"].get<double>();
+  int recommended = 0;
+  for (const auto& b : front["budgets"]) {
+    const bool covers = b["material_area"].get<double>() >= area * (1 - 1e-9);
+    INFO("budget " << b["label"]);
+    CHECK((b["recommended"] == (*paper)["journal_n"]) == covers);
+    recommended += covers ? 1 : 0;
+  }
+  CHECK(recommended == 2);  // case11's own budget and case10's
+  CHECK((*paper)["recommended_for"].size() == 2);
+  // It is on the front's rows in front.csv, said to be the paper's.
+  const auto fcsv = sph::io::CsvTable::read(dir / "out" / "front.csv");
+  bool listed = false;
+  for (std::size_t r = 0; r < fcsv.rows(); ++r)
+    listed = listed || (fcsv.cell(r, fcsv.column("label")) == "case11" && fcsv.cell(r, fcsv.column("source")) == "paper");
+  CHECK(listed);
+  // Its recommended scene is the paper's layout.
+  const std::string scene = slurp(dir / "out" / "recommended" / "budget_case11.yaml");
+  CHECK(scene.find(fmt::format("journal entry {}", (*paper)["journal_n"].get<int>())) != std::string::npos);
+  CHECK(scene.find("0.144") != std::string::npos);
 }

@@ -60,6 +60,7 @@ struct Point {
   bool on_front = false;
   std::vector<std::string> recommended_for;  // budget labels
   std::optional<int> dominated_by;           // a compared design: the front design (journal n) that beats it
+  bool on_plane = true;                      // false: a compared design that is a searched one's run again
 };
 
 struct Front {
@@ -81,39 +82,64 @@ std::vector<Point> searched_points(const std::vector<BudgetSearch>& searches) {
   return pts;
 }
 
+// The compared designs that completed, as points. One that is the same run
+// as a searched design (the search met the paper's layout) is that point
+// again: it is listed, but stands on the plane once, as the searched design.
+void add_compared(const OptimizationStudy& st, const std::vector<const EvaluationRecord*>& compare, Front& f) {
+  std::set<int> runs;
+  for (const Point& p : f.points) runs.insert(p.search->same_run_as.value_or(p.search->n));
+  for (std::size_t k = 0; k < st.compare.size(); ++k)
+    if (compare[k]->status == Status::ok) {
+      Point p{compare[k], nullptr, "paper", st.compare[k].name, false, {}, {}};
+      p.on_plane = !runs.count(compare[k]->same_run_as.value_or(compare[k]->n));
+      f.points.push_back(p);
+    }
+}
+
+// A budget's recommended design: the best known design within it, whichever
+// way it was found: searched under any budget (a cheap design met while
+// searching a larger budget counts for the smaller one too) or one of the
+// paper's compared designs scored in the same scene at the same dx.
+void recommend(const std::vector<BudgetSearch>& searches, const std::vector<std::size_t>& on_plane,
+               const std::vector<TradeoffPoint>& plane, Front& f) {
+  const double tol = 1.0 + 1e-9;
+  for (const auto& bs : searches) {
+    std::optional<std::size_t> best;  // into plane
+    for (std::size_t j = 0; j < plane.size(); ++j)
+      if (plane[j].material <= bs.budget.area * tol && (!best || plane[j].score < plane[*best].score)) best = j;
+    if (best) {
+      f.recommended[bs.budget.label] = on_plane[*best];
+      f.points[on_plane[*best]].recommended_for.push_back(bs.budget.label);
+    }
+  }
+}
+
+// The front over every design scored in the same scene and fidelity, the
+// paper's compared designs included, and each budget's recommendation.
 Front make_front(const OptimizationStudy& st, const Evaluations& ev, const std::vector<BudgetSearch>& searches,
                  const std::vector<const EvaluationRecord*>& compare) {
   Front f;
   f.points = searched_points(searches);
+  add_compared(st, compare, f);
   std::vector<TradeoffPoint> plane;
-  for (const Point& p : f.points) plane.push_back({p.search->material.area, ev.objective_of(*p.search)});
-  f.front = non_dominated(plane);
-  for (std::size_t i : f.front) f.points[i].on_front = true;
-  // A budget's recommended design: the best searched design within it, found
-  // by any budget's search (a cheap design met while searching a larger
-  // budget counts for the smaller one too).
-  const double tol = 1.0 + 1e-9;
-  for (const auto& bs : searches) {
-    std::optional<std::size_t> best;
-    for (std::size_t i = 0; i < f.points.size(); ++i)
-      if (f.points[i].search->material.area <= bs.budget.area * tol &&
-          (!best || plane[i].score < plane[*best].score))
-        best = i;
-    if (best) {
-      f.recommended[bs.budget.label] = *best;
-      f.points[*best].recommended_for.push_back(bs.budget.label);
+  std::vector<std::size_t> on_plane;  // plane index -> point
+  for (std::size_t i = 0; i < f.points.size(); ++i)
+    if (f.points[i].on_plane) {
+      plane.push_back({f.points[i].search->material.area, ev.objective_of(*f.points[i].search)});
+      on_plane.push_back(i);
     }
-  }
-  for (std::size_t k = 0; k < st.compare.size(); ++k)
-    if (compare[k]->status == Status::ok) {
-      Point p{compare[k], nullptr, "paper", st.compare[k].name, false, {}, {}};
+  for (std::size_t j : non_dominated(plane)) f.front.push_back(on_plane[j]);
+  for (std::size_t i : f.front) f.points[i].on_front = true;
+  recommend(searches, on_plane, plane, f);
+  // A compared design off the front: the front design that beats it.
+  for (Point& p : f.points)
+    if (p.source == "paper" && !p.on_front) {
       const TradeoffPoint at{p.search->material.area, ev.objective_of(*p.search)};
       for (std::size_t i : f.front)
-        if (dominates(plane[i], at)) {
+        if (dominates({f.points[i].search->material.area, ev.objective_of(*f.points[i].search)}, at)) {
           p.dominated_by = f.points[i].search->n;
           break;
         }
-      f.points.push_back(p);
     }
   return f;
 }
@@ -178,12 +204,12 @@ std::pair<double, std::string> uncertainty(const Evaluations& ev, const Front& f
   return {NAN, "none"};
 }
 
-// Whether the front held at the fine dx: among the re-run searched designs,
-// ordered by material, none is dominated by another at the fine dx.
+// Whether the front held at the fine dx: among the re-run designs of the
+// plane (searched and compared), none is dominated by another at the fine dx.
 json front_held(const Evaluations& ev, const Front& f) {
   std::vector<const Point*> rerun;
   for (const Point& p : f.points)
-    if (p.source == "design" && p.fine && p.fine->status == Status::ok) rerun.push_back(&p);
+    if (p.on_plane && p.fine && p.fine->status == Status::ok) rerun.push_back(&p);
   json dropped = json::array();
   for (const Point* a : rerun)
     for (const Point* b : rerun)
@@ -263,7 +289,7 @@ std::string budget_file(const Budget& b) {
 void log_tradeoff_end(const OptimizationStudy& st, const Evaluations& ev, const Tracker& tr, const Front& f,
                       const std::vector<BudgetSearch>& searches, const json& held, const Spent& sp) {
   tr.log(fmt::format("front: {} of {} designs are non-dominated; {} solver runs, {} solver time in all", f.front.size(),
-                     std::count_if(f.points.begin(), f.points.end(), [](const Point& p) { return p.source == "design"; }),
+                     std::count_if(f.points.begin(), f.points.end(), [](const Point& p) { return p.on_plane; }),
                      sp.runs, hms(sp.solver_seconds)));
   for (const auto& bs : searches) {
     if (!f.recommended.count(bs.budget.label)) {
@@ -275,9 +301,11 @@ void log_tradeoff_end(const OptimizationStudy& st, const Evaluations& ev, const 
     const auto [u, src] = uncertainty(ev, f, p);
     std::string fine;
     if (p.fine && p.fine->status == Status::ok) fine = fmt::format(", {:.3f} at the fine dx {}", ev.objective_of(*p.fine), st.plan.fine_dx);
-    tr.log(fmt::format("recommended under {} ({:.5g} m^2/m): {} {} ({:.5g} m^2/m): objective {:.3f}{} at the search dx{}, "
+    const std::string design = p.source == "paper" ? fmt::format("the paper's {} ({})", p.label, p.search->family)
+                                                   : fmt::format("{} {}", p.search->family, params_text(*p.search));
+    tr.log(fmt::format("recommended under {} ({:.5g} m^2/m): {} ({:.5g} m^2/m): objective {:.3f}{} at the search dx{}, "
                        "a {:.0f} % load reduction",
-                       bs.budget.label, bs.budget.area, p.search->family, params_text(*p.search), p.search->material.area, v,
+                       bs.budget.label, bs.budget.area, design, p.search->material.area, v,
                        std::isfinite(u) ? fmt::format(" +- {:.3f} ({})", u, src) : "", fine, 100.0 * (1.0 - v)));
   }
   if (!held["holds"].is_null())
