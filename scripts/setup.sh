@@ -20,6 +20,8 @@ t0=$(stamp)
 packages=(build-essential cmake pkg-config libnlopt-cxx-dev libeigen3-dev libyaml-cpp-dev catch2
           libcli11-dev libfmt-dev nlohmann-json3-dev gnuplot-nox libxml2-utils
           libopenmpi-dev openmpi-bin)   # studies over MPI ranks (docs/cluster.md); the tests run mpirun -np 1-4
+# The report tests draw and print the trade-off page with headless Chromium.
+[[ "${1:-run}" == test ]] && packages+=(chromium)
 # The test command also fuzzes every input reader (scripts/fuzz.sh): clang and libFuzzer.
 [[ "${1:-run}" == hardening ]] && packages+=(clang libclang-rt-14-dev)
 missing=()
