@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 #include "optimize/design_space.hpp"
 #include "optimize/evaluator.hpp"
+#include "optimize/objective.hpp"
 
 namespace test_support::optimize_support {
 
@@ -82,5 +83,28 @@ cases:
   case11: {baffles: [{type: vertical, x: 0.6, height: 0.144, thickness: 0.024}]}
 )";
 
+// The paper's tank at 30% filling as a design context, a one-term objective,
+// and the single vertical plate's design space.
+inline Context tank() {
+  Context c;
+  c.L = 1.2;
+  c.H = 0.6;
+  c.D = 0.18;
+  c.dx = 0.006;
+  c.probes = {{"P1", 1.17, 0.0}, {"P3", 1.2, 0.15}};
+  return c;
+}
+
+inline ObjectiveSpec one_term() {
+  ObjectiveSpec o;
+  o.terms = {{"P1", 1.0, ""}};
+  o.excitations = {{"base", 1.0}};
+  return o;
+}
+
+inline DesignSpace vertical_space() {
+  return make_space("vertical", {{"height", 0.3, 1.6, 0.6}, {"x", 0.15, 1.05, 0.8}}, {{"thickness", 0.024}}, "both", {},
+                    "design");
+}
 
 }  // namespace test_support::optimize_support
