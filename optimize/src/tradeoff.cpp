@@ -121,11 +121,12 @@ Front make_front(const OptimizationStudy& st, const Evaluations& ev, const std::
   Front f;
   f.points = searched_points(searches);
   add_compared(st, compare, f);
+  auto at = [&](const Point& p) { return TradeoffPoint{p.search->material.area, ev.objective_of(*p.search)}; };
   std::vector<TradeoffPoint> plane;
   std::vector<std::size_t> on_plane;  // plane index -> point
   for (std::size_t i = 0; i < f.points.size(); ++i)
     if (f.points[i].on_plane) {
-      plane.push_back({f.points[i].search->material.area, ev.objective_of(*f.points[i].search)});
+      plane.push_back(at(f.points[i]));
       on_plane.push_back(i);
     }
   for (std::size_t j : non_dominated(plane)) f.front.push_back(on_plane[j]);
@@ -134,9 +135,8 @@ Front make_front(const OptimizationStudy& st, const Evaluations& ev, const std::
   // A compared design off the front: the front design that beats it.
   for (Point& p : f.points)
     if (p.source == "paper" && !p.on_front) {
-      const TradeoffPoint at{p.search->material.area, ev.objective_of(*p.search)};
       for (std::size_t i : f.front)
-        if (dominates({f.points[i].search->material.area, ev.objective_of(*f.points[i].search)}, at)) {
+        if (dominates(at(f.points[i]), at(p))) {
           p.dominated_by = f.points[i].search->n;
           break;
         }

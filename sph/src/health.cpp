@@ -60,14 +60,21 @@ GuardReport guard_solids(const Problem& prob, const RigidFrame& fr, FluidParticl
 
 namespace {
 
-// What is wrong with fluid particle i, in the order a diagnosis wants it
-// (a non-finite value before a position it makes meaningless); empty when
-// nothing is. X is its position in the tank's frame (when finite).
-std::string particle_fault(const Problem& prob, const FluidParticles& fluid, std::size_t i, const Vec2& X,
-                           double tol) {
+// A non-finite field of fluid particle i, in the order a diagnosis wants it
+// (a non-finite value before a position it makes meaningless); nullptr when
+// all are finite.
+const char* nonfinite_field(const FluidParticles& fluid, std::size_t i) {
   if (!finite(fluid.x[i]) || !finite(fluid.y[i])) return "non-finite position";
   if (!finite(fluid.vx[i]) || !finite(fluid.vy[i])) return "non-finite velocity";
   if (!finite(fluid.rho[i])) return "non-finite density";
+  return nullptr;
+}
+
+// What is wrong with a finite fluid particle i at X (the tank's frame):
+// outside the tank, inside a solid, or outside the density band; empty when
+// nothing is.
+std::string placement_fault(const Problem& prob, const FluidParticles& fluid, std::size_t i, const Vec2& X,
+                            double tol) {
   if (X.x < prob.domain_lo.x - tol || X.x > prob.domain_hi.x + tol || X.y < prob.domain_lo.y - tol ||
       X.y > prob.domain_hi.y + tol)
     return "fluid particle outside the tank";
@@ -104,13 +111,12 @@ HealthReport check_health(const ParticleState& s, std::size_t inside, double dt,
   std::uint32_t best = std::numeric_limits<std::uint32_t>::max();
   for (std::size_t i = 0; i < n; ++i) {
     const Vec2 X = fr.to_tank({fluid.x[i], fluid.y[i]});
-    const bool located = finite(fluid.x[i]) && finite(fluid.y[i]) && finite(fluid.vx[i]) && finite(fluid.vy[i]) &&
-                         finite(fluid.rho[i]);
-    if (located)
+    const char* nonfinite = nonfinite_field(fluid, i);
+    if (!nonfinite)
       report.max_penetration = std::max(report.max_penetration,
                                         std::max({prob.domain_lo.x - X.x, X.x - prob.domain_hi.x,
                                                   prob.domain_lo.y - X.y, X.y - prob.domain_hi.y, 0.0}));
-    const std::string what = particle_fault(prob, fluid, i, X, tol);
+    const std::string what = nonfinite ? nonfinite : placement_fault(prob, fluid, i, X, tol);
     if (!what.empty() && fluid.id[i] < best) {
       best = fluid.id[i];
       report.issue = issue_at(s, what);
