@@ -123,6 +123,48 @@ TEST_CASE("rest: a hydrostatic field is a fixed point of the hydrostatic Shepard
   }
 }
 
+TEST_CASE("rest: the free surface's layer keeps its offset but not a spike", "[rest][shepard]") {
+  // The top row put into tension (0.95 rho0, about -27 kPa: what a splash
+  // does), one step with the filter applied: with the limit (the default)
+  // each top-row particle comes out within the band (rho0 g h / c0^2) of its
+  // neighbourhood's filtered value, so far above 0.95 rho0; without it the
+  // row stays in tension. The bulk below is the same either way (it does
+  // not average over the layer). The resting row's own offset, inside the
+  // band, is left alone: the fixed-point test above.
+  auto one_step = [](bool limit) {
+    geometry::Scene s = rest_scene(sph::ShepardForm::hydrostatic);
+    s.physics.shepard_every = 1;
+    s.physics.shepard_surface_limit = limit;
+    sph::Problem prob = geometry::build_problem(s);
+    for (std::size_t i = 0; i < prob.fluid.size(); ++i)
+      if (prob.fluid[i].y > 0.18 - 0.75 * s.dx) prob.fluid_rho[i] = 0.95 * s.physics.rho0;
+    sph::Solver solver(prob);
+    solver.step();
+    return solver.fluid();
+  };
+  const auto with = one_step(true), without = one_step(false);
+  REQUIRE(with.size() == without.size());
+  const double top = *std::max_element(with.y.begin(), with.y.end());
+  double top_min_with = 1e9, top_max_without = 0;
+  int n_top = 0, bulk_differ = 0;
+  for (std::size_t i = 0; i < with.size(); ++i) {
+    REQUIRE(with.id[i] == without.id[i]);
+    if (with.y[i] > top - 0.25 * 0.02) {
+      top_min_with = std::min(top_min_with, with.rho[i]);
+      top_max_without = std::max(top_max_without, without.rho[i]);
+      ++n_top;
+    } else if (with.y[i] < 0.18 - 3.5 * 0.02 && with.rho[i] != without.rho[i]) {
+      ++bulk_differ;
+    }
+  }
+  INFO(n_top << " top-row particles: smallest density with the limit " << top_min_with << ", largest without "
+             << top_max_without);
+  CHECK(n_top > 50);
+  CHECK(top_max_without < 951.0);
+  CHECK(top_min_with > 960.0);  // pulled most of the way to its neighbours (the second row at ~1000.9)
+  CHECK(bulk_differ == 0);
+}
+
 TEST_CASE("rest: a tank at rest holds every probe and wall load for 20 s with the Shepard filter on",
           "[rest][physics][slow]") {
   // The searches' coarse resolutions are where the paper's filter drifted

@@ -67,7 +67,8 @@ void parse_time(const YAML::Node& n, sph::TimeControl& time) {
 void parse_physics(const YAML::Node& n, sph::Physics& ph) {
   Section s(n, "physics", {"rho0", "c0", "gamma", "alpha", "shepard_every", "g", "h_factor",
                            "clamp_wall_pressure", "wall_pressure_min", "shepard_walls", "shepard_form",
-                           "shepard_surface", "wall_tension", "delta", "plate_no_penetration"});
+                           "shepard_surface", "shepard_surface_limit", "shepard_surface_band", "wall_tension", "delta",
+                           "plate_no_penetration"});
   s.read("rho0", ph.rho0);
   s.read("c0", ph.c0);
   s.read("gamma", ph.gamma);
@@ -86,6 +87,11 @@ void parse_physics(const YAML::Node& n, sph::Physics& ph) {
   s.read("shepard_surface", ph.shepard_surface);
   if (ph.shepard_surface < 0 || ph.shepard_surface >= 1)
     bad_value(s.path("shepard_surface"), ph.shepard_surface, "must be in [0, 1) (0 = no free-surface particles)");
+  s.read("shepard_surface_limit", ph.shepard_surface_limit);
+  s.read("shepard_surface_band", ph.shepard_surface_band);
+  if (!(ph.shepard_surface_band >= 0))
+    bad_value(s.path("shepard_surface_band"), ph.shepard_surface_band,
+              "must be >= 0 (multiples of rho0 g h / c0^2; 0 = the layer filtered like the bulk)");
   s.read("wall_tension", ph.wall_tension);
   s.read("delta", ph.delta);
   s.read("plate_no_penetration", ph.plate_no_penetration);

@@ -32,6 +32,14 @@ namespace sph {
 //    about 50 Pa above the linear profile, the offset the truncated pressure
 //    sum needs to hold it up, and a filter that smooths it away makes the
 //    top row sink onto the next, 0.8 mm in 10 s at dx = 0.02;
+//    but they are kept within a band of their own neighbourhood's filtered
+//    value (over fluid of the layer and the bulk alike): +- band k h, the
+//    hydrostatic density over a smoothing length, about five times the
+//    resting top row's offset. Left wholly alone, a splash particle has no
+//    filter and expands into tension: the bare tank under resonant roll at
+//    dx 0.0089 stopped at t = 4.27 s with one at 0.80 rho0 and 10 m/s; a
+//    floor at rho0 alone moved the stop to an impact spike of 1.24 rho0 at
+//    3.25 s;
 //  - dummies whose pressure was clamped (above the liquid, or where it
 //    pulls away) continue no fluid and are left out.
 // With k = 0, no surface and no dry dummies it is the paper's form, bit for
@@ -46,18 +54,22 @@ void shepard_filter(const CellGrid& grid, const ParticleSort& sorted, const Gaus
   const double k = set.hydro, rho0 = set.rho0;
   const double spread = set.gamma - 2.0, c = -0.5 * spread * k * k / rho0;
   const bool surface = set.surface;
+  const bool limit = surface && set.surface_band >= 0.0;
+  const double band = set.surface_band * k * kernel.h();
   const std::vector<double>& bulk = f.bulk;
   std::vector<double>& out = scratch;
   out.resize(n);
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
     const Stencil st = grid.stencil(f.x[i], f.y[i]);
-    if (st.c < 0 || (surface && bulk[i] == 0.0)) { out[i] = f.rho[i]; continue; }
+    if (st.c < 0) { out[i] = f.rho[i]; continue; }
+    const bool on_surface = surface && bulk[i] == 0.0;
+    if (on_surface && !limit) { out[i] = f.rho[i]; continue; }
     // num = sum W, den = sum W / rho_j, lift = sum (W / rho_j) dy (G_j + c dy)
     // with dy = y_j - y_i; m common to all particles cancels.
     double num = 0, den = 0, lift = 0;
     auto fluid_term = [&](std::uint32_t j, double, double dyij, double r2) {
-      if (surface && bulk[j] == 0.0) return;
+      if (surface && !on_surface && bulk[j] == 0.0) return;  // the layer averages over itself too
       const double w = kernel.W_inside(r2);
       const double v = w / f.rho[j];
       const double dy = -dyij, G = k * (1.0 - spread * (f.rho[j] / rho0 - 1.0));
@@ -81,7 +93,8 @@ void shepard_filter(const CellGrid& grid, const ParticleSort& sorted, const Gaus
       if (set.with_walls) for_each_within_row(wstart, wl.x, wl.y, st, row, f.x[i], f.y[i], s2, dummy_term);
     }
     // sum V W rho_j^(i) = m (num + lift)
-    out[i] = (num + lift) / den;
+    const double filtered = (num + lift) / den;
+    out[i] = on_surface ? std::clamp(f.rho[i], filtered - band, filtered + band) : filtered;
   }
   f.rho.swap(out);
 }
@@ -94,6 +107,7 @@ ShepardSettings shepard_settings(const Physics& ph) {
   if (ph.shepard_form == ShepardForm::paper) return s;
   s.hydro = ph.rho0 * ph.g / (ph.c0 * ph.c0);
   s.surface = ph.shepard_surface > 0.0;
+  if (s.surface && ph.shepard_surface_limit) s.surface_band = ph.shepard_surface_band;
   s.dry_p = ph.clamp_wall_pressure ? std::max(0.0, ph.wall_pressure_min) : -std::numeric_limits<double>::infinity();
   return s;
 }

@@ -38,6 +38,17 @@ struct Physics {
   // row sums to ~0.5, the second to ~0.96, the third to 0.998: 0.97 takes
   // the two rows whose densities hold the surface up (docs/solver.md).
   double shepard_surface = 0.97;
+  // hydrostatic form: the free surface's layer keeps its own density within
+  // a band of +- shepard_surface_band x rho0 g h / c0^2 (the hydrostatic
+  // density over one smoothing length) around its neighbourhood's filtered
+  // value, and is pulled back to the band's edge beyond it. A resting
+  // surface's offset (about a fifth of the band) is left alone; a splash or
+  // an impact spike is filtered. Left wholly unfiltered, the layer let the
+  // bare tank under resonant roll at dx 0.0089 stop at 4.27 s with a splash
+  // particle at 0.80 rho0 (docs/solver.md). shepard_surface_limit = false:
+  // the layer left alone, the hydrostatic form of 2026-12-22 bit for bit.
+  bool shepard_surface_limit = true;
+  double shepard_surface_band = 1.0;
   // false: in the fluid-dummy pressure term a fluid particle's negative
   // pressure counts as zero, so a wall never pulls fluid in (docs/solver.md).
   bool wall_tension = true;

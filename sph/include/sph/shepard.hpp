@@ -18,6 +18,9 @@ struct ShepardSettings {
   // Free-surface particles (FluidParticles::bulk = 0, marked by
   // find_free_surface just before) are neither filtered nor averaged over.
   bool surface = false;
+  // Layer particles are kept within +- band x k h of their neighbourhood's
+  // filtered density (k = hydro); < 0: left as they are.
+  double surface_band = -1.0;
   // Dummies whose pressure is at or below this were clamped: they continue
   // no fluid and are left out; -inf: every dummy is summed.
   double dry_p = -std::numeric_limits<double>::infinity();

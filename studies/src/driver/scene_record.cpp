@@ -60,6 +60,9 @@ json physics_record(const sph::Physics& p) {
   if (p.shepard_form != sph::ShepardForm::paper) {
     r["shepard_form"] = sph::to_string(p.shepard_form);
     r["shepard_surface"] = p.shepard_surface;
+    // Recorded only when on (the default since 2026-12-23): the hydrostatic
+    // runs finished before it keep their hashes under shepard_surface_limit: false.
+    if (p.shepard_surface_limit) r["shepard_surface_band"] = p.shepard_surface_band;
   }
   return r;
 }
