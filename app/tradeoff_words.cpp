@@ -53,6 +53,15 @@ std::string motion_words(const geometry::MotionSpec& m) {
     case geometry::MotionKind::roll: return fmt::format("roll {} deg at {} rad/s", num(m.amplitude_deg), num(m.omega));
     case geometry::MotionKind::sway: return fmt::format("sway {} m at {} rad/s", num(m.amplitude), num(m.omega));
     case geometry::MotionKind::table: return fmt::format("the motion of {}", m.file.filename().string());
+    case geometry::MotionKind::irregular: {
+      const geometry::IrregularSpec& irr = m.irregular;
+      const char* dof = irr.dof == sph::MotionDof::roll ? "roll" : "sway";
+      if (irr.form == geometry::IrregularForm::motion_spectrum)
+        return fmt::format("irregular {}, significant amplitude {} {}, peak period {} s", dof,
+                           num(irr.significant_amplitude), irr.dof == sph::MotionDof::roll ? "deg" : "m",
+                           num(irr.peak_period));
+      return fmt::format("irregular roll in a sea of Hs {} m, Tp {} s", num(irr.hs), num(irr.peak_period));
+    }
     case geometry::MotionKind::none: break;
   }
   return "at rest";

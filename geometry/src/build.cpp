@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 #include "geometry/layout.hpp"
 #include "geometry/motion_table.hpp"
+#include "geometry/sea_state.hpp"
 #include "sph/walls.hpp"
 
 namespace geometry {
@@ -149,6 +150,8 @@ void add_baffle(sph::Problem& p, const Scene& s, const Baffle& b, std::uint16_t 
   p.loads.push_back(std::move(g));
 }
 
+}  // namespace
+
 std::shared_ptr<const sph::Motion> make_motion(const Scene& s) {
   const sph::Vec2 c = s.motion.centre ? sph::Vec2{(*s.motion.centre)[0], (*s.motion.centre)[1]}
                                       : sph::Vec2{0.5 * s.tank.length, 0.5 * s.tank.height};
@@ -160,11 +163,14 @@ std::shared_ptr<const sph::Motion> make_motion(const Scene& s) {
       return sph::make_roll(s.motion.amplitude_deg * deg, s.motion.omega, s.motion.phase_deg * deg, c, ramp);
     case MotionKind::sway: return sph::make_sway(s.motion.amplitude, s.motion.omega, s.motion.phase_deg * deg, c, ramp);
     case MotionKind::table: return sph::make_table_motion(load_motion_table(s.motion.file), c);
+    case MotionKind::irregular: {
+      const double tp = sea::model_peak_period(s.motion, s.physics.g);  // ramp: peak periods -> s
+      return sph::make_harmonic_sum(sea::realised_components(s.motion, s.physics.g, s.ensemble.replica),
+                                    s.motion.irregular.dof, c, s.motion.ramp * tp);
+    }
   }
   throw SceneError("scene: motion.type: unknown");
 }
-
-}  // namespace
 
 sph::Problem build_problem(const Scene& s) {
   check_layout(s);  // a Scene made in code has not been through parse_scene

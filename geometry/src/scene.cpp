@@ -20,12 +20,13 @@ const char* to_string(MotionKind kind) {
     case MotionKind::roll: return "roll";
     case MotionKind::sway: return "sway";
     case MotionKind::table: return "table";
+    case MotionKind::irregular: return "irregular";
   }
   return "?";
 }
 
 std::optional<MotionKind> parse_motion_kind(const std::string& text) {
-  for (MotionKind k : {MotionKind::none, MotionKind::roll, MotionKind::sway, MotionKind::table})
+  for (MotionKind k : {MotionKind::none, MotionKind::roll, MotionKind::sway, MotionKind::table, MotionKind::irregular})
     if (text == to_string(k)) return k;
   return std::nullopt;
 }
@@ -62,6 +63,7 @@ Scene parse_scene(const YAML::Node& root, const std::filesystem::path& base_dir)
   if (top.has("measurement")) parse_measurement(top.get("measurement"), sc);
   if (top.has("health")) parse_health(top.get("health"), sc);
   if (top.has("ensemble")) parse_ensemble(top.get("ensemble"), sc);
+  check_irregular(sc);
   // Last: baffle defaults and checks use the tank, fluid, dx, h and probes.
   return with_baffles(std::move(sc), top.has("baffles") ? read_baffles(top.get("baffles")) : std::vector<BaffleSpec>{});
 }

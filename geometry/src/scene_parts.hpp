@@ -56,6 +56,8 @@ void parse_physics(const YAML::Node& n, sph::Physics& ph);
 void check_time_step(const Scene& sc, const YAML::Node& time);
 void check_run_size(const Scene& sc);
 void parse_motion(const YAML::Node& n, const fs::path& base_dir, const TankSpec& tank, double c0, MotionSpec& m);
+// After the output and ensemble sections: the realised irregular record against the run.
+void check_irregular(const Scene& sc);
 void parse_probes(const YAML::Node& n, const TankSpec& tank, std::vector<ProbeDef>& probes);
 void parse_gauges(const YAML::Node& n, const TankSpec& tank, std::vector<GaugeDef>& gauges);
 void check_unique_names(const Scene& sc);

@@ -137,6 +137,50 @@ class TableMotion final : public Motion {
   double t0_, t1_;
 };
 
+// The record is summed once per step for the rigid state, not per particle,
+// so a few hundred components cost nothing beside the pair sweep.
+class HarmonicSum final : public Motion {
+ public:
+  HarmonicSum(std::vector<MotionComponent> parts, MotionDof dof, double ramp, Vec2 c)
+      : Motion(c), parts_(std::move(parts)), dof_(dof), ramp_{ramp} {}
+  RigidState state(double t) const override {
+    double f = 0.0, df = 0.0, d2f = 0.0;
+    for (const MotionComponent& k : parts_) {
+      const double arg = k.omega * t + k.phase;
+      const double s = std::sin(arg), c = std::cos(arg);
+      f += k.amplitude * s;
+      df += k.amplitude * k.omega * c;
+      d2f -= k.amplitude * k.omega * k.omega * s;
+    }
+    if (t < ramp_.duration) {
+      const auto [r, dr, d2r] = ramp_.at(t);
+      d2f = d2r * f + 2.0 * dr * df + r * d2f;
+      df = dr * f + r * df;
+      f = r * f;
+    }
+    RigidState st;
+    if (dof_ == MotionDof::roll) {
+      st.theta = f;
+      st.omega = df;
+      st.alpha = d2f;
+    } else {
+      st.d.x = f;
+      st.dv.x = df;
+      st.da.x = d2f;
+    }
+    return st;
+  }
+  std::string describe() const override {
+    return fmt::format("irregular {} of {} components{}", dof_ == MotionDof::roll ? "roll" : "sway", parts_.size(),
+                       ramp_.duration > 0 ? fmt::format(", ramped up over {:.4g} s", ramp_.duration) : std::string());
+  }
+
+ private:
+  std::vector<MotionComponent> parts_;
+  MotionDof dof_;
+  Ramp ramp_;
+};
+
 }  // namespace
 
 CubicSpline::CubicSpline(std::vector<double> x, std::vector<double> y)
@@ -183,5 +227,8 @@ std::unique_ptr<Motion> make_sway(double a, double w, double ph, Vec2 c, double 
   return std::make_unique<Sway>(a, w, ph, ramp, c);
 }
 std::unique_ptr<Motion> make_table_motion(const MotionTable& t, Vec2 c) { return std::make_unique<TableMotion>(t, c); }
+std::unique_ptr<Motion> make_harmonic_sum(std::vector<MotionComponent> parts, MotionDof dof, Vec2 c, double ramp) {
+  return std::make_unique<HarmonicSum>(std::move(parts), dof, ramp, c);
+}
 
 }  // namespace sph

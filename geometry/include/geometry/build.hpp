@@ -1,4 +1,5 @@
 #pragma once
+#include <memory>
 #include <string>
 #include <vector>
 #include "geometry/scene.hpp"
@@ -20,6 +21,10 @@ sph::Problem build_problem(const Scene& scene);
 // dummies) times its planned steps (time.end / planned_dt). The farm's
 // costliest-first order (studies/cluster.hpp) sorts by it.
 double planned_particle_steps(const Scene& scene);
+
+// The scene's prescribed motion, as build_problem gives it to the solver
+// (an irregular scene's realisation is its ensemble member's).
+std::shared_ptr<const sph::Motion> make_motion(const Scene& scene);
 
 // Kind of each body of a built problem: "wall" for the tank, "baffle" otherwise.
 std::vector<std::string> body_kinds(const sph::Problem& problem);

@@ -10,6 +10,7 @@
 #include <vector>
 #include "geometry/input_error.hpp"
 #include "sph/config.hpp"
+#include "sph/motion.hpp"
 
 namespace YAML { class Node; }
 
@@ -33,7 +34,7 @@ struct FluidSpec {
   std::vector<std::array<double, 4>> blocks;
 };
 
-enum class MotionKind { none, roll, sway, table };
+enum class MotionKind { none, roll, sway, table, irregular };
 const char* to_string(MotionKind kind);
 std::optional<MotionKind> parse_motion_kind(const std::string& text);
 
@@ -53,6 +54,25 @@ struct EnsembleSpec {
   bool perturbed() const { return replica >= 0; }
 };
 
+// An irregular motion (motion.type: irregular; docs/scenes.md, "Irregular
+// motion"): a seeded synthesis of a JONSWAP motion spectrum, or of a JONSWAP
+// sea through the ship's linear roll response. Inputs are at the scale
+// `scale` states (Froude lambda; 1 = model scale); the run is at model scale.
+enum class IrregularForm { motion_spectrum, sea_state };
+struct IrregularSpec {
+  sph::MotionDof dof = sph::MotionDof::roll;  // motion.dof
+  IrregularForm form = IrregularForm::motion_spectrum;
+  double significant_amplitude = 0.0;  // motion.spectrum.significant_amplitude = 2 sqrt(m0): roll deg, sway m
+  double peak_period = 0.0;            // motion.spectrum.peak_period, or motion.sea.tp: s
+  double gamma = 3.3;                  // motion.spectrum.gamma or motion.sea.gamma: JONSWAP peak enhancement
+  double hs = 0.0;                     // motion.sea.hs: significant wave height, m
+  double roll_period = 0.0;            // motion.ship.roll_period: the ship's natural roll period, s
+  double damping = 0.0;                // motion.ship.damping: roll damping, fraction of critical
+  std::uint64_t seed = 1;              // motion.seed
+  int components = 400;                // motion.components
+  double scale = 1.0;                  // motion.scale: Froude scale lambda
+};
+
 struct MotionSpec {
   MotionKind type = MotionKind::none;
   double amplitude_deg = 0.0;            // roll
@@ -62,6 +82,7 @@ struct MotionSpec {
   double ramp = 0.0;                     // roll, sway: periods over which the amplitude builds up; 0 = none
   std::optional<std::array<double, 2>> centre;  // roll centre, tank frame; default tank centre
   std::filesystem::path file;            // table: CSV t, roll_deg, sway, heave (absolute after loading)
+  IrregularSpec irregular;               // type irregular; ramp is then in peak periods
 };
 
 struct ProbeDef {
@@ -142,6 +163,10 @@ struct Scene {
   EnsembleSpec ensemble;
   std::vector<Baffle> baffles;           // body i + 1 of the built problem (the tank is body 0)
 };
+
+// What a scene allows but an engineer should hear about, one line each (an
+// irregular run too short for its statistics). Empty for most scenes.
+std::vector<std::string> scene_warnings(const Scene& scene);
 
 // Parse a YAML scene. Unknown keys, missing required keys, wrong types and
 // impossible or inconsistent values throw SceneError naming the key path and

@@ -82,6 +82,19 @@ std::unique_ptr<Motion> make_roll(double amplitude_rad, double omega, double pha
 // x offset = r(t) amplitude sin(omega t + phase)
 std::unique_ptr<Motion> make_sway(double amplitude, double omega, double phase, Vec2 centre, double ramp = 0.0);
 
+// One component of a synthesised irregular motion: amplitude sin(omega t + phase).
+struct MotionComponent {
+  double amplitude = 0.0, omega = 0.0, phase = 0.0;
+};
+enum class MotionDof { roll, sway };
+// An irregular record as a sum of harmonics in one degree of freedom (roll in
+// rad, sway in m), under the ramp's envelope r(t) of `ramp` seconds. The sum
+// runs in the components' order, so a record is the same bit for bit for the
+// same components whatever the thread count. Position, rate and acceleration
+// are the exact derivatives of the same sum.
+std::unique_ptr<Motion> make_harmonic_sum(std::vector<MotionComponent> components, MotionDof dof, Vec2 centre,
+                                          double ramp = 0.0);
+
 // A measured motion: samples of t (strictly increasing), roll angle (rad), sway and
 // heave (m). Each channel is a natural cubic spline through the samples, so
 // velocity and acceleration are the spline's derivatives (continuous, consistent

@@ -19,6 +19,7 @@
 #include "sph/solver.hpp"
 #include "studies/reference.hpp"
 #include "run_summary.hpp"
+#include "studies/motion_record.hpp"
 #include "staged_folder.hpp"
 
 namespace studies {
@@ -266,6 +267,8 @@ RunResult run_scene(const geometry::Scene& scene, const RunOptions& opt) {
   // Everything that can reject the input happens before the output folder is
   // touched, so bad input leaves nothing behind.
   SceneRun run(scene, opt, geometry::build_problem(scene));
+  for (const std::string& w : geometry::scene_warnings(scene))
+    std::fprintf(stderr, "slosh: warning: %s: %s\n", scene.name.c_str(), w.c_str());
   std::map<std::string, ReferenceSeries> reference_series;
   for (const auto& [name, ref] : scene.reference)
     if (!ref.series.empty()) reference_series.emplace(name, read_reference_series(ref.series));
@@ -291,6 +294,9 @@ RunResult run_scene(const geometry::Scene& scene, const RunOptions& opt) {
   measure_peaks(scene, reference_series, period, r);
   if (staged) {
     run.commit_outputs();
+    // A synthesised record is written out, so it can be read, plotted and replayed as a motion table.
+    if (scene.motion.type == geometry::MotionKind::irregular)
+      write_motion_record(staged->stage() / "motion.csv", *solver.problem().motion, scene.output.probe_every, r.t_end);
     sph::io::write_text_atomic(staged->stage() / "summary.json", r.summary.dump(2) + "\n");
     staged->publish();
   }

@@ -77,6 +77,26 @@ json motion_record(const geometry::MotionSpec& motion) {
   // Only when set: the scenes without a ramp keep the hashes of their finished runs.
   if (motion.ramp > 0) m["ramp"] = motion.ramp;
   if (motion.type == geometry::MotionKind::table) m["table_hash"] = file_hash(motion.file);
+  if (motion.type == geometry::MotionKind::irregular) {
+    // The seed is part of the scene: another seed is another realisation.
+    const geometry::IrregularSpec& irr = motion.irregular;
+    json r = {{"dof", irr.dof == sph::MotionDof::roll ? "roll" : "sway"},
+              {"peak_period", irr.peak_period},
+              {"gamma", irr.gamma},
+              {"seed", irr.seed},
+              {"components", irr.components},
+              {"scale", irr.scale}};
+    if (irr.form == geometry::IrregularForm::motion_spectrum) {
+      r["form"] = "spectrum";
+      r["significant_amplitude"] = irr.significant_amplitude;
+    } else {
+      r["form"] = "sea";
+      r["hs"] = irr.hs;
+      r["roll_period"] = irr.roll_period;
+      r["damping"] = irr.damping;
+    }
+    m["irregular"] = r;
+  }
   return m;
 }
 
