@@ -108,6 +108,14 @@ void parse_irregular(const Section& s, IrregularSpec& irr) {
   if (!(irr.scale > 0)) bad_value(s.path("scale"), irr.scale, "must be > 0 (the Froude scale lambda; 1 = model scale)");
 }
 
+// The key an irregular record's size is stated by, and its value.
+const char* s_key(const IrregularSpec& irr) {
+  return irr.form == IrregularForm::motion_spectrum ? "motion.spectrum.significant_amplitude" : "motion.sea.hs";
+}
+double s_val(const IrregularSpec& irr) {
+  return irr.form == IrregularForm::motion_spectrum ? irr.significant_amplitude : irr.hs;
+}
+
 }  // namespace
 
 // The realised record of an irregular scene against the run: the peak period
@@ -141,9 +149,17 @@ void check_irregular(const Scene& sc) {
   const bool roll = irr.dof == sph::MotionDof::roll;
   if ((roll && !(f_max < 0.5 * std::numbers::pi)) || !((roll ? reach : 1.0) * df_max < sc.physics.c0)) {
     // The record itself, as the run will see it (ramp included): 20 samples
-    // in the fastest component's period find its maxima to within 1.3 %.
+    // in the fastest component's period find its maxima to within 1.3 %, and
+    // never finer than the run's own step, which samples it no finer either.
     const auto motion = make_motion(sc);
-    const double step = 2.0 * std::numbers::pi / (20.0 * w_max);
+    const double step = std::max(2.0 * std::numbers::pi / (20.0 * w_max), planned_dt(sc));
+    const double work = sc.time.end / step * static_cast<double>(parts.size());
+    if (work > 2e10)  // minutes of checking, for a record that its bound already puts near 90 deg or c0
+      bad_value(s_key(irr), s_val(irr),
+                fmt::format("the record's bound (roll {:.3g} deg, wall speed {:.3g} m/s) is too close to 90 deg or "
+                            "physics.c0 = {} m/s to accept unchecked, and {:.3g} samples x components are too many "
+                            "to check",
+                            f_max * 180.0 / std::numbers::pi, (roll ? reach : 1.0) * df_max, num(sc.physics.c0), work));
     f_max = df_max = 0.0;
     const long n = static_cast<long>(sc.time.end / step);
     for (long k = 0; k <= n; ++k) {
@@ -152,8 +168,8 @@ void check_irregular(const Scene& sc) {
       df_max = std::max(df_max, std::abs(roll ? st.omega : st.dv.x));
     }
   }
-  const char* a_key = irr.form == IrregularForm::motion_spectrum ? "motion.spectrum.significant_amplitude" : "motion.sea.hs";
-  const double a_val = irr.form == IrregularForm::motion_spectrum ? irr.significant_amplitude : irr.hs;
+  const char* a_key = s_key(irr);
+  const double a_val = s_val(irr);
   if (irr.dof == sph::MotionDof::roll && !(f_max < 0.5 * std::numbers::pi))
     bad_value(a_key, a_val, fmt::format("the realised record rolls to {:.3g} deg, not below 90", f_max * 180.0 / std::numbers::pi));
   const double speed = roll ? df_max * reach : df_max;
