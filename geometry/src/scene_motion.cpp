@@ -154,7 +154,7 @@ void check_irregular(const Scene& sc) {
     const auto motion = make_motion(sc);
     const double step = std::max(2.0 * std::numbers::pi / (20.0 * w_max), planned_dt(sc));
     const double work = sc.time.end / step * static_cast<double>(parts.size());
-    if (work > 2e10)  // minutes of checking, for a record that its bound already puts near 90 deg or c0
+    if (work > 1e9)  // seconds of checking at most, for a record that its bound already puts near 90 deg or c0
       bad_value(s_key(irr), s_val(irr),
                 fmt::format("the record's bound (roll {:.3g} deg, wall speed {:.3g} m/s) is too close to 90 deg or "
                             "physics.c0 = {} m/s to accept unchecked, and {:.3g} samples x components are too many "
