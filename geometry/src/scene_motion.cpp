@@ -17,16 +17,22 @@ namespace geometry::scene_parts {
 
 namespace {
 
+// The farthest tank corner from the roll centre: what turns a roll rate into the walls' largest speed.
+double corner_reach(const MotionSpec& m, const TankSpec& tank) {
+  const double L = tank.length, H = tank.height;
+  const double cx = m.centre ? (*m.centre)[0] : 0.5 * L, cy = m.centre ? (*m.centre)[1] : 0.5 * H;
+  double reach = 0.0;
+  for (const double x : {0.0, L})
+    for (const double y : {0.0, H}) reach = std::max(reach, std::hypot(x - cx, y - cy));
+  return reach;
+}
+
 // The walls' largest speed must stay below the speed of sound c0: a weakly
 // compressible model needs flow speeds of about c0/10 (the paper's rule),
 // and a wall at Mach 1 is an input error, not a sloshing case.
 // `table` is the motion table, already read, for motion type 'table'.
 void check_wall_speed(const MotionSpec& m, const TankSpec& tank, double c0, const sph::MotionTable* table) {
-  const double L = tank.length, H = tank.height;
-  const double cx = m.centre ? (*m.centre)[0] : 0.5 * L, cy = m.centre ? (*m.centre)[1] : 0.5 * H;
-  double reach = 0.0;  // the farthest tank corner from the roll centre
-  for (const double x : {0.0, L})
-    for (const double y : {0.0, H}) reach = std::max(reach, std::hypot(x - cx, y - cy));
+  const double reach = corner_reach(m, tank);
   double speed = 0.0;
   if (m.type == MotionKind::roll) speed = std::abs(m.amplitude_deg) * std::numbers::pi / 180.0 * m.omega * reach;
   if (m.type == MotionKind::sway) speed = std::abs(m.amplitude) * m.omega;
@@ -142,10 +148,7 @@ void check_irregular(const Scene& sc) {
     w_max = std::max(w_max, c.omega);
   }
   if (m.ramp > 0) df_max += 2.0 / (m.ramp * tp) * f_max;
-  double reach = 0.0;  // the farthest tank corner from the roll centre
-  const double cx = m.centre ? (*m.centre)[0] : 0.5 * sc.tank.length, cy = m.centre ? (*m.centre)[1] : 0.5 * sc.tank.height;
-  for (const double x : {0.0, sc.tank.length})
-    for (const double y : {0.0, sc.tank.height}) reach = std::max(reach, std::hypot(x - cx, y - cy));
+  const double reach = corner_reach(m, sc.tank);
   const bool roll = irr.dof == sph::MotionDof::roll;
   if ((roll && !(f_max < 0.5 * std::numbers::pi)) || !((roll ? reach : 1.0) * df_max < sc.physics.c0)) {
     // The record itself, as the run will see it (ramp included): 20 samples
@@ -170,7 +173,7 @@ void check_irregular(const Scene& sc) {
   }
   const char* a_key = s_key(irr);
   const double a_val = s_val(irr);
-  if (irr.dof == sph::MotionDof::roll && !(f_max < 0.5 * std::numbers::pi))
+  if (roll && !(f_max < 0.5 * std::numbers::pi))
     bad_value(a_key, a_val, fmt::format("the realised record rolls to {:.3g} deg, not below 90", f_max * 180.0 / std::numbers::pi));
   const double speed = roll ? df_max * reach : df_max;
   if (!(speed < sc.physics.c0))
