@@ -19,6 +19,8 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(NLopt REQUIRED)
+# Boost.Math (header-only, Debian's libboost-math-dev): distributions and quantiles.
+find_package(Boost 1.74 REQUIRED)
 # Studies fanned out over MPI ranks (docs/cluster.md): AUTO uses MPI when it
 # is there, ON requires it, OFF builds the single-machine program.
 set(SLOSH_MPI AUTO CACHE STRING "Build with MPI: AUTO, ON or OFF")

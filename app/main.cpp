@@ -20,7 +20,7 @@ std::vector<slosh::Subcommand> subcommands() {
   return {run_subcommand(),       bench_subcommand(),     validate_subcommand(),    plot_subcommand(),
           draw_subcommand(),      convergence_subcommand(), stability_subcommand(), study_subcommand(),
           report_subcommand(),    optimize_subcommand(),  tradeoff_subcommand(),    peaks_subcommand(),
-          theory_subcommand()};
+          theory_subcommand(),    extremes_subcommand()};
 }
 
 }  // namespace

@@ -47,6 +47,7 @@ Subcommand optimize_subcommand();
 Subcommand tradeoff_subcommand();
 Subcommand peaks_subcommand();
 Subcommand theory_subcommand();
+Subcommand extremes_subcommand();
 
 // The command line as typed (argv joined, words with spaces quoted), for the
 // provenance a command writes into its outputs; set once by main.

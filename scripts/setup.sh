@@ -18,7 +18,7 @@ stamp() { date +%s; }
 
 t0=$(stamp)
 packages=(build-essential cmake pkg-config libnlopt-cxx-dev libeigen3-dev libyaml-cpp-dev catch2
-          libcli11-dev libfmt-dev nlohmann-json3-dev gnuplot-nox libxml2-utils
+          libcli11-dev libfmt-dev nlohmann-json3-dev gnuplot-nox libxml2-utils libboost-math-dev
           libopenmpi-dev openmpi-bin)   # studies over MPI ranks (docs/cluster.md); the tests run mpirun -np 1-4
 # The report tests draw and print the trade-off page with headless Chromium.
 [[ "${1:-run}" == test ]] && packages+=(chromium)

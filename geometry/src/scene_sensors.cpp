@@ -104,13 +104,27 @@ void parse_reference(const YAML::Node& n, const fs::path& base_dir, const std::v
 
 void parse_measurement(const YAML::Node& n, Scene& sc) {
   Section s(n, "measurement",
-            {"probe_min_support", "peak_filter_hz", "peak_min_rise", "peak_skip_periods", "peak_from"});
+            {"probe_min_support", "peak_filter_hz", "peak_min_rise", "peak_skip_periods", "peak_from", "event_threshold",
+             "event_separation", "exposure_hours", "design_probability"});
   double& min_support = sc.probe_min_support;
   s.read("probe_min_support", min_support);
   s.read("peak_filter_hz", sc.peak_filter_hz);
   s.read("peak_min_rise", sc.peak_min_rise);
   s.read("peak_skip_periods", sc.peak_skip_periods);
   s.read("peak_from", sc.peak_from);
+  s.read("event_threshold", sc.event_threshold);
+  s.read("event_separation", sc.event_separation);
+  s.read("exposure_hours", sc.exposure_hours);
+  s.read("design_probability", sc.design_probability);
+  if (!(sc.event_threshold >= 0 && sc.event_threshold <= 10))
+    bad_value(s.path("event_threshold"), sc.event_threshold, "must be in [0, 10] (standard deviations above the mean)");
+  if (!(sc.event_separation >= 0 && sc.event_separation < sc.time.end))
+    bad_value(s.path("event_separation"), sc.event_separation,
+              fmt::format("must be in [0, time.end = {} s) (0 = half the first natural period)", num(sc.time.end)));
+  if (!(sc.exposure_hours > 0 && sc.exposure_hours <= 1e6))
+    bad_value(s.path("exposure_hours"), sc.exposure_hours, "must be in (0, 1e6] (hours)");
+  if (!(sc.design_probability > 0 && sc.design_probability < 1))
+    bad_value(s.path("design_probability"), sc.design_probability, "must be in (0, 1)");
   if (sc.peak_skip_periods < 0)
     bad_value(s.path("peak_skip_periods"), sc.peak_skip_periods, "must be >= 0 (periods of the excitation)");
   if (sc.peak_from < 0) bad_value(s.path("peak_from"), sc.peak_from, "must be >= 0 (s)");

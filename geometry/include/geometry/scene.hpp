@@ -156,6 +156,11 @@ struct Scene {
   double peak_min_rise = 0.25;           // measurement.peak_min_rise (docs/peaks.md)
   double peak_skip_periods = kDefaultPeakSkipPeriods;  // measurement.peak_skip_periods: no peak before this many periods
   double peak_from = 0.0;                // measurement.peak_from: nor before this time, s
+  // Irregular records (docs/peaks.md, "Impact events"; docs/extremes.md).
+  double event_threshold = 1.0;          // measurement.event_threshold: events above the record mean + this x its sd
+  double event_separation = 0.0;         // measurement.event_separation: s below the threshold that part two events; 0 = half the first natural period
+  double exposure_hours = 3.0;           // measurement.exposure_hours: the design values' exposure, h (full scale where motion.scale is set)
+  double design_probability = 0.1;       // measurement.design_probability: the design level is exceeded with this probability in the exposure
   int health_every = 20;
   bool guard_solids = true;              // health.guard_solids: put fluid found inside a solid back (docs/solver.md)
   double leak_tolerance = 1.0;           // health.leak_tolerance: dx beyond a wall surface that counts as a leak (docs/solver.md)

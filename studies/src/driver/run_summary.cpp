@@ -10,6 +10,8 @@
 #include <fmt/format.h>
 
 #include "sph/io.hpp"
+#include "studies/events.hpp"
+#include "studies/extremes.hpp"
 #include "studies/reference.hpp"
 #include "studies/scene_record.hpp"
 #include "studies/study_runner.hpp"
@@ -40,6 +42,27 @@ void summarise_histories(const geometry::Scene& scene, double period, RunResult&
   const PeakSettings ps = peak_settings(scene);
   for (const auto& name : r.probes.names) r.probe_peaks[name] = summarise_peaks(r.probes, name, period, ps);
   for (const auto& name : r.loads.names) r.load_peaks[name] = summarise_peaks(r.loads, name, period, ps);
+}
+
+// An irregular record has no period: its peaks are impact events
+// (studies/events.hpp), and from them the design values of each probe and
+// load (studies/extremes.hpp), of the filtered history when the scene filters.
+void measure_events(const geometry::Scene& scene, RunResult& r, nlohmann::json& probes, nlohmann::json& loads) {
+  const EventOptions opt = event_options(scene);
+  const ExtremeSettings xs = extreme_settings(scene);
+  nlohmann::json extremes = nlohmann::json::object();
+  auto one = [&](const History& h, const std::string& name, Quantity q, nlohmann::json& dst) {
+    const EventSummary ev = summarise_events(h, name, opt, scene.peak_filter_hz);
+    dst[name]["events"] = to_json(ev);
+    const EventRecord* rec = ev.record(true);
+    if (rec) extremes[name] = to_json(column_extremes(name, q, ev.filtered.has_value(), {*rec}, xs));
+  };
+  for (const auto& name : r.probes.names) one(r.probes, name, Quantity::pressure, probes);
+  for (const auto& name : r.loads.names) one(r.loads, name, Quantity::force_per_metre, loads);
+  r.summary["extremes"] = {{"exposure_hours", xs.exposure_hours},
+                           {"design_probability", xs.probability},
+                           {"scale", xs.lambda},
+                           {"columns", extremes}};
 }
 
 }  // namespace
@@ -105,9 +128,10 @@ void measure_peaks(const geometry::Scene& scene, const std::map<std::string, Ref
     const ReferenceSeries* series = rs && !rs->series.empty() ? &reference_series.at(name) : nullptr;
     probes[name] = probe_json(r.probe_peaks[name], r.probes.column(name), r.probes.t, rs, series);
   }
-  s["probes"] = probes;
   nlohmann::json loads = nlohmann::json::object();
   for (const auto& name : r.loads.names) loads[name] = to_json(r.load_peaks[name]);
+  if (scene.motion.type == geometry::MotionKind::irregular) measure_events(scene, r, probes, loads);
+  s["probes"] = probes;
   s["loads"] = loads;
 }
 

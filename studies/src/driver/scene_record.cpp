@@ -130,6 +130,13 @@ json measurement_record(const geometry::Scene& s) {
   // Only when set: the scenes with the default window keep their hashes.
   if (s.peak_skip_periods != geometry::kDefaultPeakSkipPeriods) m["peak_skip_periods"] = s.peak_skip_periods;
   if (s.peak_from > 0) m["peak_from"] = s.peak_from;
+  // Only irregular records have events and design values: regular scenes keep their hashes.
+  if (s.motion.type == geometry::MotionKind::irregular) {
+    m["event_threshold"] = s.event_threshold;
+    m["event_separation"] = s.event_separation;
+    m["exposure_hours"] = s.exposure_hours;
+    m["design_probability"] = s.design_probability;
+  }
   return m;
 }
 

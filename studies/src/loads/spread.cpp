@@ -2,28 +2,17 @@
 // with a resolution error (studies/load_stats.hpp, docs/ensembles.md).
 #include "studies/load_stats.hpp"
 
-#include <array>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <boost/math/distributions/students_t.hpp>
 #include <fmt/format.h>
 
 namespace studies {
 
 double student_t975(int dof) {
   if (dof < 1) throw std::invalid_argument(fmt::format("student_t975: dof = {}: must be >= 1", dof));
-  // Exact to the digits printed in the standard tables up to 30 degrees of
-  // freedom; past that the Cornish-Fisher expansion about the normal
-  // quantile, whose error there is below 1e-4.
-  static constexpr std::array<double, 30> table = {
-      12.706205, 4.302653, 3.182446, 2.776445, 2.570582, 2.446912, 2.364624, 2.306004, 2.262157, 2.228139,
-      2.200985,  2.178813, 2.160369, 2.144787, 2.131450, 2.119905, 2.109816, 2.100922, 2.093024, 2.085963,
-      2.079614,  2.073873, 2.068658, 2.063899, 2.059539, 2.055529, 2.051831, 2.048407, 2.045230, 2.042272};
-  if (dof <= 30) return table[static_cast<std::size_t>(dof - 1)];
-  const double z = 1.959963984540054, n = dof;
-  const double z3 = z * z * z, z5 = z3 * z * z, z7 = z5 * z * z;
-  return z + (z3 + z) / (4 * n) + (5 * z5 + 16 * z3 + 3 * z) / (96 * n * n) +
-         (3 * z7 + 19 * z5 + 17 * z3 - 15 * z) / (384 * n * n * n);
+  return boost::math::quantile(boost::math::students_t(static_cast<double>(dof)), 0.975);
 }
 
 Spread spread(const std::vector<double>& values) {

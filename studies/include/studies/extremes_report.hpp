@@ -1,0 +1,49 @@
+#pragma once
+// `slosh extremes`: the design values of finished irregular runs
+// (docs/extremes.md). A run folder is one realisation; a study folder's
+// ensemble members "<case>.rNN" are the realisations of their case, pooled.
+// One reader (the runs' summary.json events) and one writer (the extremes
+// folder: extremes.json, extremes.csv, the exceedance and threshold-stability
+// plots, put in place whole).
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "studies/extremes.hpp"
+
+namespace studies {
+
+struct ExtremesOptions {
+  std::optional<double> exposure_hours, probability;  // unset: the runs' own measurement keys
+  bool filtered = true;                               // the filtered events when the runs filter
+  std::vector<std::string> columns;                   // empty: every probe and load with events
+};
+
+struct ExtremesGroup {
+  std::string name;                  // the case (or the run folder's name)
+  std::vector<std::string> members;  // the realisations' folders, relative to the input
+  std::vector<std::string> skipped;  // members not used, each with why
+  ExtremeSettings settings;
+  std::vector<ColumnExtremes> columns;
+};
+
+struct ExtremesReport {
+  std::filesystem::path input;
+  std::vector<ExtremesGroup> groups;
+};
+
+// Reads a run folder or a study folder. Throws std::runtime_error, one line,
+// naming the folder: no summary.json anywhere, a run that is not irregular
+// (no events), realisations of one case at different scales or thresholds'
+// settings, a column that no run has.
+ExtremesReport analyse_extremes(const std::filesystem::path& dir, const ExtremesOptions& opt);
+
+// OUT/extremes.json, OUT/extremes.csv and, with plots, for each group and
+// column OUT/exceedance_<group>_<column>.png and stability_<group>_<column>.png,
+// written into a staged folder that takes OUT's place whole. Returns the
+// files written.
+std::vector<std::filesystem::path> write_extremes(const std::filesystem::path& out, const ExtremesReport& report,
+                                                  bool plots);
+
+}  // namespace studies
