@@ -6,6 +6,7 @@
 #include <numbers>
 #include <stdexcept>
 #include "geometry/scene.hpp"
+#include "sph/motion.hpp"
 #include "studies/linear_roll.hpp"
 #include "studies/peaks.hpp"
 #include "studies/run.hpp"
@@ -142,4 +143,44 @@ TEST_CASE("theory: with damping the response from rest settles to the steady per
   CHECK(slow.probes[0].steady_max == Approx(slow.probes[0].quasi_static).epsilon(0.01));
   in.damping = 1.5;
   CHECK_THROWS_WITH(studies::linear_roll(in, p3()), Catch::Contains("damping = 1.5"));
+}
+
+TEST_CASE("theory: any roll motion, integrated in time: the sine again, a damped ramp settling to the steady state, "
+          "an undamped ramp's free mode", "[theory]") {
+  const double w = 5.0, th0 = 4.0 * std::numbers::pi / 180.0;
+  const sph::Vec2 centre{0.6, 0.3};
+  // The motion's own sine, unramped, is the sine path to round-off.
+  auto sine = table2(4.0, w, 6.0);
+  auto moved = sine;
+  moved.motion = sph::make_roll(th0, w, 0.0, centre, 0.0);
+  const auto a = studies::linear_roll(sine, p3());
+  const auto b = studies::linear_roll(moved, p3());
+  REQUIRE(a.t.size() == b.t.size());
+  double worst = 0;
+  for (std::size_t k = 0; k < a.t.size(); ++k) worst = std::max(worst, std::abs(a.probes[0].p[k] - b.probes[0].p[k]));
+  CHECK(worst < 1e-6);
+
+  // Ramped over 3 periods with 5 % modal damping: after 60 s the free mode has
+  // decayed by e^{-zeta omega_1 t} ~ 4e-5 and the response is the steady one.
+  const double T = 2 * std::numbers::pi / w;
+  auto damped = table2(4.0, w, 60.0);
+  damped.damping = 0.05;
+  damped.motion = sph::make_roll(th0, w, 0.0, centre, 3 * T);
+  const auto d = studies::linear_roll(damped, p3());
+  const auto& pd = d.probes[0];
+  CHECK(pd.period_max.back() == Approx(pd.steady_max).epsilon(0.002));
+  // Undamped, the ramp's free first mode stays: case 4's P3 (the SPH run's 390 Pa
+  // over the last periods, docs/paper-reproduction.md) lies far above the steady 298.
+  auto undamped = table2(4.0, w, 30.0);
+  undamped.motion = sph::make_roll(th0, w, 0.0, centre, 3 * T);
+  const auto u = studies::linear_roll(undamped, p3());
+  std::vector<double> late;
+  for (std::size_t k = 0; k < u.probes[0].period_max.size(); ++k)
+    if ((k + 1) * T > 18.0) late.push_back(u.probes[0].period_max[k]);
+  INFO("ramped, undamped: mean of the per-period maxima from 18 s " << mean(late) << " Pa, steady " << u.probes[0].steady_max);
+  CHECK(mean(late) > 1.2 * u.probes[0].steady_max);
+  // A motion that sways is refused, naming it.
+  auto sway = table2(0.0, 0.0, 1.0);
+  sway.motion = sph::make_sway(0.01, 3.0, 0.0, centre, 0.0);
+  CHECK_THROWS_WITH(studies::linear_roll(sway, p3()), Catch::Contains("roll alone"));
 }

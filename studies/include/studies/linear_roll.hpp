@@ -22,8 +22,11 @@
 // what a long forcing settles to once damping has removed the free modes.
 // Pressure at a tank-fixed point r0: p = -rho phi_t(r0) - rho g z(t) with
 // z(t) = z0 + theta (x0 - xc), both to first order in theta.
+#include <memory>
 #include <string>
 #include <vector>
+
+namespace sph { class Motion; }
 
 namespace studies {
 
@@ -36,6 +39,13 @@ struct LinearRollInput {
   double t_end = 10.0;
   int modes = 60;     // natural modes kept (only odd ones answer a roll about the centreline)
   double dt = 0.0;    // integration step; 0: 1/200 of the shortest natural period kept, at most T/2000
+  // Any roll history instead of the sine (a ramp, a motion table, an
+  // irregular record): theta, its rate and acceleration from the motion's
+  // state, integrated from rest in the time domain. Its sway and heave must
+  // be zero (linear_roll refuses others). The steady solution is then of the
+  // sine theta0, omega when omega > 0 (a ramped sine settles to it with
+  // damping), and absent otherwise.
+  std::shared_ptr<const sph::Motion> motion;
 };
 
 struct LinearRollProbe {
@@ -45,7 +55,7 @@ struct LinearRollProbe {
   std::vector<double> period_max;  // the largest pressure of each whole excitation period
   double quasi_static = 0;       // hydrostatic pressure with the surface level at the roll amplitude
   std::vector<double> p_steady;  // the steady periodic pressure at t[k], Pa
-  double steady_max = 0;         // its largest value over a period, Pa (infinite: undamped at resonance)
+  double steady_max = 0;         // its largest value over a period, Pa (infinite: undamped at resonance); NaN: no steady solution
 };
 
 struct LinearRollResult {
@@ -55,7 +65,8 @@ struct LinearRollResult {
 };
 
 // Throws std::invalid_argument naming the field for a depth outside (0, height),
-// a non-positive omega or length, or a probe outside the liquid's rectangle.
+// a non-positive omega (without a motion) or length, a motion that sways or
+// heaves, or a probe outside the liquid's rectangle.
 LinearRollResult linear_roll(const LinearRollInput& in, std::vector<LinearRollProbe> probes);
 
 // The n-th linear natural frequency of the tank's liquid, rad/s (spec eq. 19):

@@ -1,7 +1,9 @@
 #include "studies/linear_roll.hpp"
 #include "studies/peaks.hpp"
+#include "sph/motion.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <complex>
 #include <limits>
@@ -18,7 +20,8 @@ void check_input(const LinearRollInput& in) {
   if (!(L > 0)) throw std::invalid_argument(fmt::format("tank.length = {}: must be > 0", L));
   if (!(D > 0 && D < in.height))
     throw std::invalid_argument(fmt::format("fluid.depth = {}: must lie in (0, tank.height = {})", D, in.height));
-  if (!(in.omega > 0)) throw std::invalid_argument(fmt::format("motion.omega = {}: must be > 0", in.omega));
+  if (!in.motion && !(in.omega > 0)) throw std::invalid_argument(fmt::format("motion.omega = {}: must be > 0", in.omega));
+  if (!(in.t_end > 0)) throw std::invalid_argument(fmt::format("time.end = {}: must be > 0", in.t_end));
   if (in.modes < 1) throw std::invalid_argument(fmt::format("modes = {}: must be >= 1", in.modes));
   if (!(in.damping >= 0 && in.damping < 1))
     throw std::invalid_argument(fmt::format("damping = {}: must be in [0, 1)", in.damping));
@@ -118,12 +121,24 @@ LinearRollResult linear_roll(const LinearRollInput& in, std::vector<LinearRollPr
   }
 
   LinearRollResult r;
-  r.period = 2 * std::numbers::pi / w;
+  const bool sine = w > 0;
+  r.period = sine ? 2 * std::numbers::pi / w : 0.0;
   const double T_short = 2 * std::numbers::pi / std::sqrt(m.sig2[N - 1]);
-  const double dt = in.dt > 0 ? in.dt : std::min(T_short / 200.0, r.period / 2000.0);
-  auto thd = [&](double t) { return th0 * w * std::cos(w * t + ph); };
-  auto thdd = [&](double t) { return -th0 * w * w * std::sin(w * t + ph); };
-  auto th = [&](double t) { return th0 * std::sin(w * t + ph); };
+  const double dt = in.dt > 0 ? in.dt : sine ? std::min(T_short / 200.0, r.period / 2000.0) : T_short / 200.0;
+  // The roll history: the sine, or the motion's own state (its exact
+  // derivatives: a ramp's envelope, a spline, a harmonic sum).
+  const sph::Motion* motion = in.motion.get();
+  auto roll_state = [&](double t) {
+    if (!motion) return std::array<double, 3>{th0 * std::sin(w * t + ph), th0 * w * std::cos(w * t + ph),
+                                              -th0 * w * w * std::sin(w * t + ph)};
+    const sph::RigidState st = motion->state(t);
+    if (st.d.x != 0 || st.d.y != 0 || st.dv.x != 0 || st.dv.y != 0)
+      throw std::invalid_argument(fmt::format(
+          "motion: sways or heaves at t = {} s: the linear theory here is of roll alone", t));
+    return std::array<double, 3>{st.theta, st.omega, st.alpha};
+  };
+  auto thd = [&](double t) { return roll_state(t)[1]; };
+  auto sine_thdd = [&](double t) { return -th0 * w * w * std::sin(w * t + ph); };
   // From rest: a_n = a_n' = 0; velocity Verlet on
   // a_n'' = -sigma_n^2 a_n - 2 zeta sigma_n a_n' - g C_n theta'. The damping
   // term takes the half-step velocity (first order in zeta dt; exact, and
@@ -131,26 +146,29 @@ LinearRollResult linear_roll(const LinearRollInput& in, std::vector<LinearRollPr
   const double zeta = in.damping;
   std::vector<double> a(N, 0.0), v(N, 0.0), f(N);
   auto force = [&](double t) {
-    for (int n = 0; n < N; ++n) f[n] = -m.sig2[n] * a[n] - 2.0 * zeta * std::sqrt(m.sig2[n]) * v[n] - g * m.C[n] * thd(t);
+    const double rate = thd(t);  // once per step: a motion's state may be a sum of hundreds of harmonics
+    for (int n = 0; n < N; ++n) f[n] = -m.sig2[n] * a[n] - 2.0 * zeta * std::sqrt(m.sig2[n]) * v[n] - g * m.C[n] * rate;
   };
   bool unbounded = false;
-  const std::vector<std::complex<double>> S = steady_amplitudes(in, m, at, th0, unbounded);
-  // The hydrostatic part at a probe, its height z(t) to first order in theta.
-  auto hydrostatic = [&](std::size_t q, double t) { return -rho * g * (at[q].z0 + th(t) * (at[q].x0 - xc)); };
+  const std::vector<std::complex<double>> S =
+      sine ? steady_amplitudes(in, m, at, th0, unbounded) : std::vector<std::complex<double>>(at.size());
+  // The hydrostatic part at a probe is -rho g z(t), its height to first order in theta.
+  // The sine's steady state (of the sine itself: a ramp's envelope is 1 once settled).
   auto steady = [&](std::size_t q, double t) {
     const std::complex<double> E = std::polar(1.0, w * t + ph);
-    return -rho * (thdd(t) * at[q].Psi + (S[q] * E).real()) + hydrostatic(q, t);
+    return -rho * (sine_thdd(t) * at[q].Psi + (S[q] * E).real()) - rho * g * (at[q].z0 + th0 * std::sin(w * t + ph) * (at[q].x0 - xc));
   };
   force(0.0);
   const long steps = static_cast<long>(std::ceil(in.t_end / dt));
   for (long s = 0; s <= steps; ++s) {
     const double t = s * dt;
     r.t.push_back(t);
+    const std::array<double, 3> rs = roll_state(t);
     for (std::size_t q = 0; q < probes.size(); ++q) {
-      double phi_t = thdd(t) * at[q].Psi;
+      double phi_t = rs[2] * at[q].Psi;
       for (int n = 0; n < N; ++n) phi_t += v[n] * at[q].psi[n];
-      probes[q].p.push_back(-rho * phi_t + hydrostatic(q, t));
-      probes[q].p_steady.push_back(steady(q, t));
+      probes[q].p.push_back(-rho * phi_t - rho * g * (at[q].z0 + rs[0] * (at[q].x0 - xc)));
+      if (sine) probes[q].p_steady.push_back(steady(q, t));
     }
     for (int n = 0; n < N; ++n) v[n] += 0.5 * dt * f[n];
     for (int n = 0; n < N; ++n) a[n] += dt * v[n];
@@ -159,6 +177,10 @@ LinearRollResult linear_roll(const LinearRollInput& in, std::vector<LinearRollPr
   }
   for (std::size_t q = 0; q < probes.size(); ++q) {
     auto& p = probes[q];
+    if (!sine) {
+      p.steady_max = std::numeric_limits<double>::quiet_NaN();
+      continue;
+    }
     p.period_max = period_maxima(r.t, p.p, r.period);
     // Over one period, 4000 samples: the maximum to well under 1e-5 relative.
     p.steady_max = -std::numeric_limits<double>::infinity();
