@@ -140,9 +140,10 @@ TEST_CASE("rest: the free surface's layer keeps its offset but not a spike", "[r
       if (prob.fluid[i].y > 0.18 - 0.75 * s.dx) prob.fluid_rho[i] = 0.95 * s.physics.rho0;
     sph::Solver solver(prob);
     solver.step();
-    return solver.fluid();
+    return std::pair{solver.fluid(), solver.surface_band_clamps()};
   };
-  const auto with = one_step(true), without = one_step(false);
+  const auto [with, clamped_with] = one_step(true);
+  const auto [without, clamped_without] = one_step(false);
   REQUIRE(with.size() == without.size());
   const double top = *std::max_element(with.y.begin(), with.y.end());
   double top_min_with = 1e9, top_max_without = 0;
@@ -163,6 +164,9 @@ TEST_CASE("rest: the free surface's layer keeps its offset but not a spike", "[r
   CHECK(top_max_without < 951.0);
   CHECK(top_min_with > 960.0);  // pulled most of the way to its neighbours (the second row at ~1000.9)
   CHECK(bulk_differ == 0);
+  // The solver counts what the band pulled back: at least the whole top row, and nothing without the band.
+  CHECK(clamped_with >= static_cast<std::size_t>(n_top));
+  CHECK(clamped_without == 0);
 }
 
 TEST_CASE("rest: a tank at rest holds every probe and wall load for 20 s with the Shepard filter on",
@@ -176,6 +180,8 @@ TEST_CASE("rest: a tank at rest holds every probe and wall load for 20 s with th
   s.physics.delta = delta;
   s.time.end = 20.0;
   const auto r = run(s);
+  // The surface band never acts on a resting tank: its limit is for splashes and impacts.
+  CHECK(r.summary.at("health").at("surface_band_clamps").get<std::size_t>() == 0);
   for (const auto* h : {&r.probes, &r.loads})
     for (std::size_t c = 0; c < h->names.size(); ++c) {
       const std::string& name = h->names[c];

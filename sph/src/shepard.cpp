@@ -44,9 +44,9 @@ namespace sph {
 //    pulls away) continue no fluid and are left out.
 // With k = 0, no surface and no dry dummies it is the paper's form, bit for
 // bit: the extra sum is multiplied by zero and added.
-void shepard_filter(const CellGrid& grid, const ParticleSort& sorted, const GaussianKernel& kernel,
-                    const ShepardSettings& set, const WallParticles& wl, FluidParticles& f,
-                    std::vector<double>& scratch) {
+std::size_t shepard_filter(const CellGrid& grid, const ParticleSort& sorted, const GaussianKernel& kernel,
+                           const ShepardSettings& set, const WallParticles& wl, FluidParticles& f,
+                           std::vector<double>& scratch) {
   const std::size_t n = f.size();
   const auto& start = sorted.fluid_start();
   const auto& wstart = sorted.wall_start();
@@ -59,7 +59,8 @@ void shepard_filter(const CellGrid& grid, const ParticleSort& sorted, const Gaus
   const std::vector<double>& bulk = f.bulk;
   std::vector<double>& out = scratch;
   out.resize(n);
-#pragma omp parallel for schedule(static)
+  std::size_t clamped = 0;  // an integer sum: the same at any thread count
+#pragma omp parallel for schedule(static) reduction(+ : clamped)
   for (std::size_t i = 0; i < n; ++i) {
     const Stencil st = grid.stencil(f.x[i], f.y[i]);
     if (st.c < 0) { out[i] = f.rho[i]; continue; }
@@ -95,8 +96,10 @@ void shepard_filter(const CellGrid& grid, const ParticleSort& sorted, const Gaus
     // sum V W rho_j^(i) = m (num + lift)
     const double filtered = (num + lift) / den;
     out[i] = on_surface ? std::clamp(f.rho[i], filtered - band, filtered + band) : filtered;
+    clamped += on_surface && out[i] != f.rho[i];
   }
   f.rho.swap(out);
+  return clamped;
 }
 
 ShepardSettings shepard_settings(const Physics& ph) {

@@ -164,7 +164,7 @@ void Solver::find_surface() {
 
 void Solver::shepard() {
   PhaseTimer timer(times_.shepard);
-  shepard_filter(grid_, sorted_, kernel_, shepard_settings(prob_.physics), wall_, fluid_, shepard_scratch_);
+  surface_band_clamps_ += shepard_filter(grid_, sorted_, kernel_, shepard_settings(prob_.physics), wall_, fluid_, shepard_scratch_);
 }
 
 ParticleState Solver::state() const {

@@ -29,9 +29,11 @@ ShepardSettings shepard_settings(const Physics& ph);
 
 // Shepard re-initialisation of the fluid density (eq. 13, in the form that
 // `set` selects; shepard.cpp says why there are two). `scratch` holds the
-// new densities until all are computed.
-void shepard_filter(const CellGrid& grid, const ParticleSort& sorted, const GaussianKernel& kernel,
-                    const ShepardSettings& set, const WallParticles& wl, FluidParticles& f,
-                    std::vector<double>& scratch);
+// new densities until all are computed. Returns how many of the free
+// surface's layer the band pulled back (0 without the band): whether the
+// limit acted at all in a run is a fact a summary reports.
+std::size_t shepard_filter(const CellGrid& grid, const ParticleSort& sorted, const GaussianKernel& kernel,
+                           const ShepardSettings& set, const WallParticles& wl, FluidParticles& f,
+                           std::vector<double>& scratch);
 
 }  // namespace sph

@@ -69,6 +69,8 @@ class Solver {
   // Particle-steps in which the plate no-penetration condition removed a
   // velocity into a plate (0 when it is off).
   std::size_t plate_corrections() const { return plate_corrections_; }
+  // Free-surface particles the Shepard filter's band pulled back, summed over the run.
+  std::size_t surface_band_clamps() const { return surface_band_clamps_; }
   double total_fluid_mass() const;
   double max_courant() const { return max_courant_; }
   // The largest fluid speed at the end of any step so far (inertial frame):
@@ -118,6 +120,7 @@ class Solver {
   double max_guarded_depth_ = 0.0;
   std::vector<std::size_t> plates_;  // solids the no-penetration condition keeps fluid out of
   std::size_t plate_corrections_ = 0;
+  std::size_t surface_band_clamps_ = 0;
   PhaseTimes times_;
   bool moving_ = true;
   int surface_every_ = 0;  // steps between free-surface detections; 0: none

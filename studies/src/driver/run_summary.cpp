@@ -109,6 +109,10 @@ nlohmann::json run_record(const geometry::Scene& scene, const sph::Solver& solve
                  {"fluid_mass_final", solver.total_fluid_mass()}};
   // Only when on: summaries of the paper's model keep their fields.
   if (P.physics.plate_no_penetration) s["health"]["plate_corrections"] = solver.plate_corrections();
+  // Only under the band (the hydrostatic form's default): whether it acted in this run.
+  if (P.physics.shepard_form == sph::ShepardForm::hydrostatic && P.physics.shepard_surface > 0 &&
+      P.physics.shepard_surface_limit)
+    s["health"]["surface_band_clamps"] = solver.surface_band_clamps();
   const auto& pt = solver.phase_times();
   s["phase_seconds"] = {{"motion", pt.motion},           {"neighbours", pt.neighbours},
                         {"wall_pressure", pt.wall_pressure}, {"fluid_forces", pt.fluid_forces},
