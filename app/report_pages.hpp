@@ -69,10 +69,13 @@ void provenance(Report& r, const json& prov, const std::vector<std::string>& ext
 void csv_table(Report& r, const fs::path& csv, const std::string& id);
 
 // The page kinds (page_tradeoff.cpp, page_optimization.cpp, page_study.cpp,
-// page_run.cpp), each of the folder r.dir into r.page.
+// page_run.cpp, page_irregular.cpp), each of the folder r.dir into r.page.
 void tradeoff_page(Report& r);
 void optimization_page(Report& r);
 void study_page(Report& r);
 void run_page(Report& r);
+// An irregular run, or a study folder of realisations (page_irregular.cpp).
+bool is_irregular_folder(const fs::path& dir);
+void irregular_page(Report& r);
 
 }  // namespace slosh::pages

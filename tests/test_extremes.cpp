@@ -282,6 +282,20 @@ TEST_CASE("slosh extremes: realisations are pooled, their spread kept beside, va
   const auto j = nlohmann::json::parse(jf);
   CHECK(j["groups"][0]["values_at"] == "full scale");
 
+  // The command and the HTML page of the same folder.
+  const test_support::Cli x =
+      test_support::slosh_cli(fmt::format("extremes {} --out {} --no-plots", study.string(), (root / "cli").string()), root);
+  CHECK(x.code == 0);
+  CHECK(x.out.find("bare: 3 realisation(s)") != std::string::npos);
+  CHECK(fs::exists(root / "cli" / "extremes.json"));
+  const test_support::Cli page = test_support::slosh_cli(fmt::format("report {} --html --no-plots", study.string()), root);
+  INFO(page.err);
+  CHECK(page.code == 0);
+  CHECK(page.out.find("report (irregular)") != std::string::npos);
+  const std::string html = test_support::slurp(study / "report" / "index.html");
+  CHECK(html.find("Design values") != std::string::npos);
+  CHECK(html.find("full scale (1:40)") != std::string::npos);
+
   // A regular run has no events: refused in one line naming the folder.
   fs::create_directories(root / "regular");
   std::ofstream(root / "regular" / "summary.json") << R"({"status": "completed", "probes": {"P3": {}}})";

@@ -259,7 +259,7 @@ std::vector<fs::path> write_extremes(const fs::path& out, const ExtremesReport& 
                   {fit_csv.string(), 6, 1, "GPD 95 % CI", "lines dt 2 lc rgb '#d62728'"},
                   {fit_csv.string(), 7, 1, "", "lines dt 2 lc rgb '#d62728'"}};
       p.extra.push_back("set datafile missing ''");
-      p.extra.push_back("set key bottom left");
+      p.extra.push_back("set key top right");
       int arrow = 1;
       for (const auto& [label, d] : {std::pair{"Weibull MPM", &e.weibull}, std::pair{"GPD MPM", &e.gpd}})
         if (*d && (*d)->mpm) {
