@@ -25,10 +25,11 @@ namespace {
 
 // The run folders of the realisations: the folder itself, or its members.
 std::vector<fs::path> realisation_folders(const fs::path& dir) {
-  if (fs::exists(dir / "summary.json")) return {dir};
+  auto is_run = [](const fs::path& d) { return fs::exists(d / "summary.json") && fs::exists(d / "probes.csv"); };
+  if (is_run(dir)) return {dir};
   std::vector<fs::path> out;
   for (const auto& e : fs::directory_iterator(dir))
-    if (e.is_directory() && fs::exists(e.path() / "summary.json")) out.push_back(e.path());
+    if (e.is_directory() && is_run(e.path())) out.push_back(e.path());
   std::sort(out.begin(), out.end());
   return out;
 }

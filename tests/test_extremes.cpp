@@ -239,6 +239,7 @@ void fake_run(const fs::path& dir, std::uint64_t seed, double duration, const st
   s["probes"]["P3"]["events"] = to_json(ev);
   s["loads"]["right_fx"]["events"] = to_json(ev);
   std::ofstream(dir / "summary.json") << s.dump();
+  std::ofstream(dir / "probes.csv") << "t,P3\n";  // a run folder has its histories (not read here)
 }
 
 }  // namespace
@@ -249,6 +250,7 @@ TEST_CASE("slosh extremes: realisations are pooled, their spread kept beside, va
   const fs::path study = root / "study";
   for (int k = 0; k < 3; ++k) fake_run(study / fmt::format("bare.r{:02}", k), 11 + k, 200.0);
   fake_run(study / "bare.r03", 99, 50.0, "unstable");
+  std::ofstream(study / "summary.json") << R"({"study": "s"})";  // the study's own summary is not a run
   const ExtremesReport rep = analyse_extremes(study, {});
   REQUIRE(rep.groups.size() == 1);
   const ExtremesGroup& g = rep.groups[0];
@@ -288,6 +290,15 @@ TEST_CASE("slosh extremes: realisations are pooled, their spread kept beside, va
   CHECK(x.code == 0);
   CHECK(x.out.find("bare: 3 realisation(s)") != std::string::npos);
   CHECK(fs::exists(root / "cli" / "extremes.json"));
+  // Again into the same folder: an earlier extremes folder is replaced whole, a foreign one refused.
+  CHECK(test_support::slosh_cli(fmt::format("extremes {} --out {} --no-plots", study.string(), (root / "cli").string()), root).code == 0);
+  fs::create_directories(root / "mine");
+  std::ofstream(root / "mine" / "notes.txt") << "keep";
+  const test_support::Cli refused =
+      test_support::slosh_cli(fmt::format("extremes {} --out {} --no-plots", study.string(), (root / "mine").string()), root);
+  CHECK(refused.code != 0);
+  CHECK(refused.err.find("notes.txt") != std::string::npos);
+  CHECK(fs::exists(root / "mine" / "notes.txt"));
   const test_support::Cli page = test_support::slosh_cli(fmt::format("report {} --html --no-plots", study.string()), root);
   INFO(page.err);
   CHECK(page.code == 0);
@@ -299,6 +310,7 @@ TEST_CASE("slosh extremes: realisations are pooled, their spread kept beside, va
   // A regular run has no events: refused in one line naming the folder.
   fs::create_directories(root / "regular");
   std::ofstream(root / "regular" / "summary.json") << R"({"status": "completed", "probes": {"P3": {}}})";
+  std::ofstream(root / "regular" / "probes.csv") << "t,P3\n";
   try {
     analyse_extremes(root / "regular", {});
     FAIL("a regular run was accepted");

@@ -62,7 +62,7 @@ bool is_run_output(std::string name) {
 
 }  // namespace
 
-StagedFolder::StagedFolder(const fs::path& out) {
+StagedFolder::StagedFolder(const fs::path& out, const char* marker) {
   const fs::path abs = absolute_folder(out);
   if (abs == abs.root_path())
     throw std::runtime_error(fmt::format("output folder {}: a run needs a folder of its own", out.string()));
@@ -77,7 +77,7 @@ StagedFolder::StagedFolder(const fs::path& out) {
     // run's outputs, and one made read-only, rather than lose what is there.
     if (::access(final_.c_str(), W_OK) != 0)
       throw std::runtime_error(fmt::format("output folder {}: not writable", out.string()));
-    if (!fs::exists(final_ / "summary.json", ec))
+    if (!fs::exists(final_ / marker, ec))
       for (const auto& e : fs::directory_iterator(final_, ec))
         if (!is_run_output(e.path().filename().string()))
           throw std::runtime_error(fmt::format(

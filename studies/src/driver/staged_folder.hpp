@@ -16,7 +16,10 @@ class StagedFolder {
  public:
   // Checks out (the final folder) and makes the hidden sibling to write into;
   // throws a one-line std::runtime_error naming the folder.
-  explicit StagedFolder(const std::filesystem::path& out);
+  // `marker`: the file that shows an existing folder is an earlier output of
+  // the same writer (a run's summary.json; slosh extremes' extremes.json),
+  // so it may be replaced whole.
+  explicit StagedFolder(const std::filesystem::path& out, const char* marker = "summary.json");
   StagedFolder(const StagedFolder&) = delete;
   StagedFolder& operator=(const StagedFolder&) = delete;
   ~StagedFolder();

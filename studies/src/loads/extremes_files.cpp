@@ -179,13 +179,16 @@ ExtremesReport analyse_extremes(const fs::path& dir, const ExtremesOptions& opt)
   ExtremesReport rep;
   rep.input = dir;
   std::map<std::string, std::vector<Member>> groups;
-  if (fs::exists(dir / "summary.json")) {
+  // A run folder has its histories beside its summary; a study folder's
+  // summary.json is the study's, and its cases are the folders inside.
+  if (fs::exists(dir / "summary.json") && fs::exists(dir / "probes.csv")) {
     groups[dir.filename().string()].push_back({".", read_summary(dir / "summary.json")});
   } else {
     std::vector<fs::path> subs;
     if (fs::is_directory(dir))
       for (const auto& d : fs::directory_iterator(dir))
-        if (d.is_directory() && fs::exists(d.path() / "summary.json")) subs.push_back(d.path());
+        if (d.is_directory() && fs::exists(d.path() / "summary.json") && fs::exists(d.path() / "probes.csv"))
+          subs.push_back(d.path());
     std::sort(subs.begin(), subs.end());
     for (const fs::path& p : subs) {
       const std::string folder = p.filename().string();
@@ -199,7 +202,7 @@ ExtremesReport analyse_extremes(const fs::path& dir, const ExtremesOptions& opt)
 }
 
 std::vector<fs::path> write_extremes(const fs::path& out, const ExtremesReport& rep, bool plots) {
-  StagedFolder staged(out);
+  StagedFolder staged(out, "extremes.json");
   const fs::path st = staged.stage();
   std::vector<fs::path> files;
   nlohmann::json j;
