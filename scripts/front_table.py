@@ -18,6 +18,11 @@ def params(p):
 def main(folder):
     f = json.load(open(f"{folder}/front.json"))
     by_n = {d["journal_n"]: d for d in f["designs"]}
+    # The front may hold a compared paper case (no params, a label): name it by its label.
+    label = {d["journal_n"]: d["label"] for d in f["paper"] if "journal_n" in d}
+    def who(n):
+        d = by_n.get(n)
+        return f"{d['family']} {params(d)}" if d else label.get(n, "a compared case")
     print(f"Budgets (search dx {f['search_dx']}, fine dx {f['fine_dx']}; score: the bare tank 1, lower is better):\n")
     print("| budget | m²/m | recommended | material m²/m | score (search) | ± | score (fine) |")
     print("|---|---|---|---|---|---|---|")
@@ -32,14 +37,14 @@ def main(folder):
     print("| journal n | family | parameters | material m²/m | score | score (fine) |")
     print("|---|---|---|---|---|---|")
     for d in f["front"]:
-        print(f"| {d['journal_n']} | {d['family']} | {params(d)} | {fmt(d['material']['area'])} | {fmt(d['objective'])} | "
+        print(f"| {d['journal_n']} | {d['family']} | {params(d) or label.get(d['journal_n'], '')} | {fmt(d['material']['area'])} | {fmt(d['objective'])} | "
               f"{fmt(d.get('fine_objective'))} |")
     print("\nThe paper's designs in the same scene at the search dx:\n")
     print("| case | family | material m²/m | score | score (fine) | dominated by (journal n) |")
     print("|---|---|---|---|---|---|")
     for d in f["paper"]:
         dom = d.get("dominated_by")
-        dom_text = "not dominated" if dom is None else f"{dom} ({by_n[dom]['family']} {params(by_n[dom])})"
+        dom_text = "not dominated" if dom is None else f"{dom} ({who(dom)})"
         print(f"| {d['label']} | {d['family']} | {fmt(d['material']['area'])} | {fmt(d['objective'])} | "
               f"{fmt(d.get('fine_objective'))} | {dom_text} |")
     held = f["fine"]
