@@ -157,9 +157,7 @@ void irregular_page(Report& r) {
                  rows, "design-" + g.name);
     if (r.plots)
       for (const studies::ColumnExtremes& e : g.columns) {
-        std::string tag = g.name + "_" + e.column;
-        for (char& c : tag)
-          if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_' && c != '.') c = '_';
+        const std::string tag = studies::extremes_file_tag(g.name, e.column);
         for (const auto& [file, caption] :
              {std::pair{"exceedance_" + tag + ".png", "exceedance per event: the events, both tails with their 95 % bands, the MPMs"},
               std::pair{"stability_" + tag + ".png", "the GPD's MPM against its threshold: a valid threshold is where it stops moving"}})

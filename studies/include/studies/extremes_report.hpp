@@ -43,6 +43,10 @@ ExtremesReport analyse_extremes(const std::filesystem::path& dir, const Extremes
 // column OUT/exceedance_<group>_<column>.png and stability_<group>_<column>.png,
 // written into a staged folder that takes OUT's place whole. Returns the
 // files written.
+// "<group>_<column>" with every character but letters, digits, '-', '_'
+// and '.' made '_': how write_extremes names a group's and column's files.
+std::string extremes_file_tag(const std::string& group, const std::string& column);
+
 std::vector<std::filesystem::path> write_extremes(const std::filesystem::path& out, const ExtremesReport& report,
                                                   bool plots);
 

@@ -120,13 +120,6 @@ std::string num(double v) {
   return fmt::format("{:.6g}", v);
 }
 
-std::string file_tag(const std::string& group, const std::string& column) {
-  std::string s = group + "_" + column;
-  for (char& c : s)
-    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_' && c != '.') c = '_';
-  return s;
-}
-
 // The exceedance plot's data: the pooled events at their plotting positions
 // P = rank / (n + 1) (largest first), and each fit's level at per-event
 // probabilities down to a tenth of the exposure's 1/N, with its interval.
@@ -174,6 +167,13 @@ void exceedance_files(const ColumnExtremes& e, const ExtremeSettings& s, const f
 std::string quantity_label(Quantity q) { return q == Quantity::pressure ? "Pa" : "N/m"; }
 
 }  // namespace
+
+std::string extremes_file_tag(const std::string& group, const std::string& column) {
+  std::string s = group + "_" + column;
+  for (char& c : s)
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_' && c != '.') c = '_';
+  return s;
+}
 
 ExtremesReport analyse_extremes(const fs::path& dir, const ExtremesOptions& opt) {
   ExtremesReport rep;
@@ -243,7 +243,7 @@ std::vector<fs::path> write_extremes(const fs::path& out, const ExtremesReport& 
         csv += row;
       }
       if (!plots || !e.weibull) continue;
-      const std::string tag = file_tag(g.name, e.column);
+      const std::string tag = extremes_file_tag(g.name, e.column);
       const fs::path ev_csv = st / fmt::format("exceedance_{}_events.csv", tag);
       const fs::path fit_csv = st / fmt::format("exceedance_{}_fits.csv", tag);
       exceedance_files(e, g.settings, ev_csv, fit_csv);
