@@ -11,6 +11,7 @@
 #include <stdexcept>
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
+#include "studies/envelope.hpp"
 #include "studies/study_file.hpp"
 #include "studies/study_runner.hpp"
 #include "commands.hpp"
@@ -49,6 +50,8 @@ int cmd_study(const StudyArgs& a) {
                                          "base and cases); run a scene with slosh run",
                                          a.study));
   const studies::Study st = studies::load_study(a.study);
+  // Checked before anything runs: a bad envelope is bad input.
+  const std::optional<studies::EnvelopeSpec> envelope = studies::read_envelope(st);
   studies::StudyRunOptions opt;
   opt.out = a.out;
   opt.cases = a.cases;
@@ -66,6 +69,14 @@ int cmd_study(const StudyArgs& a) {
               st.name.c_str(), r.cases.size(), r.ran, r.skipped, r.busy, r.unstable, wall, r.summary_csv.c_str());
   if (fs::exists(r.summary_csv.parent_path() / "ensemble.csv"))
     std::printf("ensembles: %s (replica means and 95%% intervals)\n", (r.summary_csv.parent_path() / "ensemble.csv").c_str());
+  if (envelope) {
+    const studies::EnvelopeTable t = studies::envelope_table(st, *envelope, a.out);
+    studies::write_envelope(t, a.out);
+    std::size_t scored = 0;
+    for (const auto& d : t.designs) scored += d.weighted ? 1 : 0;
+    std::printf("envelope: %s (%zu of %zu design(s) scored under all %zu conditions)\n",
+                (fs::path(a.out) / "envelope.csv").c_str(), scored, t.designs.size(), t.conditions.size());
+  }
   std::vector<std::string> unstable, busy;
   for (const auto& c : r.cases) {
     if (c.status == "unstable") unstable.push_back(c.name);

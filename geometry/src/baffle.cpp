@@ -477,6 +477,29 @@ BaffleSite site_of(const Scene& scene) {
   return {scene.tank.length, scene.tank.height, scene.fluid.depth, scene.dx, scene.physics.h_factor};
 }
 
+std::vector<std::string> depth_keys(const BaffleSpec& s) {
+  switch (s.type) {
+    case BaffleType::vertical:
+    case BaffleType::T:
+    case BaffleType::double_T:
+    case BaffleType::triple_vertical:
+    case BaffleType::vertical_horizontal:
+    case BaffleType::double_vertical_horizontal:
+      if (!s.height) return {"height"};
+      return {};
+    case BaffleType::horizontal:
+      if (!s.y) return {"y"};
+      return {};
+    case BaffleType::hanging:
+      if (!s.length) return {"length"};
+      return {};
+    case BaffleType::plate:
+    case BaffleType::plates:
+      return {};
+  }
+  return {};
+}
+
 LaidOutBaffle lay_out(const BaffleSpec& spec, std::size_t index, const BaffleSite& site) {
   Laying a(spec, index, site);
   switch (spec.type) {

@@ -281,14 +281,24 @@ geometry::BaffleSite site_of(const Context& c) {
 
 }  // namespace
 
+const char* to_string(VerticalUnit u) {
+  switch (u) {
+    case VerticalUnit::depth: return "depth";
+    case VerticalUnit::metres: return "metres";
+    case VerticalUnit::tank: return "tank";
+  }
+  return "depth";
+}
+
 Layout layout(const DesignSpace& s, const std::vector<double>& x, const Context& c) {
   Layout out;
   out.family = s.family;
   for (std::size_t i = 0; i < s.free.size(); ++i) out.params.emplace_back(s.free[i].name, x[i]);
   // Metres, rounded: the layout's identity.
   std::map<std::string, double> m = values(s, x, c);
+  const double vertical = s.heights == VerticalUnit::metres ? 1.0 : s.heights == VerticalUnit::tank ? c.H : c.D;
   for (const auto& d : s.defs) {
-    m[d.name] = micro(d.depth_fraction ? m[d.name] * c.D : m[d.name]);
+    m[d.name] = micro(d.depth_fraction ? m[d.name] * vertical : m[d.name]);
     out.dims.emplace_back(d.name, m[d.name]);
   }
   out.baffles = family_baffles(s, m);

@@ -18,6 +18,8 @@ YAML::Node ScenePlan::document(Fidelity f, std::size_t e) const {
   if (t && t.IsMap() && t.size() > 0) over["time"] = YAML::Clone(t);
   const YAML::Node& m = excitation_motion.at(e);
   if (m && m.IsMap() && m.size() > 0) over["motion"] = YAML::Clone(m);
+  if (e < excitation_fluid.size() && excitation_fluid[e] && excitation_fluid[e].IsMap() && excitation_fluid[e].size() > 0)
+    over["fluid"] = YAML::Clone(excitation_fluid[e]);
   return studies::merge_documents(base, over);
 }
 

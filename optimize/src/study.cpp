@@ -51,7 +51,7 @@ YAML::Node load_root(const Reader& rd, const fs::path& file, const std::vector<s
   }
   if (!root.IsMap()) rd.fail("expected a map with the keys of an optimization study (docs/optimize.md)");
   rd.keys(root, "", {"optimization", "description", "base", "resolution", "time", "fine_time", "search_scene",
-                     "fine_scene", "excitations",
+                     "fine_scene", "excitations", "conditions",
                      "objective", "design", "constraints", "optimizer", "penalty", "compare", "output", "tradeoff"});
   return root;
 }
@@ -88,6 +88,7 @@ OptimizationStudy load_optimization_study(const fs::path& file, const std::vecto
   read_objective(rd, root, bare, st);
   read_design(rd, root, st);
   read_compare(rd, root, st);
+  check_fillings(rd, st);
   read_constraints(rd, root, st);
   read_tradeoff(rd, root, st);
   read_optimizer(rd, root, st);

@@ -1,5 +1,6 @@
 // The study's design spaces and constraints, and the check that every space
 // has a feasible point.
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <fmt/format.h>
@@ -10,7 +11,7 @@ namespace optimize::detail {
 namespace {
 
 void read_space(const Reader& rd, const YAML::Node& n, const std::string& where, OptimizationStudy& st) {
-  rd.keys(n, where, {"family", "params", "fixed", "wall", "plates"});
+  rd.keys(n, where, {"family", "params", "fixed", "wall", "plates", "heights"});
   if (!n["family"]) rd.fail(fmt::format("{}: missing 'family' ({})", where, fmt::join(family_names(), ", ")));
   const std::string family = rd.text(n["family"], where + ".family");
   std::vector<std::string> plates;
@@ -55,6 +56,21 @@ void read_space(const Reader& rd, const YAML::Node& n, const std::string& where,
     st.spaces.push_back(make_space(family, std::move(free), std::move(fixed), wall, plates, where));
   } catch (const StudyError& e) {
     rd.fail(e.what());
+  }
+  if (n["heights"]) {
+    const std::string u = rd.word(n["heights"], where + ".heights", {"depth", "metres", "tank"});
+    DesignSpace& sp = st.spaces.back();
+    sp.heights = u == "metres" ? VerticalUnit::metres : u == "tank" ? VerticalUnit::tank : VerticalUnit::depth;
+    // Defaults of vertical dimensions are the filling depth: steel in the
+    // tank has its own. (A shelf's level defaults to the plate's height.)
+    if (sp.heights != VerticalUnit::depth)
+      for (const ParamDef& d : sp.defs) {
+        if (!d.depth_fraction || d.name == "horizontal_height") continue;
+        const bool given = sp.fixed.count(d.name) ||
+                           std::any_of(sp.free.begin(), sp.free.end(), [&](const Param& p) { return p.name == d.name; });
+        if (!given)
+          rd.fail(fmt::format("{}.fixed.{}: needed with heights: {} (its default is the filling depth)", where, d.name, u));
+      }
   }
 }
 

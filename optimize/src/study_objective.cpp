@@ -1,41 +1,63 @@
 // The study's excitations and its objective.
 #include <fmt/format.h>
+#include "studies/conditions.hpp"
 #include "study_reader.hpp"
 
 namespace optimize::detail {
 
 void read_excitations(const Reader& rd, const YAML::Node& root, OptimizationStudy& st) {
   ScenePlan& plan = st.plan;
-  // A trade-off may list its excitations under tradeoff: (the same keys).
-  const bool in_tradeoff = root["tradeoff"] && root["tradeoff"].IsMap() && root["tradeoff"]["excitations"];
-  if (in_tradeoff && root["excitations"])
-    rd.fail("tradeoff.excitations: the excitations are given twice (also as 'excitations'); keep one");
-  const std::string key = in_tradeoff ? "tradeoff.excitations" : "excitations";
-  if (root["excitations"] || in_tradeoff) {
-    const YAML::Node ex = in_tradeoff ? root["tradeoff"]["excitations"] : root["excitations"];
-    if (!ex.IsSequence() || ex.size() == 0) rd.fail(fmt::format("{} = {}: expected a non-empty list", key, Reader::show(ex)));
-    for (std::size_t i = 0; i < ex.size(); ++i) {
-      const std::string where = fmt::format("{}[{}]", key, i);
-      rd.keys(ex[i], where, {"name", "weight", "motion"});
-      if (!ex[i]["name"]) rd.fail(where + ": missing 'name'");
-      const std::string nm = rd.text(ex[i]["name"], where + ".name");
-      if (!plain_name(nm) || nm.find('/') != std::string::npos)
-        rd.fail(fmt::format("{}.name = '{}': use letters, digits, '_', '-' or '.'", where, nm));
-      if (std::find(plan.excitation_names.begin(), plan.excitation_names.end(), nm) != plan.excitation_names.end())
-        rd.fail(fmt::format("{}.name = '{}': listed twice", where, nm));
-      const double w = ex[i]["weight"] ? rd.number(ex[i]["weight"], where + ".weight") : 1.0;
-      rd.positive(w, where + ".weight");
-      if (ex[i]["motion"] && !ex[i]["motion"].IsMap())
-        rd.fail(fmt::format("{}.motion = {}: expected a map of scene motion keys", where, Reader::show(ex[i]["motion"])));
-      plan.excitation_names.push_back(nm);
-      plan.excitation_motion.push_back(ex[i]["motion"] ? YAML::Clone(ex[i]["motion"]) : YAML::Node(YAML::NodeType::Map));
-      st.objective.excitations.push_back({nm, w});
-    }
-  } else {
+  // The conditions (or, as before them, the excitations) at the top level or,
+  // in a trade-off, under tradeoff: (the same keys). One list only.
+  std::vector<std::string> given;
+  for (const char* k : {"conditions", "excitations"}) {
+    if (root[k]) given.push_back(k);
+    if (root["tradeoff"] && root["tradeoff"].IsMap() && root["tradeoff"][k]) given.push_back(std::string("tradeoff.") + k);
+  }
+  if (given.size() > 1)
+    rd.fail(fmt::format("{}: the conditions are given twice (also as '{}'); keep one", given[1], given[0]));
+  if (given.empty()) {
     plan.excitation_names = {"base"};
     plan.excitation_motion = {YAML::Node(YAML::NodeType::Map)};
+    plan.excitation_fluid = {YAML::Node(YAML::NodeType::Map)};
+    plan.excitation_depth = {plan.base["fluid"] && plan.base["fluid"]["depth"] ? plan.base["fluid"]["depth"].as<double>() : 0.0};
     st.objective.excitations = {{"base", 1.0}};
+    return;
   }
+  const std::string& key = given[0];
+  const YAML::Node list = key.rfind("tradeoff.", 0) == 0 ? root["tradeoff"][key.substr(9)] : root[key];
+  for (const studies::Condition& c : studies::read_conditions(rd.yaml(), list, key)) {
+    // Resolved against the base scene: omega_ratio against omega_1 at the
+    // condition's own depth. An excitation without filling or ratio keeps
+    // its motion map as written, so its scenes are those of before.
+    const studies::ResolvedCondition r = studies::resolve_condition(rd.yaml(), c, plan.base);
+    plan.excitation_names.push_back(c.name);
+    plan.excitation_motion.push_back(r.keys["motion"] ? r.keys["motion"] : YAML::Node(YAML::NodeType::Map));
+    plan.excitation_fluid.push_back(r.keys["fluid"] ? r.keys["fluid"] : YAML::Node(YAML::NodeType::Map));
+    plan.excitation_depth.push_back(r.depth);
+    st.objective.excitations.push_back({c.name, c.weight});
+  }
+}
+
+void check_fillings(const Reader& rd, const OptimizationStudy& st) {
+  const ScenePlan& plan = st.plan;
+  const auto [lo, hi] = std::minmax_element(plan.excitation_depth.begin(), plan.excitation_depth.end());
+  if (lo == plan.excitation_depth.end() || *hi - *lo <= 1e-12) return;
+  const std::string range = fmt::format("{} to {} m", geometry::shown(*lo), geometry::shown(*hi));
+  for (std::size_t i = 0; i < st.spaces.size(); ++i) {
+    const DesignSpace& s = st.spaces[i];
+    const bool relative = std::any_of(s.defs.begin(), s.defs.end(), [](const ParamDef& d) { return d.depth_fraction; });
+    if (relative && s.heights == VerticalUnit::depth)
+      rd.fail(fmt::format("{}.heights = depth: the conditions vary the filling ({}), so a height in fractions of D is "
+                          "a different plate at each; give heights: metres (or tank)",
+                          st.spaces.size() > 1 ? fmt::format("design[{}]", i) : std::string("design"), range));
+  }
+  for (const CompareCase& c : st.compare)
+    for (const auto& b : c.layout.baffles)
+      for (const std::string& k : geometry::depth_keys(b))
+        rd.fail(fmt::format("compare.cases: {}: its {} is not given, so it is the filling depth, which the conditions "
+                            "vary ({}); state it in metres",
+                            c.name, k, range));
 }
 
 void read_objective(const Reader& rd, const YAML::Node& root, const geometry::Scene& bare, OptimizationStudy& st) {
@@ -58,6 +80,16 @@ void read_objective(const Reader& rd, const YAML::Node& root, const geometry::Sc
         rd.fail(fmt::format("{}: no probe or load of that name ({})", key, fmt::join(known, ", ")));
       const double w = rd.number(kv.second, key);
       rd.positive(w, key, true);
+      // A probe above the still water of some condition may see no impact in
+      // the bare tank, which then cannot normalise it.
+      for (const auto& p : bare.probes)
+        if (p.name == q && p.y > 0)
+          for (std::size_t e = 0; e < st.plan.excitation_depth.size(); ++e)
+            if (st.plan.excitation_depth[e] > 0 && p.y > st.plan.excitation_depth[e])
+              rd.fail(fmt::format("{}: the probe at y = {} m is above the still water of condition {} (depth {} m), so "
+                                  "the bare tank may not load it; use a wall load or a lower probe",
+                                  key, geometry::shown(p.y), st.plan.excitation_names[e],
+                                  geometry::shown(st.plan.excitation_depth[e])));
       if (q != "baffle_fx" && q != "baffle_fy") wsum += w;
       // A baffle load has no bare-tank value; it is scaled by the wall load
       // of the same direction.

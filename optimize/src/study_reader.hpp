@@ -39,6 +39,7 @@ class Reader {
     return yaml_.word(n, path, allowed);
   }
   void positive(double v, const std::string& path, bool zero_ok = false) const { yaml_.positive(path, v, zero_ok); }
+  const geometry::YamlReader& yaml() const { return yaml_; }
 
  private:
   geometry::YamlReader yaml_;
@@ -56,6 +57,10 @@ void read_levels(const Reader& rd, const YAML::Node& root, ScenePlan& plan);
 geometry::Scene check_bare_tank(const Reader& rd, OptimizationStudy& st);
 
 void read_excitations(const Reader& rd, const YAML::Node& root, OptimizationStudy& st);
+// A study whose conditions vary the filling states its designs as steel in
+// the tank: no design space in fractions of D, no compared case whose height
+// is left to the depth (docs/envelope.md).
+void check_fillings(const Reader& rd, const OptimizationStudy& st);
 void read_objective(const Reader& rd, const YAML::Node& root, const geometry::Scene& bare, OptimizationStudy& st);
 
 void read_design(const Reader& rd, const YAML::Node& root, OptimizationStudy& st);

@@ -11,8 +11,8 @@ namespace optimize::detail {
 void read_tradeoff(const Reader& rd, const YAML::Node& root, OptimizationStudy& st) {
   if (!root["tradeoff"]) return;
   const YAML::Node t = root["tradeoff"];
-  if (!t.IsMap()) rd.fail(fmt::format("tradeoff = {}: expected a map (material, excitations, fine)", Reader::show(t)));
-  rd.keys(t, "tradeoff", {"material", "excitations", "fine"});
+  if (!t.IsMap()) rd.fail(fmt::format("tradeoff = {}: expected a map (material, conditions, fine)", Reader::show(t)));
+  rd.keys(t, "tradeoff", {"material", "excitations", "conditions", "fine"});
   if (root["constraints"] && root["constraints"]["material_area"])
     rd.fail("constraints.material_area: a trade-off sweeps the material budget (tradeoff.material); remove it");
   TradeoffSpec spec;

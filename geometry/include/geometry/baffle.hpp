@@ -79,6 +79,13 @@ struct BaffleSite {
 };
 BaffleSite site_of(const Scene& scene);
 
+// The keys of a spec whose value is left to the filling depth (a plate's
+// height, a shelf's level, a hanging plate's length down to the still water):
+// such a baffle is a different plate at each filling, so a study that varies
+// the filling refuses it (docs/envelope.md). Empty: the spec is steel in the
+// tank, the same at any filling.
+std::vector<std::string> depth_keys(const BaffleSpec& spec);
+
 // A laid-out baffle and the first check it fails: one line
 // "scene: <key> = <value>: <why>" naming the baffle as baffles[index] (name);
 // empty when it passes. The plates are laid out whatever the checks say, so

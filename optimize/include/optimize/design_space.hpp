@@ -14,8 +14,11 @@
 // study or at the geometry defaults of docs/geometry.md).
 //
 // Units: vertical dimensions (heights, a shelf's or a free plate's level, a
-// vertical free plate's length) are fractions of the filling depth D, so one
-// study reads the same at another filling; horizontal dimensions (x, spacing,
+// vertical free plate's length) are fractions of the filling depth D by
+// default, so one study reads the same at another filling; with `heights:
+// metres` (or `tank`, fractions of the tank height) they are steel in the
+// tank, the same plate at every filling, which a study whose conditions vary
+// the filling requires (docs/envelope.md). Horizontal dimensions (x, spacing,
 // centre, widths, horizontal lengths) and thicknesses are metres.
 namespace optimize {
 
@@ -59,8 +62,12 @@ struct Param {
   double lo = 0.0, hi = 1.0, start = 0.5;
 };
 
+enum class VerticalUnit { depth, metres, tank };
+const char* to_string(VerticalUnit u);
+
 struct DesignSpace {
   std::string family;
+  VerticalUnit heights = VerticalUnit::depth;  // what a vertical dimension's number means
   std::vector<Param> free;                // the search vector, in this order
   std::map<std::string, double> fixed;    // parameters held at a given value
   std::string wall = "both";              // shelves of horizontal / vertical_horizontal families

@@ -31,7 +31,12 @@ struct ScenePlan {
   YAML::Node search_time, fine_time;       // maps merged onto the base's time
   YAML::Node search_scene, fine_scene;     // scene keys merged onto the base at each fidelity (a coarse model's physics)
   std::vector<std::string> excitation_names;
-  std::vector<YAML::Node> excitation_motion;   // maps merged onto the base's motion (may be empty)
+  std::vector<YAML::Node> excitation_motion;   // maps merged onto the base's motion (may be empty; omega_ratio resolved)
+  // Conditions (issue 31, studies/conditions.hpp): the fluid keys an
+  // excitation sets (its filling; absent or empty: the base's) and its still
+  // water depth as run.
+  std::vector<YAML::Node> excitation_fluid;
+  std::vector<double> excitation_depth;
   // Stand-in plates: at each dx a plate thinner than min_layers x dx is run
   // that thick, about its centre line (a shelf and a T's top plate keep their
   // top surface, as the geometry layer lays them out). 0: plates as designed.

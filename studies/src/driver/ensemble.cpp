@@ -51,11 +51,12 @@ ExpandedStudy expand_replicas(const Study& study, const std::vector<std::string>
       members[name].push_back(m);
     }
   }
-  for (const auto& c : cases) {
-    const auto it = members.find(c);
-    if (it == members.end()) ex.selection.push_back(c);
-    else ex.selection.insert(ex.selection.end(), it->second.begin(), it->second.end());
-  }
+  for (const auto& name : cases)
+    for (const auto& c : cases_of(study, name)) {
+      const auto it = members.find(c);
+      if (it == members.end()) ex.selection.push_back(c);
+      else ex.selection.insert(ex.selection.end(), it->second.begin(), it->second.end());
+    }
   return ex;
 }
 

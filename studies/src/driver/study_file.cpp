@@ -3,7 +3,9 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <ranges>
 #include <set>
+#include "geometry/baffle.hpp"
 #include "geometry/yaml_reader.hpp"
 
 namespace studies {
@@ -18,7 +20,50 @@ geometry::YamlReader reader_of(const fs::path& file) {
   return geometry::YamlReader("study: " + file.string(), raise_study_error, geometry::YamlReader::AllowedKeys::listed);
 }
 
-std::string available(const Study& st) { return fmt::format("{}", fmt::join(st.case_names, ", ")); }
+std::string available(const Study& st) {
+  if (st.conditions.empty()) return fmt::format("{}", fmt::join(st.case_names, ", "));
+  return fmt::format("{} (each as <case>@<condition>, conditions {})", fmt::join(st.designs, ", "),
+                     fmt::join(st.conditions | std::views::transform([](const Condition& c) { return c.name; }), ", "));
+}
+
+// Every case under every condition, design-major: the expanded case's
+// variation is the case's with the condition's keys, resolved against the
+// case's own scene (its tank, g and motion). Refuses a baffle whose height
+// is left to the filling depth when the conditions vary the filling.
+void expand_conditions(const geometry::YamlReader& rd, const YAML::Node& list, Study& st) {
+  st.conditions = read_conditions(rd, list, "conditions");
+  const bool varies = std::any_of(st.conditions.begin(), st.conditions.end(),
+                                  [](const Condition& c) { return c.changes_filling(); });
+  std::vector<std::string> names;
+  std::vector<YAML::Node> cases;
+  for (std::size_t d = 0; d < st.designs.size(); ++d) {
+    const YAML::Node& v = st.cases[d];
+    const YAML::Node doc = v.IsNull() ? YAML::Clone(st.base) : merge_documents(st.base, v);
+    if (varies && doc["baffles"] && doc["baffles"].IsSequence()) {
+      std::vector<geometry::BaffleSpec> specs;
+      try {
+        specs = geometry::read_baffles(doc["baffles"]);
+      } catch (const geometry::SceneError&) {
+        // the scene reader names it when the case resolves
+      }
+      for (std::size_t b = 0; b < specs.size(); ++b)
+        for (const std::string& k : geometry::depth_keys(specs[b]))
+          rd.fail(fmt::format("case '{}': baffles[{}].{}: not given, so it is the filling depth, which the conditions "
+                              "vary; state it in metres above the bottom",
+                              st.designs[d], b, k));
+    }
+    for (std::size_t c = 0; c < st.conditions.size(); ++c) {
+      ResolvedCondition r = resolve_condition(rd, st.conditions[c], doc);
+      names.push_back(condition_case_name(st.designs[d], st.conditions[c].name));
+      cases.push_back(v.IsNull() ? YAML::Clone(r.keys) : merge_documents(v, r.keys));
+      st.design_of.push_back(d);
+      st.condition_of.push_back(c);
+      st.resolved.push_back(std::move(r));
+    }
+  }
+  st.case_names = std::move(names);
+  st.cases = std::move(cases);
+}
 
 }  // namespace
 
@@ -50,7 +95,7 @@ Study load_study(const fs::path& file) {
   const YAML::Node root = geometry::YamlReader("study", raise_study_error).load_file(file);
   const geometry::YamlReader rd = reader_of(file);
   if (!root.IsMap()) rd.fail("expected a map with 'study', 'base' and 'cases'");
-  const geometry::YamlMap top(rd, root, "", {"study", "description", "base", "cases"});
+  const geometry::YamlMap top(rd, root, "", {"study", "description", "base", "cases", "conditions", "envelope"});
   for (const char* key : {"study", "base", "cases"}) (void)top.required(key);
   Study st;
   st.file = file;
@@ -74,7 +119,27 @@ Study load_study(const fs::path& file) {
     st.case_names.push_back(name);
     st.cases.push_back(v);
   }
+  st.designs = st.case_names;
+  if (top.has("envelope")) {
+    st.envelope = top.get("envelope");
+    if (!top.has("conditions")) rd.fail("envelope: needs 'conditions' (the fillings and motions each design is judged under)");
+  }
+  if (top.has("conditions")) expand_conditions(rd, top.get("conditions"), st);
   return st;
+}
+
+std::string condition_case_name(const std::string& design, const std::string& condition) {
+  return design + "@" + condition;
+}
+
+std::vector<std::string> cases_of(const Study& st, const std::string& name) {
+  if (st.conditions.empty() || std::find(st.case_names.begin(), st.case_names.end(), name) != st.case_names.end())
+    return {name};
+  const auto d = std::find(st.designs.begin(), st.designs.end(), name);
+  if (d == st.designs.end()) return {name};
+  std::vector<std::string> out;
+  for (const Condition& c : st.conditions) out.push_back(condition_case_name(name, c.name));
+  return out;
 }
 
 YAML::Node case_document(const Study& st, const std::string& case_name) {
@@ -109,6 +174,7 @@ Study scene_as_study(const fs::path& scene_file, const std::string& name) {
   st.name = name;
   st.base = geometry::YamlReader("study", raise_study_error).load_file(scene_file);
   st.case_names = {name};
+  st.designs = st.case_names;
   st.cases = {YAML::Node(YAML::NodeType::Map)};
   return st;
 }

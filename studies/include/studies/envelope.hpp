@@ -1,0 +1,73 @@
+#pragma once
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+#include <nlohmann/json.hpp>
+#include "studies/study_file.hpp"
+
+// The service envelope of a study with conditions (issue 31, docs/envelope.md):
+// each design's mean impact peaks under each condition divided by the bare
+// tank's under the same condition, scored and combined the way the optimizer
+// scores a design (optimize/objective.hpp): the weighted mean of the term
+// ratios per condition, then the conditions' weighted mean or their worst.
+//
+//   envelope:
+//     bare: case06                     the case without baffles
+//     terms: {P1: 1, right: 1, left: 1, bottom: 1}
+//     combine: weighted                weighted | worst (which one ranks)
+//     peaks: filtered                  filtered | raw (docs/peaks.md)
+namespace studies {
+
+struct EnvelopeSpec {
+  std::string bare;
+  std::vector<std::pair<std::string, double>> terms;
+  std::string combine = "weighted";
+  std::string peaks = "filtered";
+};
+
+// The study's envelope section, checked against its cases and conditions: the
+// bare case exists and has no baffles, each term is a probe or a wall load,
+// and no probe term lies above the still water of any condition (its bare
+// tank would have nothing to normalise by). Throws StudyFileError.
+std::optional<EnvelopeSpec> read_envelope(const Study& study);
+
+struct EnvelopeCell {
+  std::string condition;
+  std::optional<double> score;                        // none: a run missing or unstable
+  std::vector<std::pair<std::string, double>> ratios;  // term -> design / bare
+  int samples = 0;                                     // runs (replicas) behind the design's value
+  std::string missing;                                 // why there is no score
+};
+
+struct EnvelopeDesign {
+  std::string name;
+  std::vector<EnvelopeCell> cells;           // one per condition, in the study's order
+  std::optional<double> weighted, worst;     // over the conditions; none unless every cell has a score
+  std::string worst_condition;               // where it helps least
+  bool above_bare = false;                   // some condition scores above 1, or a term ratio above 1
+};
+
+struct EnvelopeCondition {
+  std::string name;
+  double weight = 1, depth = 0, filling = 0, omega = 0, omega_1 = 0;
+  std::string motion_type;
+};
+
+struct EnvelopeTable {
+  EnvelopeSpec spec;
+  std::vector<EnvelopeCondition> conditions;
+  std::vector<EnvelopeDesign> designs;       // every case but the bare one
+  std::vector<std::string> best;             // per condition: the design with the lowest score ("" if none)
+};
+
+// The table from the study folder's runs (DIR/<case>/summary.json, or the
+// replicas DIR/<case>.rNN/: their mean peaks averaged first).
+EnvelopeTable envelope_table(const Study& study, const EnvelopeSpec& spec, const std::filesystem::path& dir);
+
+// envelope.json and envelope.csv in dir (one writer), and its reader.
+void write_envelope(const EnvelopeTable& table, const std::filesystem::path& dir);
+nlohmann::ordered_json envelope_json(const EnvelopeTable& table);
+
+}  // namespace studies

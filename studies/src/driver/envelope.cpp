@@ -1,0 +1,283 @@
+#include "studies/envelope.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <fmt/format.h>
+#include "geometry/yaml_reader.hpp"
+#include "sph/io.hpp"
+
+namespace studies {
+namespace {
+
+namespace fs = std::filesystem;
+using ojson = nlohmann::ordered_json;
+
+[[noreturn]] void raise(const std::string& message) { throw StudyFileError(message); }
+
+geometry::YamlReader reader_of(const Study& st) {
+  return geometry::YamlReader("study: " + st.file.string(), raise, geometry::YamlReader::AllowedKeys::listed);
+}
+
+bool is_load(const std::string& q) { return q == "left" || q == "right" || q == "bottom" || q == "top"; }
+
+// The mean impact peak of one quantity in a finished run's summary; none
+// when the run is missing, unfinished or unstable (why in `why`).
+std::optional<double> mean_peak(const fs::path& run, const std::string& q, const std::string& peaks, std::string& why) {
+  const fs::path f = run / "summary.json";
+  if (!fs::exists(f)) {
+    why = fmt::format("{}: not run", run.filename().string());
+    return std::nullopt;
+  }
+  ojson s;
+  try {
+    std::ifstream in(f);
+    s = ojson::parse(in);
+  } catch (const std::exception& e) {
+    why = fmt::format("{}: unreadable summary.json ({})", run.filename().string(), e.what());
+    return std::nullopt;
+  }
+  if (s.value("status", "") != "completed") {
+    why = fmt::format("{}: {}", run.filename().string(), s.value("status", "unfinished"));
+    return std::nullopt;
+  }
+  const char* group = is_load(q) ? "loads" : "probes";
+  if (!s.contains(group) || !s[group].contains(q)) {
+    why = fmt::format("{}: no {} '{}'", run.filename().string(), group, q);
+    return std::nullopt;
+  }
+  const ojson& e = peaks == "filtered" ? s[group][q]["filtered"] : s[group][q];
+  if (!e.contains("mean_peak") || !e["mean_peak"].is_number()) {
+    why = fmt::format("{}: '{}' has no impact peaks", run.filename().string(), q);
+    return std::nullopt;
+  }
+  return e["mean_peak"].get<double>();
+}
+
+// The run folders of one case: itself, or its replicas <case>.rNN.
+std::vector<fs::path> runs_of(const fs::path& dir, const std::string& name) {
+  if (fs::exists(dir / name / "summary.json")) return {dir / name};
+  std::vector<fs::path> out;
+  if (fs::is_directory(dir))
+    for (const auto& e : fs::directory_iterator(dir)) {
+      const std::string f = e.path().filename().string();
+      if (e.is_directory() && f.size() > name.size() + 2 && f.compare(0, name.size() + 2, name + ".r") == 0 &&
+          std::all_of(f.begin() + static_cast<long>(name.size()) + 2, f.end(), [](char c) { return c >= '0' && c <= '9'; }))
+        out.push_back(e.path());
+    }
+  std::sort(out.begin(), out.end());
+  if (out.empty()) out.push_back(dir / name);  // reported as not run
+  return out;
+}
+
+// Mean over the runs of a case (the score of replica means, as the optimizer
+// scores an ensemble); none if any run lacks it.
+std::optional<double> case_mean(const fs::path& dir, const std::string& name, const std::string& q,
+                                const std::string& peaks, int& samples, std::string& why) {
+  const auto runs = runs_of(dir, name);
+  double sum = 0;
+  for (const auto& r : runs) {
+    const auto v = mean_peak(r, q, peaks, why);
+    if (!v) return std::nullopt;
+    sum += *v;
+  }
+  samples = static_cast<int>(runs.size());
+  return sum / static_cast<double>(runs.size());
+}
+
+std::string num(double v) { return fmt::format("{:.6g}", v); }
+
+}  // namespace
+
+std::optional<EnvelopeSpec> read_envelope(const Study& st) {
+  if (!st.envelope || st.envelope.IsNull()) return std::nullopt;
+  const geometry::YamlReader rd = reader_of(st);
+  const YAML::Node e = st.envelope;
+  if (!e.IsMap()) rd.bad_type("envelope", e, "a map (bare, terms, combine, peaks)");
+  const geometry::YamlMap m(rd, e, "envelope", {"bare", "terms", "combine", "peaks"});
+  EnvelopeSpec spec;
+  spec.bare = rd.name(m.required("bare"), "envelope.bare");
+  if (std::find(st.designs.begin(), st.designs.end(), spec.bare) == st.designs.end())
+    rd.fail(fmt::format("envelope.bare = '{}': no such case (cases: {})", spec.bare, fmt::join(st.designs, ", ")));
+  if (m.has("combine")) spec.combine = rd.word(m.get("combine"), "envelope.combine", {"weighted", "worst"});
+  if (m.has("peaks")) spec.peaks = rd.word(m.get("peaks"), "envelope.peaks", {"filtered", "raw"});
+  const YAML::Node terms = m.required("terms");
+  if (!terms.IsMap() || terms.size() == 0)
+    rd.bad_type("envelope.terms", terms, "a map QUANTITY: weight (probe names, left, right, bottom, top)");
+  for (const auto& kv : terms) {
+    const std::string q = kv.first.Scalar();
+    const double w = rd.number(kv.second, "envelope.terms." + q);
+    rd.positive("envelope.terms." + q, w);
+    spec.terms.emplace_back(q, w);
+  }
+  // Each condition of the bare case: the term is there, and a probe is wet at rest.
+  for (std::size_t i = 0; i < st.case_names.size(); ++i) {
+    if (st.designs[st.design_of[i]] != spec.bare) continue;
+    const YAML::Node doc = case_document(st, st.case_names[i]);
+    if (doc["baffles"] && doc["baffles"].IsSequence() && doc["baffles"].size() > 0)
+      rd.fail(fmt::format("envelope.bare = '{}': the reference must have no baffles", spec.bare));
+    const double depth = st.resolved[i].depth;
+    for (const auto& [q, w] : spec.terms) {
+      if (is_load(q)) continue;
+      bool found = false;
+      if (doc["probes"] && doc["probes"].IsSequence())
+        for (const auto& p : doc["probes"]) {
+          if (!p["name"] || p["name"].Scalar() != q) continue;
+          found = true;
+          const double y = p["y"] ? rd.number(p["y"], "probes.y") : 0.0;
+          if (y > depth)
+            rd.fail(fmt::format("envelope.terms.{}: the probe at y = {} m is above the still water of condition "
+                                "{} (depth {} m), so the bare tank may not load it; use a wall load or a lower probe",
+                                q, geometry::shown(y), st.conditions[st.condition_of[i]].name, geometry::shown(depth)));
+        }
+      if (!found) rd.fail(fmt::format("envelope.terms.{}: no probe or load of that name (loads: left, right, bottom, top)", q));
+    }
+  }
+  return spec;
+}
+
+EnvelopeTable envelope_table(const Study& st, const EnvelopeSpec& spec, const fs::path& dir) {
+  EnvelopeTable t;
+  t.spec = spec;
+  for (std::size_t c = 0; c < st.conditions.size(); ++c) {
+    // The resolved values of the bare case's entry (the same tank for every design).
+    std::size_t i = 0;
+    while (i < st.case_names.size() && !(st.condition_of[i] == c && st.designs[st.design_of[i]] == spec.bare)) ++i;
+    const ResolvedCondition& r = st.resolved.at(i);
+    const geometry::Scene defaults;
+    const YAML::Node doc = case_document(st, st.case_names[i]);
+    const double H = doc["tank"] && doc["tank"]["height"] ? doc["tank"]["height"].as<double>() : defaults.tank.height;
+    t.conditions.push_back({st.conditions[c].name, st.conditions[c].weight, r.depth, r.depth / H, r.omega, r.omega_1,
+                            r.motion_type});
+  }
+  const double wsum_terms = [&] {
+    double s = 0;
+    for (const auto& [q, w] : spec.terms) s += w;
+    return s;
+  }();
+  for (const std::string& design : st.designs) {
+    if (design == spec.bare) continue;
+    EnvelopeDesign d;
+    d.name = design;
+    double wsum = 0, total = 0, worst = -INFINITY;
+    bool complete = true;
+    for (const Condition& c : st.conditions) {
+      EnvelopeCell cell;
+      cell.condition = c.name;
+      const std::string dn = condition_case_name(design, c.name), bn = condition_case_name(spec.bare, c.name);
+      double sum = 0;
+      for (const auto& [q, w] : spec.terms) {
+        int nd = 0, nb = 0;
+        const auto vd = case_mean(dir, dn, q, spec.peaks, nd, cell.missing);
+        if (!vd) break;
+        const auto vb = case_mean(dir, bn, q, spec.peaks, nb, cell.missing);
+        if (!vb) break;
+        if (!(*vb > 0)) {
+          cell.missing = fmt::format("{}: the bare tank's '{}' is {}: nothing to normalise by", bn, q, num(*vb));
+          break;
+        }
+        const double ratio = *vd / *vb;
+        cell.ratios.emplace_back(q, ratio);
+        if (ratio > 1) d.above_bare = true;
+        sum += w * ratio;
+        cell.samples = nd;
+      }
+      if (cell.missing.empty()) {
+        cell.score = sum / wsum_terms;
+        total += c.weight * *cell.score;
+        wsum += c.weight;
+        if (*cell.score > worst) {
+          worst = *cell.score;
+          d.worst_condition = c.name;
+        }
+        if (*cell.score > 1) d.above_bare = true;
+      } else {
+        cell.ratios.clear();
+        complete = false;
+      }
+      d.cells.push_back(std::move(cell));
+    }
+    if (complete && wsum > 0) {
+      d.weighted = total / wsum;
+      d.worst = worst;
+    }
+    t.designs.push_back(std::move(d));
+  }
+  for (std::size_t c = 0; c < st.conditions.size(); ++c) {
+    std::string best;
+    double v = INFINITY;
+    for (const auto& d : t.designs)
+      if (d.cells[c].score && *d.cells[c].score < v) {
+        v = *d.cells[c].score;
+        best = d.name;
+      }
+    t.best.push_back(best);
+  }
+  return t;
+}
+
+ojson envelope_json(const EnvelopeTable& t) {
+  ojson j;
+  j["bare"] = t.spec.bare;
+  j["terms"] = ojson::object();
+  for (const auto& [q, w] : t.spec.terms) j["terms"][q] = w;
+  j["combine"] = t.spec.combine;
+  j["peaks"] = t.spec.peaks;
+  j["conditions"] = ojson::array();
+  for (std::size_t c = 0; c < t.conditions.size(); ++c) {
+    const auto& k = t.conditions[c];
+    ojson cj = {{"name", k.name}, {"weight", k.weight},       {"depth", k.depth},   {"filling", k.filling},
+                {"motion", k.motion_type}, {"omega", k.omega}, {"omega_1", k.omega_1}};
+    cj["omega_ratio"] = k.omega_1 > 0 && k.omega > 0 ? ojson(k.omega / k.omega_1) : ojson(nullptr);
+    cj["best"] = t.best[c].empty() ? ojson(nullptr) : ojson(t.best[c]);
+    j["conditions"].push_back(cj);
+  }
+  j["designs"] = ojson::array();
+  for (const auto& d : t.designs) {
+    ojson dj = {{"name", d.name}};
+    dj["weighted"] = d.weighted ? ojson(*d.weighted) : ojson(nullptr);
+    dj["worst"] = d.worst ? ojson(*d.worst) : ojson(nullptr);
+    dj["score"] = (t.spec.combine == "worst" ? d.worst : d.weighted) ? ojson(*(t.spec.combine == "worst" ? d.worst : d.weighted))
+                                                                    : ojson(nullptr);
+    dj["worst_condition"] = d.worst_condition.empty() ? ojson(nullptr) : ojson(d.worst_condition);
+    dj["above_bare"] = d.above_bare;
+    dj["cells"] = ojson::array();
+    for (const auto& c : d.cells) {
+      ojson cj = {{"condition", c.condition}};
+      cj["score"] = c.score ? ojson(*c.score) : ojson(nullptr);
+      cj["ratios"] = ojson::object();
+      for (const auto& [q, r] : c.ratios) cj["ratios"][q] = r;
+      cj["samples"] = c.samples;
+      if (!c.missing.empty()) cj["missing"] = c.missing;
+      dj["cells"].push_back(cj);
+    }
+    j["designs"].push_back(dj);
+  }
+  return j;
+}
+
+void write_envelope(const EnvelopeTable& t, const fs::path& dir) {
+  sph::io::write_text_atomic(dir / "envelope.json", envelope_json(t).dump(2) + "\n");
+  std::ostringstream csv;
+  csv << "design,condition,filling,depth,omega,omega_ratio,weight,score";
+  for (const auto& [q, w] : t.spec.terms) csv << "," << q << "_ratio";
+  csv << ",samples,missing\n";
+  for (const auto& d : t.designs)
+    for (std::size_t c = 0; c < d.cells.size(); ++c) {
+      const auto& k = t.conditions[c];
+      const auto& cell = d.cells[c];
+      csv << d.name << "," << k.name << "," << num(k.filling) << "," << num(k.depth) << "," << num(k.omega) << ","
+          << (k.omega_1 > 0 && k.omega > 0 ? num(k.omega / k.omega_1) : "") << "," << num(k.weight) << ","
+          << (cell.score ? fmt::format("{:.17g}", *cell.score) : "");
+      for (const auto& [q, w] : t.spec.terms) {
+        const auto it = std::find_if(cell.ratios.begin(), cell.ratios.end(), [&](const auto& p) { return p.first == q; });
+        csv << "," << (it != cell.ratios.end() ? fmt::format("{:.17g}", it->second) : "");
+      }
+      csv << "," << cell.samples << "," << (cell.missing.empty() ? "" : "\"" + cell.missing + "\"") << "\n";
+    }
+  sph::io::write_text_atomic(dir / "envelope.csv", csv.str());
+}
+
+}  // namespace studies
