@@ -197,6 +197,7 @@ HtmlReport write_html_report(const fs::path& dir, bool plots) {
   else if (fs::exists(dir / "summary.json") && fs::exists(dir / "probes.csv")) kind = "run";
   else if (fs::exists(dir / "summary.csv")) kind = "study";
   if ((kind.empty() || kind == "run" || kind == "study") && is_irregular_folder(dir)) kind = "irregular";
+  if (kind == "study" && is_envelope_folder(dir)) kind = "envelope";
   if (kind.empty())
     throw std::runtime_error(fmt::format("report: {}: neither a run, a study, an optimization nor a trade-off folder "
                                          "(no front.json, journal.jsonl, summary.json or summary.csv)",
@@ -204,6 +205,7 @@ HtmlReport write_html_report(const fs::path& dir, bool plots) {
   fs::create_directories(r.out);
   if (kind == "trade-off") tradeoff_page(r);
   else if (kind == "irregular") irregular_page(r);
+  else if (kind == "envelope") envelope_page(r);
   else if (kind == "optimization") optimization_page(r);
   else if (kind == "run") run_page(r);
   else study_page(r);

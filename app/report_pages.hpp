@@ -77,5 +77,8 @@ void run_page(Report& r);
 // An irregular run, or a study folder of realisations (page_irregular.cpp).
 bool is_irregular_folder(const fs::path& dir);
 void irregular_page(Report& r);
+// A study run over its conditions, with envelope.json (page_envelope.cpp).
+bool is_envelope_folder(const fs::path& dir);
+void envelope_page(Report& r);
 
 }  // namespace slosh::pages

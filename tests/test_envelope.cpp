@@ -196,6 +196,19 @@ TEST_CASE("envelope: each design's peaks over the bare tank's under the same con
   CHECK(j["conditions"][1]["omega_ratio"].get<double>() == Approx(0.8));
   CHECK(fs::exists(out / "envelope.csv"));
 
+  // The page: the ranking, the best design per condition and one heat map
+  // per design, its cells coloured by the score and the worst one red.
+  std::ofstream(out / "summary.csv") << "case,status\nbare@low,completed\n";
+  const std::string cmd = std::string(SLOSH_BINARY) + " report " + out.string() + " --html > " + (dir / "log").string() + " 2>&1";
+  REQUIRE(std::system(cmd.c_str()) == 0);
+  const std::string html = test_support::slurp(out / "report" / "index.html");
+  CHECK_THAT(html, Contains("Service envelope"));
+  CHECK_THAT(html, Contains("<table id=\"heat-fin\">"));
+  CHECK_THAT(html, Contains("data-condition=\"low\">1.02</td>"));
+  CHECK_THAT(html, Contains("style=\"background:#fff7f7\" title=\"low"));   // 1.025: a pale red
+  CHECK_THAT(html, Contains("style=\"background:#9edc9e\" title=\"mid"));   // 0.5: a mid green
+  CHECK_THAT(html, Contains("<td>fin 0.5</td>"));
+
   // A run that went unstable leaves its cell unscored, and the design without a combined score.
   fake_run(out, "fin@mid", 100, 10, "unstable");
   const studies::EnvelopeTable u = studies::envelope_table(st, *spec, out);
