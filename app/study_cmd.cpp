@@ -55,6 +55,21 @@ int cmd_study(const StudyArgs& a) {
   studies::StudyRunOptions opt;
   opt.out = a.out;
   opt.cases = a.cases;
+  // The linear screen (envelope.screen) leaves out the conditions it judged
+  // to excite little, for every design.
+  if (envelope && !envelope->screen.empty()) {
+    std::vector<std::string> wanted, dropped;
+    for (const auto& c : envelope->screen)
+      if (!c.kept) dropped.push_back(fmt::format("{} ({:.2g})", c.condition, c.fraction));
+    const std::vector<std::string> names = a.cases.empty() ? st.designs : a.cases;
+    for (const auto& n : names)
+      for (const auto& c : studies::cases_of(st, n))
+        if (envelope->kept(c.substr(c.find('@') + 1))) wanted.push_back(c);
+    opt.cases = wanted;
+    std::printf("screen: %zu of %zu condition(s) run; below %.3g of the largest linear run-up: %s\n",
+                envelope->screen.size() - dropped.size(), envelope->screen.size(), envelope->screen_below,
+                dropped.empty() ? "none" : fmt::format("{}", fmt::join(dropped, ", ")).c_str());
+  }
   opt.overrides = with_replicas(a.overrides, a.replicas);
   opt.parallel_cases = a.parallel_cases;
   // Cases side by side share the cores; one case alone keeps --threads as given.

@@ -303,3 +303,49 @@ TEST_CASE("optimize: conditions set each run's filling and frequency; heights in
   CHECK(plain.plan.excitation_names == std::vector<std::string>{"base"});
   CHECK(plain.plan.scene({}, optimize::Fidelity::search, 0).motion.omega == 3.357);
 }
+
+TEST_CASE("envelope: the linear screen runs the conditions that excite mode 1 and says which it left out", "[envelope]") {
+  // Far below resonance the run-up is the quasi-static tilt of the surface,
+  // theta0 L / 2 at the wall; at resonance it is larger by the damping's
+  // amplification.
+  geometry::Scene s;
+  s.tank.length = 1.2;
+  s.tank.height = 0.6;
+  s.fluid.depth = 0.18;
+  s.motion.type = geometry::MotionKind::roll;
+  s.motion.amplitude_deg = 4;
+  s.motion.omega = 0.1;
+  const double tilt = 4 * M_PI / 180 * 0.6;
+  CHECK(studies::linear_run_up(s, 0.05) == Approx(tilt).epsilon(0.02));
+  s.motion.omega = studies::first_natural_frequency(1.2, 0.18, s.physics.g);
+  CHECK(studies::linear_run_up(s, 0.05) > 5 * tilt);
+  s.motion.type = geometry::MotionKind::sway;
+  CHECK(std::isnan(studies::linear_run_up(s, 0.05)));
+
+  TempDir dir;
+  std::string text = kStudy;
+  text.replace(text.find("  - {name: as_is}"), 17, "  - {name: far, motion: {omega_ratio: 3.0}}");
+  text += "envelope: {bare: bare, terms: {P1: 1, right: 1}, screen: {below: 0.2}}\n";
+  const studies::Study st = studies::load_study(dir.write("env.yaml", text));
+  const auto spec = studies::read_envelope(st);
+  REQUIRE(spec);
+  REQUIRE(spec->screen.size() == 3);
+  CHECK(spec->kept("low"));
+  CHECK(spec->kept("mid"));
+  CHECK_FALSE(spec->kept("far"));
+  const fs::path out = dir / "out";
+  for (const char* c : {"bare@low", "bare@mid", "fin@low", "fin@mid"}) fake_run(out, c, 100, 10);
+  const studies::EnvelopeTable t = studies::envelope_table(st, *spec, out);
+  CHECK_THAT(t.designs[0].cells[2].missing, Contains("screened out: linear run-up"));
+  REQUIRE(t.designs[0].weighted);  // a screened-out condition is left out, not missing
+  CHECK(*t.designs[0].weighted == Approx(1.0));
+  CHECK_FALSE(t.conditions[2].kept);
+  // The command runs only what the screen keeps.
+  const std::string cmd = std::string(SLOSH_BINARY) + " study " + (dir / "env.yaml").string() + " --dry-run --out " +
+                          (dir / "dry").string() + " > " + (dir / "log").string() + " 2>&1";
+  REQUIRE(std::system(cmd.c_str()) == 0);
+  const std::string log = test_support::slurp(dir / "log");
+  CHECK_THAT(log, Contains("screen: 2 of 3 condition(s) run") && Contains("far ("));
+  CHECK_THAT(log, Contains("fin@mid: would run"));
+  CHECK(log.find("fin@far") == std::string::npos);
+}

@@ -18,19 +18,42 @@
 //     terms: {P1: 1, right: 1, left: 1, bottom: 1}
 //     combine: weighted                weighted | worst (which one ranks)
 //     peaks: filtered                  filtered | raw (docs/peaks.md)
+//     screen: {below: 0.2, damping: 0.05}   optional: skip conditions the linear theory says excite little
 namespace studies {
+
+// The linear theory's look at a condition before any SPH run: the steady
+// run-up of the liquid at the right wall (the still-water point's pressure
+// amplitude over rho g, metres) of the bare tank under a regular roll, with a
+// modal damping ratio that keeps resonance finite (a screening device, not
+// the tank's damping). NaN for a motion the theory does not take (sway,
+// irregular, none): such a condition is always run.
+double linear_run_up(const geometry::Scene& bare, double damping);
+
+struct ConditionScreen {
+  std::string condition;
+  double run_up = 0.0;      // m; NaN: not screened
+  double fraction = 1.0;    // of the largest run-up
+  bool kept = true;
+};
 
 struct EnvelopeSpec {
   std::string bare;
   std::vector<std::pair<std::string, double>> terms;
   std::string combine = "weighted";
   std::string peaks = "filtered";
+  // envelope.screen: conditions whose run-up is below `below` x the largest
+  // are not run (their cells say so). below 0: every condition runs.
+  double screen_below = 0.0, screen_damping = 0.05;
+  std::vector<ConditionScreen> screen;   // per condition, when screened
+  bool kept(const std::string& condition) const;
 };
 
 // The study's envelope section, checked against its cases and conditions: the
 // bare case exists and has no baffles, each term is a probe or a wall load,
 // and no probe term lies above the still water of any condition (its bare
-// tank would have nothing to normalise by). Throws StudyFileError.
+// tank would have nothing to normalise by). With envelope.screen, the linear
+// theory's run-up of every condition is computed here (bare scenes parsed).
+// Throws StudyFileError.
 std::optional<EnvelopeSpec> read_envelope(const Study& study);
 
 struct EnvelopeCell {
@@ -53,6 +76,8 @@ struct EnvelopeCondition {
   std::string name;
   double weight = 1, depth = 0, filling = 0, omega = 0, omega_1 = 0;
   std::string motion_type;
+  std::optional<double> run_up, run_up_fraction;  // the linear screen's, when screened
+  bool kept = true;
 };
 
 struct EnvelopeTable {

@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 #include "geometry/yaml_reader.hpp"
 #include "sph/io.hpp"
+#include "studies/linear_roll.hpp"
 
 namespace studies {
 namespace {
@@ -91,12 +92,40 @@ std::string num(double v) { return fmt::format("{:.6g}", v); }
 
 }  // namespace
 
+double linear_run_up(const geometry::Scene& s, double damping) {
+  if (s.motion.type != geometry::MotionKind::roll || !s.fluid.depth || !(s.motion.omega > 0)) return NAN;
+  LinearRollInput in;
+  in.length = s.tank.length;
+  in.height = s.tank.height;
+  in.depth = *s.fluid.depth;
+  in.theta0_deg = s.motion.amplitude_deg;
+  in.omega = s.motion.omega;
+  in.centre_x = s.motion.centre ? (*s.motion.centre)[0] : s.tank.length / 2;
+  in.centre_y = s.motion.centre ? (*s.motion.centre)[1] : s.tank.height / 2;
+  in.g = s.physics.g;
+  in.rho = s.physics.rho0;
+  in.damping = damping;
+  in.t_end = 2 * M_PI / s.motion.omega;  // the steady solution is analytic; one period of the transient is enough
+  LinearRollProbe wall;
+  wall.name = "run-up";
+  wall.x = s.tank.length;
+  wall.y = *s.fluid.depth;
+  const LinearRollResult r = linear_roll(in, {wall});
+  return r.probes[0].steady_max / (in.rho * in.g);
+}
+
+bool EnvelopeSpec::kept(const std::string& condition) const {
+  for (const auto& c : screen)
+    if (c.condition == condition) return c.kept;
+  return true;
+}
+
 std::optional<EnvelopeSpec> read_envelope(const Study& st) {
   if (!st.envelope || st.envelope.IsNull()) return std::nullopt;
   const geometry::YamlReader rd = reader_of(st);
   const YAML::Node e = st.envelope;
   if (!e.IsMap()) rd.bad_type("envelope", e, "a map (bare, terms, combine, peaks)");
-  const geometry::YamlMap m(rd, e, "envelope", {"bare", "terms", "combine", "peaks"});
+  const geometry::YamlMap m(rd, e, "envelope", {"bare", "terms", "combine", "peaks", "screen"});
   EnvelopeSpec spec;
   spec.bare = rd.name(m.required("bare"), "envelope.bare");
   if (std::find(st.designs.begin(), st.designs.end(), spec.bare) == st.designs.end())
@@ -111,6 +140,15 @@ std::optional<EnvelopeSpec> read_envelope(const Study& st) {
     const double w = rd.number(kv.second, "envelope.terms." + q);
     rd.positive("envelope.terms." + q, w);
     spec.terms.emplace_back(q, w);
+  }
+  if (m.has("screen")) {
+    const geometry::YamlMap sc(rd, m.get("screen"), "envelope.screen", {"below", "damping"});
+    spec.screen_below = rd.number(sc.required("below"), "envelope.screen.below");
+    if (!(spec.screen_below >= 0 && spec.screen_below < 1))
+      rd.bad_value("envelope.screen.below", spec.screen_below, "must be a fraction of the largest run-up in [0, 1)");
+    if (sc.has("damping")) spec.screen_damping = rd.number(sc.get("damping"), "envelope.screen.damping");
+    if (!(spec.screen_damping > 0 && spec.screen_damping < 1))
+      rd.bad_value("envelope.screen.damping", spec.screen_damping, "must be a damping ratio in (0, 1)");
   }
   // Each condition of the bare case: the term is there, and a probe is wet at rest.
   for (std::size_t i = 0; i < st.case_names.size(); ++i) {
@@ -135,6 +173,26 @@ std::optional<EnvelopeSpec> read_envelope(const Study& st) {
       if (!found) rd.fail(fmt::format("envelope.terms.{}: no probe or load of that name (loads: left, right, bottom, top)", q));
     }
   }
+  if (spec.screen_below > 0) {
+    double largest = 0;
+    for (std::size_t i = 0; i < st.case_names.size(); ++i) {
+      if (st.designs[st.design_of[i]] != spec.bare) continue;
+      geometry::Scene bare;
+      try {
+        bare = load_study_case(st, st.case_names[i]);
+      } catch (const geometry::SceneError& err) {
+        rd.fail(fmt::format("envelope.screen: condition {}: {}", st.conditions[st.condition_of[i]].name, err.what()));
+      }
+      const double r = linear_run_up(bare, spec.screen_damping);
+      spec.screen.push_back({st.conditions[st.condition_of[i]].name, r, 1.0, true});
+      if (std::isfinite(r)) largest = std::max(largest, r);
+    }
+    for (auto& c : spec.screen) {
+      if (!std::isfinite(c.run_up)) continue;
+      c.fraction = largest > 0 ? c.run_up / largest : 1.0;
+      c.kept = c.fraction >= spec.screen_below;
+    }
+  }
   return spec;
 }
 
@@ -149,8 +207,14 @@ EnvelopeTable envelope_table(const Study& st, const EnvelopeSpec& spec, const fs
     const geometry::Scene defaults;
     const YAML::Node doc = case_document(st, st.case_names[i]);
     const double H = doc["tank"] && doc["tank"]["height"] ? doc["tank"]["height"].as<double>() : defaults.tank.height;
-    t.conditions.push_back({st.conditions[c].name, st.conditions[c].weight, r.depth, r.depth / H, r.omega, r.omega_1,
-                            r.motion_type});
+    EnvelopeCondition ec{st.conditions[c].name, st.conditions[c].weight, r.depth, r.depth / H, r.omega, r.omega_1,
+                         r.motion_type, std::nullopt, std::nullopt, spec.kept(st.conditions[c].name)};
+    for (const auto& k : spec.screen)
+      if (k.condition == ec.name && std::isfinite(k.run_up)) {
+        ec.run_up = k.run_up;
+        ec.run_up_fraction = k.fraction;
+      }
+    t.conditions.push_back(ec);
   }
   const double wsum_terms = [&] {
     double s = 0;
@@ -168,6 +232,14 @@ EnvelopeTable envelope_table(const Study& st, const EnvelopeSpec& spec, const fs
       cell.condition = c.name;
       const std::string dn = condition_case_name(design, c.name), bn = condition_case_name(spec.bare, c.name);
       double sum = 0;
+      if (!spec.kept(c.name)) {
+        for (const auto& k : spec.screen)
+          if (k.condition == c.name)
+            cell.missing = fmt::format("screened out: linear run-up {} m, {} of the largest (envelope.screen.below {})",
+                                       num(k.run_up), num(k.fraction), num(spec.screen_below));
+        d.cells.push_back(std::move(cell));
+        continue;
+      }
       for (const auto& [q, w] : spec.terms) {
         int nd = 0, nb = 0;
         const auto vd = case_mean(dir, dn, q, spec.peaks, nd, cell.missing);
@@ -198,6 +270,7 @@ EnvelopeTable envelope_table(const Study& st, const EnvelopeSpec& spec, const fs
         complete = false;
       }
       d.cells.push_back(std::move(cell));
+      // (a screened-out condition is left out of the combination: continue above)
     }
     if (complete && wsum > 0) {
       d.weighted = total / wsum;
@@ -232,6 +305,9 @@ ojson envelope_json(const EnvelopeTable& t) {
                 {"motion", k.motion_type}, {"omega", k.omega}, {"omega_1", k.omega_1}};
     cj["omega_ratio"] = k.omega_1 > 0 && k.omega > 0 ? ojson(k.omega / k.omega_1) : ojson(nullptr);
     cj["best"] = t.best[c].empty() ? ojson(nullptr) : ojson(t.best[c]);
+    cj["linear_run_up"] = k.run_up ? ojson(*k.run_up) : ojson(nullptr);
+    cj["linear_run_up_fraction"] = k.run_up_fraction ? ojson(*k.run_up_fraction) : ojson(nullptr);
+    cj["run"] = k.kept;
     j["conditions"].push_back(cj);
   }
   j["designs"] = ojson::array();
