@@ -315,17 +315,23 @@ TEST_CASE("envelope: the linear screen runs the conditions that excite mode 1 an
   s.motion.type = geometry::MotionKind::roll;
   s.motion.amplitude_deg = 4;
   s.motion.omega = 0.1;
+  // The wall force of that tilt: the hydrostatic force of depth D + eta less
+  // that of D, to first order rho g D eta.
   const double tilt = 4 * M_PI / 180 * 0.6;
-  CHECK(studies::linear_run_up(s, 0.05) == Approx(tilt).epsilon(0.02));
+  const auto slow = studies::linear_look(s, 0.05);
+  CHECK(slow.run_up == Approx(tilt).epsilon(0.02));
+  CHECK(slow.wall_force == Approx(1000 * s.physics.g * 0.18 * tilt).epsilon(0.05));
   s.motion.omega = studies::first_natural_frequency(1.2, 0.18, s.physics.g);
-  CHECK(studies::linear_run_up(s, 0.05) > 5 * tilt);
+  const auto res = studies::linear_look(s, 0.05);
+  CHECK(res.run_up > 5 * tilt);
+  CHECK(res.wall_force > 3 * slow.wall_force);
   s.motion.type = geometry::MotionKind::sway;
-  CHECK(std::isnan(studies::linear_run_up(s, 0.05)));
+  CHECK(std::isnan(studies::linear_look(s, 0.05).wall_force));
 
   TempDir dir;
   std::string text = kStudy;
   text.replace(text.find("  - {name: as_is}"), 17, "  - {name: far, motion: {omega_ratio: 3.0}}");
-  text += "envelope: {bare: bare, terms: {P1: 1, right: 1}, screen: {below: 0.2}}\n";
+  text += "envelope: {bare: bare, terms: {P1: 1, right: 1}, screen: {below: 0.5}}\n";
   const studies::Study st = studies::load_study(dir.write("env.yaml", text));
   const auto spec = studies::read_envelope(st);
   REQUIRE(spec);
@@ -336,7 +342,7 @@ TEST_CASE("envelope: the linear screen runs the conditions that excite mode 1 an
   const fs::path out = dir / "out";
   for (const char* c : {"bare@low", "bare@mid", "fin@low", "fin@mid"}) fake_run(out, c, 100, 10);
   const studies::EnvelopeTable t = studies::envelope_table(st, *spec, out);
-  CHECK_THAT(t.designs[0].cells[2].missing, Contains("screened out: linear run-up"));
+  CHECK_THAT(t.designs[0].cells[2].missing, Contains("screened out: linear roll force on the right wall"));
   REQUIRE(t.designs[0].weighted);  // a screened-out condition is left out, not missing
   CHECK(*t.designs[0].weighted == Approx(1.0));
   CHECK_FALSE(t.conditions[2].kept);

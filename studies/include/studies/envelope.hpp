@@ -1,4 +1,5 @@
 #pragma once
+#include <cmath>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -21,18 +22,23 @@
 //     screen: {below: 0.2, damping: 0.05}   optional: skip conditions the linear theory says excite little
 namespace studies {
 
-// The linear theory's look at a condition before any SPH run: the steady
-// run-up of the liquid at the right wall (the still-water point's pressure
-// amplitude over rho g, metres) of the bare tank under a regular roll, with a
-// modal damping ratio that keeps resonance finite (a screening device, not
-// the tank's damping). NaN for a motion the theory does not take (sway,
-// irregular, none): such a condition is always run.
-double linear_run_up(const geometry::Scene& bare, double damping);
+// The linear theory's look at a condition before any SPH run, of the bare
+// tank under a regular roll with a modal damping ratio that keeps resonance
+// finite (a screening device, not the tank's damping): the steady run-up at
+// the right wall (the still-water point's pressure amplitude over rho g, m)
+// and the largest steady right-wall force less the hydrostatic one (N/m),
+// which is what the screen ranks by, since the envelope scores wall loads.
+// NaN for a motion the theory does not take (sway, irregular, none): such a
+// condition is always run.
+struct LinearLook {
+  double run_up = NAN, wall_force = NAN;
+};
+LinearLook linear_look(const geometry::Scene& bare, double damping);
 
 struct ConditionScreen {
   std::string condition;
-  double run_up = 0.0;      // m; NaN: not screened
-  double fraction = 1.0;    // of the largest run-up
+  double run_up = NAN, wall_force = NAN;
+  double fraction = 1.0;    // of the largest wall force
   bool kept = true;
 };
 
@@ -41,7 +47,7 @@ struct EnvelopeSpec {
   std::vector<std::pair<std::string, double>> terms;
   std::string combine = "weighted";
   std::string peaks = "filtered";
-  // envelope.screen: conditions whose run-up is below `below` x the largest
+  // envelope.screen: conditions whose linear wall force is below `below` x the largest
   // are not run (their cells say so). below 0: every condition runs.
   double screen_below = 0.0, screen_damping = 0.05;
   std::vector<ConditionScreen> screen;   // per condition, when screened
@@ -76,7 +82,7 @@ struct EnvelopeCondition {
   std::string name;
   double weight = 1, depth = 0, filling = 0, omega = 0, omega_1 = 0;
   std::string motion_type;
-  std::optional<double> run_up, run_up_fraction;  // the linear screen's, when screened
+  std::optional<double> run_up, wall_force, screen_fraction;  // the linear screen's, when screened
   bool kept = true;
 };
 

@@ -92,8 +92,9 @@ std::string num(double v) { return fmt::format("{:.6g}", v); }
 
 }  // namespace
 
-double linear_run_up(const geometry::Scene& s, double damping) {
-  if (s.motion.type != geometry::MotionKind::roll || !s.fluid.depth || !(s.motion.omega > 0)) return NAN;
+LinearLook linear_look(const geometry::Scene& s, double damping) {
+  LinearLook out;
+  if (s.motion.type != geometry::MotionKind::roll || !s.fluid.depth || !(s.motion.omega > 0)) return out;
   LinearRollInput in;
   in.length = s.tank.length;
   in.height = s.tank.height;
@@ -105,13 +106,30 @@ double linear_run_up(const geometry::Scene& s, double damping) {
   in.g = s.physics.g;
   in.rho = s.physics.rho0;
   in.damping = damping;
-  in.t_end = 2 * M_PI / s.motion.omega;  // the steady solution is analytic; one period of the transient is enough
-  LinearRollProbe wall;
-  wall.name = "run-up";
-  wall.x = s.tank.length;
-  wall.y = *s.fluid.depth;
-  const LinearRollResult r = linear_roll(in, {wall});
-  return r.probes[0].steady_max / (in.rho * in.g);
+  in.t_end = 2 * M_PI / s.motion.omega;  // one period: p_steady is sampled over it
+  in.modes = 20;
+  // The right wall from the bottom to the still-water level, 21 points.
+  constexpr int kPoints = 21;
+  std::vector<LinearRollProbe> wall(kPoints);
+  for (int k = 0; k < kPoints; ++k) {
+    wall[k].name = fmt::format("w{}", k);
+    wall[k].x = s.tank.length;
+    wall[k].y = k == kPoints - 1 ? in.depth : in.depth * k / (kPoints - 1);
+  }
+  const LinearRollResult r = linear_roll(in, wall);
+  out.run_up = r.probes.back().steady_max / (in.rho * in.g);
+  // The force of the steady pressure over the wetted wall (trapezoid), less
+  // the hydrostatic force at rest: what a roll adds to the right-wall load.
+  const double hydrostatic = 0.5 * in.rho * in.g * in.depth * in.depth;
+  const double dy = in.depth / (kPoints - 1);
+  double largest = -INFINITY;
+  for (std::size_t i = 0; i < r.t.size(); ++i) {
+    double f = 0;
+    for (int k = 0; k < kPoints; ++k) f += (k == 0 || k == kPoints - 1 ? 0.5 : 1.0) * r.probes[k].p_steady[i] * dy;
+    largest = std::max(largest, f);
+  }
+  out.wall_force = largest - hydrostatic;
+  return out;
 }
 
 bool EnvelopeSpec::kept(const std::string& condition) const {
@@ -183,13 +201,13 @@ std::optional<EnvelopeSpec> read_envelope(const Study& st) {
       } catch (const geometry::SceneError& err) {
         rd.fail(fmt::format("envelope.screen: condition {}: {}", st.conditions[st.condition_of[i]].name, err.what()));
       }
-      const double r = linear_run_up(bare, spec.screen_damping);
-      spec.screen.push_back({st.conditions[st.condition_of[i]].name, r, 1.0, true});
-      if (std::isfinite(r)) largest = std::max(largest, r);
+      const LinearLook look = linear_look(bare, spec.screen_damping);
+      spec.screen.push_back({st.conditions[st.condition_of[i]].name, look.run_up, look.wall_force, 1.0, true});
+      if (std::isfinite(look.wall_force)) largest = std::max(largest, look.wall_force);
     }
     for (auto& c : spec.screen) {
-      if (!std::isfinite(c.run_up)) continue;
-      c.fraction = largest > 0 ? c.run_up / largest : 1.0;
+      if (!std::isfinite(c.wall_force)) continue;
+      c.fraction = largest > 0 ? c.wall_force / largest : 1.0;
       c.kept = c.fraction >= spec.screen_below;
     }
   }
@@ -208,11 +226,12 @@ EnvelopeTable envelope_table(const Study& st, const EnvelopeSpec& spec, const fs
     const YAML::Node doc = case_document(st, st.case_names[i]);
     const double H = doc["tank"] && doc["tank"]["height"] ? doc["tank"]["height"].as<double>() : defaults.tank.height;
     EnvelopeCondition ec{st.conditions[c].name, st.conditions[c].weight, r.depth, r.depth / H, r.omega, r.omega_1,
-                         r.motion_type, std::nullopt, std::nullopt, spec.kept(st.conditions[c].name)};
+                         r.motion_type, std::nullopt, std::nullopt, std::nullopt, spec.kept(st.conditions[c].name)};
     for (const auto& k : spec.screen)
-      if (k.condition == ec.name && std::isfinite(k.run_up)) {
+      if (k.condition == ec.name && std::isfinite(k.wall_force)) {
         ec.run_up = k.run_up;
-        ec.run_up_fraction = k.fraction;
+        ec.wall_force = k.wall_force;
+        ec.screen_fraction = k.fraction;
       }
     t.conditions.push_back(ec);
   }
@@ -235,8 +254,9 @@ EnvelopeTable envelope_table(const Study& st, const EnvelopeSpec& spec, const fs
       if (!spec.kept(c.name)) {
         for (const auto& k : spec.screen)
           if (k.condition == c.name)
-            cell.missing = fmt::format("screened out: linear run-up {} m, {} of the largest (envelope.screen.below {})",
-                                       num(k.run_up), num(k.fraction), num(spec.screen_below));
+            cell.missing = fmt::format("screened out: linear roll force on the right wall {} N/m, {} of the largest "
+                                       "(envelope.screen.below {})",
+                                       num(k.wall_force), num(k.fraction), num(spec.screen_below));
         d.cells.push_back(std::move(cell));
         continue;
       }
@@ -306,7 +326,8 @@ ojson envelope_json(const EnvelopeTable& t) {
     cj["omega_ratio"] = k.omega_1 > 0 && k.omega > 0 ? ojson(k.omega / k.omega_1) : ojson(nullptr);
     cj["best"] = t.best[c].empty() ? ojson(nullptr) : ojson(t.best[c]);
     cj["linear_run_up"] = k.run_up ? ojson(*k.run_up) : ojson(nullptr);
-    cj["linear_run_up_fraction"] = k.run_up_fraction ? ojson(*k.run_up_fraction) : ojson(nullptr);
+    cj["linear_wall_force"] = k.wall_force ? ojson(*k.wall_force) : ojson(nullptr);
+    cj["screen_fraction"] = k.screen_fraction ? ojson(*k.screen_fraction) : ojson(nullptr);
     cj["run"] = k.kept;
     j["conditions"].push_back(cj);
   }
