@@ -98,3 +98,15 @@ TEST_CASE("csv: an optional header, an empty file, a missing file", "[csv]") {
   }
   CHECK(CsvTable::read(dir.write("ok.csv", "t,v\n0,1\n")).numbers("v") == std::vector<double>{1});
 }
+
+TEST_CASE("csv: a quoted value holds commas and quotes, as a study summary writes a diagnosis", "[csv]") {
+  // The row of an unstable case: its diagnosis names a position (x, y).
+  const CsvTable t = CsvTable::parse(
+      "case,status,diagnosis,dx\nc1,unstable,\"density 0.77 (particle 3, at (0.6, 0.17) m) \"\"here\"\"\",0.012\nc2,completed,,0.01\n",
+      "summary.csv");
+  REQUIRE(t.rows() == 2);
+  CHECK(t.cell(0, 2) == "density 0.77 (particle 3, at (0.6, 0.17) m) \"here\"");
+  CHECK(t.numbers("dx") == std::vector<double>{0.012, 0.01});
+  CHECK(t.cell(1, 2).empty());
+  CHECK_THROWS_WITH(CsvTable::parse("a,b\n\"open,1\n", "x.csv"), Catch::Contains("x.csv:2") && Catch::Contains("not closed"));
+}

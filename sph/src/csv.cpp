@@ -18,15 +18,42 @@ std::string_view trim(std::string_view s) {
   return s;
 }
 
-std::vector<std::string> split(std::string_view line) {
-  std::vector<std::string> cells;
+// Cells of one line, RFC 4180 style: a cell that starts with a double quote
+// runs to its closing quote and may hold commas (a doubled quote is one
+// quote), as the study summaries write a diagnosis. False for an
+// unterminated quote.
+bool split(std::string_view line, std::vector<std::string>& cells) {
+  cells.clear();
   while (true) {
+    line = trim(line);
+    if (!line.empty() && line.front() == '"') {
+      std::string cell;
+      std::size_t k = 1;
+      while (true) {
+        if (k >= line.size()) return false;
+        if (line[k] == '"') {
+          if (k + 1 < line.size() && line[k + 1] == '"') {
+            cell += '"';
+            k += 2;
+            continue;
+          }
+          break;
+        }
+        cell += line[k++];
+      }
+      cells.push_back(std::move(cell));
+      line.remove_prefix(k + 1);
+      const std::size_t comma = line.find(',');
+      if (comma == std::string_view::npos) break;
+      line.remove_prefix(comma + 1);
+      continue;
+    }
     const std::size_t comma = line.find(',');
     cells.emplace_back(trim(line.substr(0, comma)));
     if (comma == std::string_view::npos) break;
     line.remove_prefix(comma + 1);
   }
-  return cells;
+  return true;
 }
 
 // The whole cell as a number, or nothing. from_chars: locale independent and
@@ -73,7 +100,8 @@ CsvTable CsvTable::parse(std::string_view text, std::string source, CsvHeader he
     const std::string_view line = trim(text.substr(0, nl));
     text.remove_prefix(nl == std::string_view::npos ? text.size() : nl + 1);
     if (line.empty() || line.front() == '#') continue;
-    std::vector<std::string> cells = split(line);
+    std::vector<std::string> cells;
+    if (!split(line, cells)) raise(t.source_, lineno, fmt::format("row = '{}': a quoted value is not closed", line));
     if (first) {
       first = false;
       t.width_ = cells.size();
