@@ -41,8 +41,14 @@ std::vector<std::string> with_replicas(std::vector<std::string> overrides, int r
 // and a particle snapshot (.vtp or particle .csv) coloured by pressure
 // (prange "lo:hi" in Pa, or "" for 0 to the maximum). Each returns what its
 // caption needs: the plates' material, the snapshot's time (NaN if unknown).
+// `fillings`: other still-water levels (name, depth in m) drawn as dashed
+// lines on the same layout: the conditions a design is judged under.
 geometry::Material draw_layout_png(const geometry::Scene& scene, const std::filesystem::path& out, int width = 1400,
-                                   bool particles = false);
+                                   bool particles = false,
+                                   const std::vector<std::pair<std::string, double>>& fillings = {});
+// The still-water levels of a study design's conditions (empty for a scene,
+// a study without conditions or one that keeps the filling), in the study's order.
+std::vector<std::pair<std::string, double>> condition_fillings(const std::string& file, const std::string& design);
 double draw_snapshot_png(const std::filesystem::path& snapshot, const std::filesystem::path& out, int width = 1400,
                          const std::string& prange = "", const std::string& title = "");
 

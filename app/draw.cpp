@@ -271,13 +271,20 @@ void add_probe_layer(Script& S, const LayoutFrame& f, const geometry::Scene& sc,
 
 }  // namespace
 
-geometry::Material draw_layout_png(const geometry::Scene& sc, const fs::path& out, int width, bool particles) {
+geometry::Material draw_layout_png(const geometry::Scene& sc, const fs::path& out, int width, bool particles,
+                                   const std::vector<std::pair<std::string, double>>& fillings) {
   check_png(out);
   const LayoutFrame f = layout_frame(sc, width);
   const geometry::Material m = geometry::material(sc);
   Script S;
   layout_preamble(S, f, out, sc, m);
   draw_tank(S, f, sc);
+  // The other fillings the design is judged at: one dashed line each, its
+  // level named at the left wall (the drawing's own filling is shaded).
+  for (const auto& [name, depth] : fillings) {
+    S.segment(0, depth, f.L, depth, "#1f5fa0", "dt 2");
+    S.label(fmt::format("{} ({} m)", name, label_number(depth)), 0.01 * f.s, depth + 0.012 * f.s, "left", "#1f5fa0");
+  }
   for (const auto& b : sc.baffles) draw_baffle(S, f, b, particles);
   PointLayers layers;
   if (particles) add_particle_layers(S, f, sc, layers);
@@ -291,8 +298,13 @@ geometry::Material draw_layout_png(const geometry::Scene& sc, const fs::path& ou
 namespace {
 
 int draw_layout(const DrawArgs& a) {
-  const geometry::Scene sc = load_scene_or_case(a.scene, a.case_name, a.overrides);
-  const geometry::Material m = draw_layout_png(sc, a.out, a.width, a.particles);
+  // A design of a study with conditions is drawn at its first condition,
+  // with every condition's still-water level on it.
+  const auto fillings = condition_fillings(a.scene, a.case_name);
+  std::string name = a.case_name;
+  if (!fillings.empty() && studies::is_study_file(a.scene)) name = studies::cases_of(studies::load_study(a.scene), a.case_name)[0];
+  const geometry::Scene sc = load_scene_or_case(a.scene, name, a.overrides);
+  const geometry::Material m = draw_layout_png(sc, a.out, a.width, a.particles, fillings);
   std::printf("%s: %s (%zu baffles, plates %.5f m^2/m, %.4g m)\n", sc.name.c_str(), a.out.c_str(), sc.baffles.size(),
               m.area, m.length);
   return 0;
@@ -418,6 +430,28 @@ void add_draw_options(CLI::App& sub, DrawArgs& a) {
   sub.add_option("--prange", a.prange, "snapshot colour range lo:hi in Pa (default 0 to the fluid maximum)");
   sub.add_option("--width", a.width, "image width in pixels")->check(CLI::Range(300, 6000));
 }
+
+}  // namespace
+
+std::vector<std::pair<std::string, double>> condition_fillings(const std::string& file, const std::string& design) {
+  if (!studies::is_study_file(file)) return {};
+  const studies::Study st = studies::load_study(file);
+  if (st.conditions.empty() || std::find(st.designs.begin(), st.designs.end(), design) == st.designs.end()) return {};
+  std::vector<std::pair<std::string, double>> out;
+  for (std::size_t i = 0; i < st.case_names.size(); ++i) {
+    if (st.designs[st.design_of[i]] != design) continue;
+    const double d = st.resolved[i].depth;
+    if (std::any_of(out.begin(), out.end(), [&](const auto& p) { return std::abs(p.second - d) < 1e-9; })) continue;
+    const YAML::Node doc = studies::case_document(st, st.case_names[i]);
+    const double H = doc["tank"] && doc["tank"]["height"] ? doc["tank"]["height"].as<double>() : geometry::Scene{}.tank.height;
+    out.emplace_back(fmt::format("{:.0f} % filling", 100 * d / H), d);
+  }
+  // One filling only: nothing to add to the shaded one.
+  if (out.size() < 2) return {};
+  return out;
+}
+
+namespace {
 
 int cmd_draw(const DrawArgs& a) {
   if (a.snapshot.empty() == a.scene.empty())

@@ -8,7 +8,9 @@
 #include <map>
 #include <set>
 #include <fmt/format.h>
+#include "commands.hpp"
 #include "report_pages.hpp"
+#include "studies/study_file.hpp"
 
 namespace slosh::pages {
 
@@ -157,6 +159,12 @@ void envelope_page(Report& r) {
   r.page.raw(t + "</table></div>\n");
 
   // One heat map per design.
+  std::string study_file;
+  if (fs::exists(r.dir / "summary.json")) {
+    const json sj = read_json(r.dir / "summary.json");
+    if (sj.contains("file") && sj["file"].is_string() && fs::exists(sj["file"].get<std::string>()))
+      study_file = sj["file"].get<std::string>();
+  }
   r.page.h2("Load ratio over filling x excitation, per design", "heat");
   r.page.para("Green: the design lowers the loads against the bare tank under that condition; white: no change; red: "
               "it raises them. Each cell is one condition's score; hover it for the ratio of each load.",
@@ -166,6 +174,16 @@ void envelope_page(Report& r) {
     r.page.h3(fmt::format("{}: weighted {}, worst {} ({})", d["name"].get<std::string>(), num(d["weighted"]),
                           num(d["worst"]), d["worst_condition"].is_string() ? d["worst_condition"].get<std::string>() : "–"));
     r.page.raw(heat_map(d, conds, g, "heat-" + d["name"].get<std::string>()));
+    // The design as steel in the tank, every filling a line on it (from the
+    // study file the folder was run from, where it can still be read).
+    if (!study_file.empty()) {
+      const std::string name = d["name"].get<std::string>();
+      r.picture("layout_" + name + ".png", name + " with the fillings it is judged at", [&](const fs::path& out) {
+        const auto fillings = condition_fillings(study_file, name);
+        const studies::Study st = studies::load_study(study_file);
+        draw_layout_png(load_scene_or_case(study_file, studies::cases_of(st, name)[0], {}), out, 1000, false, fillings);
+      });
+    }
   }
   r.page.h2("Every cell (envelope.csv)", "cells");
   csv_table(r, r.dir / "envelope.csv", "cells");
