@@ -305,6 +305,27 @@ void recommended_design(Report& r, const json& front, const json& b, const json*
   r.page.para(fmt::format("{}; journal entry {}, {}{}.", found_by(front, *p), (*p)["journal_n"].get<int>(),
                           p->value("family", ""), params.empty() ? "" : " " + params),
               "dim");
+  // Over several conditions: its score under each, and where it helps least.
+  if (front["excitations"].size() > 1 && p->contains("per_excitation") && (*p)["per_excitation"].is_object()) {
+    std::vector<std::string> parts;
+    std::string worst;
+    double worst_v = -INFINITY;
+    for (const auto& e : front["excitations"]) {
+      const std::string name = e["name"].get<std::string>();
+      if (!(*p)["per_excitation"].contains(name)) continue;
+      const double v = (*p)["per_excitation"][name].get<double>();
+      parts.push_back(fmt::format("{} {}", name, num(v)));
+      if (v > worst_v) {
+        worst_v = v;
+        worst = name;
+      }
+    }
+    if (!worst.empty())
+      r.page.para(fmt::format("Its score under each condition (against the bare tank under the same): {}. It helps least "
+                              "under {} ({}{}).",
+                              fmt::join(parts, ", "), worst, num(worst_v),
+                              worst_v > 1 ? ", where it loads the tank more than no baffle" : ""));
+  }
   // Pictures are named after the budget's scene file, whose name the trade-off already made safe.
   const fs::path scene = r.dir / b.value("scene", "");
   const std::string safe = scene.stem().string();
