@@ -122,6 +122,8 @@ void envelope_page(Report& r) {
                  ncell(d["weighted"]),
                  ncell(d["worst"]),
                  {d["worst_condition"].is_string() ? d["worst_condition"].get<std::string>() : "–", ""},
+                 ncell(d.value("design_value", json(nullptr))),
+                 {d.value("design_value_at", json(nullptr)).is_string() ? d["design_value_at"].get<std::string>() : "–", ""},
                  {d["above_bare"].get<bool>() ? "yes" : "no", ""}};
     row.highlight = k == 0 && d["score"].is_number();
     rows.push_back(row);
@@ -131,9 +133,14 @@ void envelope_page(Report& r) {
                                          {"weighted mean score", "weighted"},
                                          {"worst condition's score", "worst"},
                                          {"where it helps least", "worst_condition"},
+                                         {"design value: the largest single load ratio", "design_value"},
+                                         {"of", "design_value_at"},
                                          {"above the bare tank anywhere", "above_bare"}},
                rows, "ranking");
-  r.page.glossary({{"above the bare tank anywhere",
+  r.page.glossary({{"design value",
+                    "the largest ratio of any one load, design over bare tank, over every condition; for an irregular "
+                    "condition the loads are the extreme-value design loads (GPD most probable maxima, docs/extremes.md)"},
+                   {"above the bare tank anywhere",
                     "some condition's score, or one of its load ratios, is above 1: the design loads that wall or "
                     "probe more than no baffle at all"},
                    {"–", "not scored: a run is missing or went unstable (hover a heat-map cell for why)"}});

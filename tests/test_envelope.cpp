@@ -355,3 +355,42 @@ TEST_CASE("envelope: the linear screen runs the conditions that excite mode 1 an
   CHECK_THAT(log, Contains("fin@mid: would run"));
   CHECK(log.find("fin@far") == std::string::npos);
 }
+
+TEST_CASE("envelope: irregular runs are measured by their design loads, and 'design' ranks by the largest ratio",
+          "[envelope]") {
+  TempDir dir;
+  std::string text = kStudy;
+  text.replace(text.find("  - {name: as_is}"), 17, "  - {name: sea, motion: {type: irregular}}");
+  text += "envelope: {bare: bare, terms: {P1: 1, right: 1}, combine: design}\n";
+  // Only the structure is read here: the irregular condition's scene is not resolved.
+  const studies::Study st = studies::load_study(dir.write("env.yaml", text));
+  const auto spec = studies::read_envelope(st);
+  REQUIRE(spec);
+  const fs::path out = dir / "out";
+  fake_run(out, "bare@low", 100, 10);
+  fake_run(out, "bare@mid", 100, 10);
+  fake_run(out, "fin@low", 50, 5);     // 0.5, 0.5
+  fake_run(out, "fin@mid", 60, 9);     // 0.6, 0.9: the largest single ratio of the regular ones
+  // The irregular pair: mean peaks that would say 0.1, MPMs that say 0.7 and 0.95.
+  auto irregular = [&](const std::string& name, double p1_mpm, double right_mpm) {
+    fake_run(out, name, name.rfind("fin", 0) == 0 ? 10 : 100, name.rfind("fin", 0) == 0 ? 1 : 10);
+    auto j = nlohmann::json::parse(std::ifstream(out / name / "summary.json"));
+    j["extremes"]["columns"]["P1"]["gpd"]["mpm"]["value"] = p1_mpm;
+    j["extremes"]["columns"]["right"]["gpd"]["mpm"]["value"] = right_mpm;
+    std::ofstream(out / name / "summary.json") << j.dump();
+  };
+  irregular("bare@sea", 1000, 200);
+  irregular("fin@sea", 700, 190);
+  const studies::EnvelopeTable t = studies::envelope_table(st, *spec, out);
+  const auto& d = t.designs[0];
+  REQUIRE(d.cells[2].score);
+  CHECK(d.cells[2].extreme);
+  CHECK_FALSE(d.cells[1].extreme);
+  CHECK(*d.cells[2].score == Approx((0.7 + 0.95) / 2));
+  REQUIRE(d.design_value);
+  CHECK(*d.design_value == Approx(0.95));
+  CHECK(d.design_value_at == "sea/right");
+  const auto j = studies::envelope_json(t);
+  CHECK(j["designs"][0]["score"].get<double>() == Approx(0.95));
+  CHECK(j["designs"][0]["cells"][2]["measure"] == "gpd_mpm");
+}

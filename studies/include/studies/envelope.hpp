@@ -17,7 +17,13 @@
 //   envelope:
 //     bare: case06                     the case without baffles
 //     terms: {P1: 1, right: 1, left: 1, bottom: 1}
-//     combine: weighted                weighted | worst (which one ranks)
+//     combine: weighted                weighted | worst | design (which one ranks)
+//
+// A run with an irregular motion is measured by its extreme-value design
+// load instead of its mean impact peak: the GPD most probable maximum of
+// each term (docs/extremes.md; its realisations' MPMs averaged). `design`
+// ranks by the design value: the largest ratio of any term's load, design
+// over bare tank, over every condition.
 //     peaks: filtered                  filtered | raw (docs/peaks.md)
 //     screen: {below: 0.2, damping: 0.05}   optional: skip conditions the linear theory says excite little
 namespace studies {
@@ -67,6 +73,7 @@ struct EnvelopeCell {
   std::optional<double> score;                        // none: a run missing or unstable
   std::vector<std::pair<std::string, double>> ratios;  // term -> design / bare
   int samples = 0;                                     // runs (replicas) behind the design's value
+  bool extreme = false;                                // the ratios are of extreme-value design loads (irregular runs)
   std::string missing;                                 // why there is no score
 };
 
@@ -75,6 +82,8 @@ struct EnvelopeDesign {
   std::vector<EnvelopeCell> cells;           // one per condition, in the study's order
   std::optional<double> weighted, worst;     // over the conditions; none unless every cell has a score
   std::string worst_condition;               // where it helps least
+  std::optional<double> design_value;        // the largest single-term ratio over the conditions
+  std::string design_value_at;               // "condition/term" of it
   bool above_bare = false;                   // some condition scores above 1, or a term ratio above 1
 };
 

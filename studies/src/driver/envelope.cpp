@@ -24,9 +24,11 @@ geometry::YamlReader reader_of(const Study& st) {
 
 bool is_load(const std::string& q) { return q == "left" || q == "right" || q == "bottom" || q == "top"; }
 
-// The mean impact peak of one quantity in a finished run's summary; none
-// when the run is missing, unfinished or unstable (why in `why`).
-std::optional<double> mean_peak(const fs::path& run, const std::string& q, const std::string& peaks, std::string& why) {
+// The load of one quantity in a finished run's summary: its mean impact
+// peak, or for an irregular run its GPD most probable maximum (`extreme`
+// set); none when the run is missing, unfinished or unstable (why in `why`).
+std::optional<double> mean_peak(const fs::path& run, const std::string& q, const std::string& peaks, std::string& why,
+                                bool& extreme) {
   const fs::path f = run / "summary.json";
   if (!fs::exists(f)) {
     why = fmt::format("{}: not run", run.filename().string());
@@ -43,6 +45,16 @@ std::optional<double> mean_peak(const fs::path& run, const std::string& q, const
   if (s.value("status", "") != "completed") {
     why = fmt::format("{}: {}", run.filename().string(), s.value("status", "unfinished"));
     return std::nullopt;
+  }
+  if (s.contains("extremes") && s["extremes"].is_object()) {
+    extreme = true;
+    const ojson& cols = s["extremes"]["columns"];
+    if (!cols.contains(q) || !cols[q].contains("gpd") || !cols[q]["gpd"].contains("mpm") ||
+        !cols[q]["gpd"]["mpm"]["value"].is_number()) {
+      why = fmt::format("{}: no extreme-value fit of '{}'", run.filename().string(), q);
+      return std::nullopt;
+    }
+    return cols[q]["gpd"]["mpm"]["value"].get<double>();
   }
   const char* group = is_load(q) ? "loads" : "probes";
   if (!s.contains(group) || !s[group].contains(q)) {
@@ -76,11 +88,11 @@ std::vector<fs::path> runs_of(const fs::path& dir, const std::string& name) {
 // Mean over the runs of a case (the score of replica means, as the optimizer
 // scores an ensemble); none if any run lacks it.
 std::optional<double> case_mean(const fs::path& dir, const std::string& name, const std::string& q,
-                                const std::string& peaks, int& samples, std::string& why) {
+                                const std::string& peaks, int& samples, std::string& why, bool& extreme) {
   const auto runs = runs_of(dir, name);
   double sum = 0;
   for (const auto& r : runs) {
-    const auto v = mean_peak(r, q, peaks, why);
+    const auto v = mean_peak(r, q, peaks, why, extreme);
     if (!v) return std::nullopt;
     sum += *v;
   }
@@ -148,7 +160,7 @@ std::optional<EnvelopeSpec> read_envelope(const Study& st) {
   spec.bare = rd.name(m.required("bare"), "envelope.bare");
   if (std::find(st.designs.begin(), st.designs.end(), spec.bare) == st.designs.end())
     rd.fail(fmt::format("envelope.bare = '{}': no such case (cases: {})", spec.bare, fmt::join(st.designs, ", ")));
-  if (m.has("combine")) spec.combine = rd.word(m.get("combine"), "envelope.combine", {"weighted", "worst"});
+  if (m.has("combine")) spec.combine = rd.word(m.get("combine"), "envelope.combine", {"weighted", "worst", "design"});
   if (m.has("peaks")) spec.peaks = rd.word(m.get("peaks"), "envelope.peaks", {"filtered", "raw"});
   const YAML::Node terms = m.required("terms");
   if (!terms.IsMap() || terms.size() == 0)
@@ -262,9 +274,9 @@ EnvelopeTable envelope_table(const Study& st, const EnvelopeSpec& spec, const fs
       }
       for (const auto& [q, w] : spec.terms) {
         int nd = 0, nb = 0;
-        const auto vd = case_mean(dir, dn, q, spec.peaks, nd, cell.missing);
+        const auto vd = case_mean(dir, dn, q, spec.peaks, nd, cell.missing, cell.extreme);
         if (!vd) break;
-        const auto vb = case_mean(dir, bn, q, spec.peaks, nb, cell.missing);
+        const auto vb = case_mean(dir, bn, q, spec.peaks, nb, cell.missing, cell.extreme);
         if (!vb) break;
         if (!(*vb > 0)) {
           cell.missing = fmt::format("{}: the bare tank's '{}' is {}: nothing to normalise by", bn, q, num(*vb));
@@ -273,6 +285,10 @@ EnvelopeTable envelope_table(const Study& st, const EnvelopeSpec& spec, const fs
         const double ratio = *vd / *vb;
         cell.ratios.emplace_back(q, ratio);
         if (ratio > 1) d.above_bare = true;
+        if (!d.design_value || ratio > *d.design_value) {
+          d.design_value = ratio;
+          d.design_value_at = c.name + "/" + q;
+        }
         sum += w * ratio;
         cell.samples = nd;
       }
@@ -295,6 +311,9 @@ EnvelopeTable envelope_table(const Study& st, const EnvelopeSpec& spec, const fs
     if (complete && wsum > 0) {
       d.weighted = total / wsum;
       d.worst = worst;
+    } else {
+      d.design_value.reset();
+      d.design_value_at.clear();
     }
     t.designs.push_back(std::move(d));
   }
@@ -336,8 +355,11 @@ ojson envelope_json(const EnvelopeTable& t) {
     ojson dj = {{"name", d.name}};
     dj["weighted"] = d.weighted ? ojson(*d.weighted) : ojson(nullptr);
     dj["worst"] = d.worst ? ojson(*d.worst) : ojson(nullptr);
-    dj["score"] = (t.spec.combine == "worst" ? d.worst : d.weighted) ? ojson(*(t.spec.combine == "worst" ? d.worst : d.weighted))
-                                                                    : ojson(nullptr);
+    const std::optional<double>& ranked =
+        t.spec.combine == "worst" ? d.worst : t.spec.combine == "design" ? d.design_value : d.weighted;
+    dj["score"] = ranked ? ojson(*ranked) : ojson(nullptr);
+    dj["design_value"] = d.design_value ? ojson(*d.design_value) : ojson(nullptr);
+    dj["design_value_at"] = d.design_value_at.empty() ? ojson(nullptr) : ojson(d.design_value_at);
     dj["worst_condition"] = d.worst_condition.empty() ? ojson(nullptr) : ojson(d.worst_condition);
     dj["above_bare"] = d.above_bare;
     dj["cells"] = ojson::array();
@@ -347,6 +369,7 @@ ojson envelope_json(const EnvelopeTable& t) {
       cj["ratios"] = ojson::object();
       for (const auto& [q, r] : c.ratios) cj["ratios"][q] = r;
       cj["samples"] = c.samples;
+      cj["measure"] = c.extreme ? "gpd_mpm" : "mean_peak";
       if (!c.missing.empty()) cj["missing"] = c.missing;
       dj["cells"].push_back(cj);
     }
