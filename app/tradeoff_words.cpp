@@ -35,8 +35,10 @@ std::string ratio_words(const std::string& key, std::size_t excitations) {
 }
 
 std::string score_meaning(const json& front) {
+  const std::string combine = front.value("combine", "");
+  if (combine == "design") return "the design value: the largest single load ratio over every excitation";
   return front["excitations"].size() > 1
-             ? fmt::format("the {} of the excitations' scores", front.value("combine", "") == "worst" ? "worst" : "weighted mean")
+             ? fmt::format("the {} of the excitations' scores", combine == "worst" ? "worst" : "weighted mean")
              : "the weighted mean of the load ratios";
 }
 

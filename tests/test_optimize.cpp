@@ -209,6 +209,13 @@ TEST_CASE("optimize: the objective scores the bare tank 1 and combines excitatio
   CHECK(s.value == Approx((1 * 0.75 + 3 * 1.0) / 4));
   o.combine = "worst";
   CHECK(score(o, d, bare).value == Approx(1.0));
+  // The design value: the largest single load ratio over every excitation
+  // (the baffle's own load, a cost scaled by the wall's, is not a ratio).
+  o.combine = "design";
+  Parts e = d;
+  e["b/right"] = 26;  // 1.3 at b
+  CHECK(score(o, e, bare).value == Approx(1.3));
+  CHECK(score(o, bare, bare).value == Approx(1.0));
   Parts dry = bare;
   dry["a/P1"] = 0.0;
   CHECK_THROWS_WITH(score(o, d, dry), Catch::Contains("a/P1") && Catch::Contains("cannot normalise"));

@@ -9,7 +9,7 @@ namespace optimize {
 
 Score score(const ObjectiveSpec& spec, const Parts& design, const Parts& bare) {
   Score s;
-  double wsum_e = 0.0, total = 0.0, worst = -INFINITY;
+  double wsum_e = 0.0, total = 0.0, worst = -INFINITY, largest = -INFINITY;
   for (const Excitation& e : spec.excitations) {
     double wsum = 0.0, sum = 0.0;
     for (const Term& t : spec.terms) {
@@ -30,7 +30,10 @@ Score score(const ObjectiveSpec& spec, const Parts& design, const Parts& bare) {
       // A term scaled by another quantity (a baffle load, zero without
       // baffles) is a cost on top; only terms the bare tank has are in the
       // weight sum, so the bare tank scores exactly 1 whatever the weights.
-      if (t.normaliser.empty() || t.normaliser == t.quantity) wsum += t.weight;
+      if (t.normaliser.empty() || t.normaliser == t.quantity) {
+        wsum += t.weight;
+        if (t.weight > 0) largest = std::max(largest, r);
+      }
     }
     const double se = wsum > 0 ? sum / wsum : 0.0;
     s.per_excitation[e.name] = se;
@@ -38,7 +41,9 @@ Score score(const ObjectiveSpec& spec, const Parts& design, const Parts& bare) {
     wsum_e += e.weight;
     worst = std::max(worst, se);
   }
-  s.value = spec.combine == "worst" ? worst : (wsum_e > 0 ? total / wsum_e : 0.0);
+  // design: the design value, the largest single load ratio over every
+  // excitation (docs/envelope.md).
+  s.value = spec.combine == "worst" ? worst : spec.combine == "design" ? largest : (wsum_e > 0 ? total / wsum_e : 0.0);
   return s;
 }
 

@@ -65,7 +65,7 @@ void read_objective(const Reader& rd, const YAML::Node& root, const geometry::Sc
     if (!root["objective"]) rd.fail("missing 'objective' (terms: {QUANTITY: weight, ...})");
     const YAML::Node o = root["objective"];
     rd.keys(o, "objective", {"terms", "combine", "peaks"});
-    if (o["combine"]) st.objective.combine = rd.word(o["combine"], "objective.combine", {"weighted", "worst"});
+    if (o["combine"]) st.objective.combine = rd.word(o["combine"], "objective.combine", {"weighted", "worst", "design"});
     if (o["peaks"]) st.peaks = rd.word(o["peaks"], "objective.peaks", {"filtered", "raw"});
     if (!o["terms"] || !o["terms"].IsMap() || o["terms"].size() == 0)
       rd.fail("objective.terms: expected a map QUANTITY: weight (probe names, left, right, bottom, top, baffle_fx, baffle_fy)");

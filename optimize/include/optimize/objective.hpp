@@ -27,7 +27,7 @@ struct Excitation {
 struct ObjectiveSpec {
   std::vector<Term> terms;
   std::vector<Excitation> excitations;
-  std::string combine = "weighted";  // weighted | worst
+  std::string combine = "weighted";  // weighted | worst | design (the largest single load ratio over the excitations)
 };
 
 struct Score {
