@@ -391,6 +391,55 @@ void sources_section(Report& r, const json& front, const json& summary) {
   r.page.para("Tables for a spreadsheet: front.csv and designs.csv beside this page.");
 }
 
+// Over several conditions: each recommended design's score under each, beside
+// the compared designs' (list a single-condition optimum under compare.cases
+// to see it here beside the envelope's), with the condition where each helps
+// least.
+void conditions_section(Report& r, const json& front) {
+  if (front["excitations"].size() < 2) return;
+  r.page.h2("Per condition: the recommended designs beside the compared ones", "conditions");
+  std::vector<html::Column> cols = {{"design", "label"}, {"source", "source"}};
+  for (const auto& e : front["excitations"])
+    cols.push_back({fmt::format("{} (weight {})", e["name"].get<std::string>(), num(e["weight"])),
+                    "objective " + e["name"].get<std::string>()});
+  cols.push_back({"combined", "objective"});
+  cols.push_back({"helps least under", ""});
+  std::vector<html::Row> rows;
+  const auto by_n = points_by_entry(front);
+  auto row_of = [&](const json& p, const std::string& source) {
+    html::Row row;
+    row.key = fmt::format("{}", p.value("journal_n", 0));
+    row.cells = {{p.value("source", "") == "paper" ? p.value("label", "") : fmt::format("{} {}", p.value("family", ""), params_text(p["params"])), ""},
+                 {source, ""}};
+    std::string worst;
+    double wv = -INFINITY;
+    for (const auto& e : front["excitations"]) {
+      const std::string n = e["name"].get<std::string>();
+      const json v = p.contains("per_excitation") && p["per_excitation"].contains(n) ? p["per_excitation"][n] : json(nullptr);
+      row.cells.push_back(ncell(v));
+      if (v.is_number() && v.get<double>() > wv) {
+        wv = v.get<double>();
+        worst = n;
+      }
+    }
+    row.cells.push_back(ncell(p.value("objective", json(nullptr))));
+    row.cells.push_back({worst.empty() ? "-" : worst, ""});
+    return row;
+  };
+  std::set<int> shown;
+  for (const auto& b : front["budgets"]) {
+    if (!b["recommended"].is_number() || !shown.insert(b["recommended"].get<int>()).second) continue;
+    const auto it = by_n.find(b["recommended"].get<int>());
+    if (it == by_n.end()) continue;
+    html::Row row = row_of(*it->second, "recommended for " + b["label"].get<std::string>());
+    row.highlight = true;
+    rows.push_back(row);
+  }
+  for (const auto& p : front["paper"])
+    if (!p.contains("journal_n") || !shown.count(p["journal_n"].get<int>())) rows.push_back(row_of(p, "compared"));
+  r.page.table(cols, rows, "conditions");
+}
+
 // What was studied: the tank, its filling and its motion, read from the first
 // budget's scene (every budget's designs are put into the same base scene);
 // the study's name when no budget has one.
@@ -419,6 +468,7 @@ void tradeoff_page(Report& r) {
   const auto ratios = ratio_columns(front);
   front_section(r, front, ratios);
   designs_section(r, front, ratios);
+  conditions_section(r, front);
   recommended_section(r, front);
   searches_section(r, front);
   sources_section(r, front, summary);

@@ -267,6 +267,8 @@ TEST_CASE("tradeoff: several excitations are scored apart and combined, and the 
   CHECK(html.find("src=\"tradeoff.png\"") != std::string::npos);
   // Each recommended design says its score under each excitation and where it helps least.
   CHECK_THAT(html, Catch::Contains("Its score under each condition") && Catch::Contains("It helps least under"));
+  // The per-condition table: each recommended design beside the compared ones.
+  CHECK_THAT(html, Catch::Contains("id=\"conditions\"") && Catch::Contains("recommended for"));
   // Three panels (combined, res, off) stacked: the PNG's height (IHDR, big-endian at byte 20) is three panels'.
   const std::string png = slurp(dir / "out" / "report" / "tradeoff.png");
   REQUIRE(png.size() > 24);
