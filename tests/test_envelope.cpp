@@ -298,6 +298,13 @@ TEST_CASE("optimize: conditions set each run's filling and frequency; heights in
   // P3 is dry at 20 % filling at rest.
   refused({"objective.terms.P3=1"}, "objective.terms.P3: the probe at y = 0.15 m is above the still water of condition f20");
   refused({"conditions=[{name: a, motion: {omega: 2, omega_ratio: 1}}]"}, "either 'omega' or 'omega_ratio'");
+  // An irregular sea is a condition too: scored by its design loads (no period needed).
+  const optimize::OptimizationStudy sea = optimize::load_optimization_study(
+      f, {"conditions=[{name: sea, filling: 0.3, motion: {type: irregular, dof: roll, amplitude_deg: ~, omega: ~, "
+          "spectrum: {significant_amplitude: 4, peak_period: 1.87}}}, {name: f20, filling: 0.2, motion: {omega_ratio: 1.0}}]",
+          "objective.combine=design"});
+  CHECK(sea.plan.scene({}, optimize::Fidelity::search, 0).motion.type == geometry::MotionKind::irregular);
+  CHECK(sea.objective.combine == "design");
   // The same study without conditions is the base's one excitation, as before.
   const optimize::OptimizationStudy plain = optimize::load_optimization_study(f, {"conditions=~"});
   CHECK(plain.plan.excitation_names == std::vector<std::string>{"base"});

@@ -362,3 +362,31 @@ probes: [{name: P1, x: 1.17, y: 0.0}]
   CHECK(b.record->parts == a.record->parts);
   CHECK(ev.objective_of(*b.record) == ev.objective_of(*a.record));
 }
+
+TEST_CASE("optimize: an irregular condition is scored by its runs' extreme-value design loads", "[optimize][envelope]") {
+  ScenePlan plan = pulse_plan("time: {end: 60.0, dt: 5.0e-5}");
+  plan.excitation_names = {"sea"};
+  plan.excitation_motion = {YAML::Load(
+      "{type: irregular, dof: roll, spectrum: {significant_amplitude: 4, peak_period: 1.87}, amplitude_deg: ~, omega: ~}")};
+  // The stand-in run: its GPD MPM of each column is 10 x the baffle height's complement.
+  auto fake = [&](const geometry::Scene& s, const studies::RunOptions&) {
+    studies::RunResult r;
+    const double hb = s.baffles.empty() ? 0.0 : s.baffles[0].plates[0].y1;
+    for (const char* c : {"P1", "left", "right", "bottom"})
+      r.summary["extremes"]["columns"][c]["gpd"]["mpm"]["value"] = 10000.0 * (1.0 - hb);
+    r.summary["extremes"]["columns"]["top"]["max_observed"] = 3.0;  // no fit: its largest stands in
+    r.wall_seconds = 1.0;
+    return r;
+  };
+  SphEvaluator sph(plan, true, {}, "none", fake);
+  Context ctx = tank();
+  ctx.dx = 0.008;
+  const Layout a = layout(vertical_space(), {0.5, 0.6}, ctx);
+  const Outcome o = sph.evaluate(a, Fidelity::search);
+  REQUIRE(o.status == Status::ok);
+  CHECK(o.parts.at("sea/P1") == Approx(10000.0 * (1 - 0.09)));
+  CHECK(o.parts.at("sea/right") == Approx(10000.0 * (1 - 0.09)));
+  CHECK(o.parts.at("sea/top") == 3.0);
+  CHECK(o.parts.at("sea/baffle_fx") == 0.0);
+  CHECK(std::any_of(o.notes.begin(), o.notes.end(), [](const std::string& n) { return n.find("sea/top: no extreme-value fit") != std::string::npos; }));
+}

@@ -64,6 +64,26 @@ double phase_snapshot_time(const geometry::Scene& scene) {
 Parts measure_run(const studies::RunResult& r, const geometry::Scene& scene, const std::string& exc, bool filtered,
                   std::vector<std::string>& notes) {
   Parts parts;
+  // An irregular sea has no period to count peaks by: each probe and wall
+  // load is its extreme-value design load, the GPD most probable maximum of
+  // its impact events (docs/extremes.md, summary.json's extremes), and the
+  // baffle's own loads are not measured.
+  if (scene.motion.type == geometry::MotionKind::irregular) {
+    const nlohmann::json cols = r.summary.contains("extremes") ? r.summary["extremes"].value("columns", nlohmann::json::object())
+                                                               : nlohmann::json::object();
+    auto design_load = [&](const std::string& name) {
+      const nlohmann::json c = cols.value(name, nlohmann::json::object());
+      const nlohmann::json mpm = c.contains("gpd") ? c["gpd"].value("mpm", nlohmann::json::object()) : nlohmann::json::object();
+      if (mpm.contains("value") && mpm["value"].is_number()) return mpm["value"].get<double>();
+      const double largest = c.contains("max_observed") && c["max_observed"].is_number() ? c["max_observed"].get<double>() : 0.0;
+      notes.push_back(fmt::format("{}/{}: no extreme-value fit; its largest value ({:.4g}) stands in", exc, name, largest));
+      return largest;
+    };
+    for (const auto& p : scene.probes) parts[exc + "/" + p.name] = design_load(p.name);
+    for (const char* w : {"left", "right", "bottom", "top"}) parts[exc + "/" + w] = design_load(w);
+    for (const char* comp : {"fx", "fy"}) parts[exc + "/baffle_" + comp] = 0.0;
+    return parts;
+  }
   const double T = studies::excitation_period(scene);
   const studies::PeakSettings ps = studies::peak_settings(scene);
   auto take = [&](const std::string& name, const studies::PeakSummary* summary) {

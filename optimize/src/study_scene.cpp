@@ -115,9 +115,9 @@ geometry::Scene check_bare_tank(const Reader& rd, OptimizationStudy& st) {
         rd.fail(fmt::format("the base scene at the {} dx ({}), excitation {}: {}", to_string(f),
                             f == Fidelity::search ? plan.search_dx : plan.fine_dx, plan.excitation_names[e], err.what()));
       }
-      if (studies::excitation_period(s) <= 0)
+      if (studies::excitation_period(s) <= 0 && s.motion.type != geometry::MotionKind::irregular)
         rd.fail(fmt::format("excitation {}: motion type '{}' has no period; impact peaks are counted per excitation "
-                            "period (roll or sway with omega > 0)",
+                            "period (roll or sway with omega > 0), or scored by its extreme-value design loads (irregular)",
                             plan.excitation_names[e], geometry::to_string(s.motion.type)));
       if (!s.fluid.depth) rd.fail("base: fluid.depth is needed (design heights are fractions of the filling depth)");
       if (f == Fidelity::search && e == 0) {

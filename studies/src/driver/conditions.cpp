@@ -22,6 +22,9 @@ double doc_number(const geometry::YamlReader& rd, const YAML::Node& doc, const c
   return rd.number(doc[a][b], fmt::format("{}.{}", a, b));
 }
 
+// A key with a value (~ removes a key when merged, so it is not a value).
+bool given(const YAML::Node& n) { return n && !n.IsNull(); }
+
 }  // namespace
 
 double first_natural_frequency(double length, double depth, double g) {
@@ -97,7 +100,7 @@ ResolvedCondition resolve_condition(const geometry::YamlReader& rd, const Condit
     const std::string key = c.where + ".motion.omega_ratio";
     const double ratio = rd.number(motion["omega_ratio"], key);
     rd.positive(key, ratio);
-    if (motion["omega"]) rd.fail(fmt::format("{}: give either 'omega' or 'omega_ratio', not both", c.where + ".motion"));
+    if (given(motion["omega"])) rd.fail(fmt::format("{}: give either 'omega' or 'omega_ratio', not both", c.where + ".motion"));
     if (r.motion_type != "roll" && r.motion_type != "sway")
       rd.fail(fmt::format("{} = {}: a ratio to omega_1 needs a regular roll or sway (motion.type is '{}')", key,
                           geometry::shown(ratio), r.motion_type));
@@ -106,7 +109,8 @@ ResolvedCondition resolve_condition(const geometry::YamlReader& rd, const Condit
     motion.remove("omega_ratio");
     motion["omega"] = fmt::format("{}", r.omega);
   } else if (motion["omega"]) {
-    r.omega = rd.number(motion["omega"], c.where + ".motion.omega");
+    // ~ removes the base's omega (an irregular sea has none).
+    r.omega = given(motion["omega"]) ? rd.number(motion["omega"], c.where + ".motion.omega") : 0.0;
   } else if (base_motion && base_motion.IsMap() && base_motion["omega"] &&
              (r.motion_type == "roll" || r.motion_type == "sway")) {
     r.omega = rd.number(base_motion["omega"], "motion.omega");
