@@ -305,6 +305,14 @@ TEST_CASE("optimize: conditions set each run's filling and frequency; heights in
           "objective.combine=design"});
   CHECK(sea.plan.scene({}, optimize::Fidelity::search, 0).motion.type == geometry::MotionKind::irregular);
   CHECK(sea.objective.combine == "design");
+  // The linear screen drops the 20 % condition: its linear wall force is 0.8 of the 30 % one's.
+  const optimize::OptimizationStudy screened = optimize::load_optimization_study(f, {"screen={below: 0.9}"});
+  CHECK(screened.plan.excitation_names == std::vector<std::string>{"f30"});
+  REQUIRE(screened.objective.excitations.size() == 1);
+  CHECK(screened.objective.excitations[0].name == "f30");
+  CHECK_THAT(screened.screen_note, Contains("screen: 1 of 2 condition(s) run") && Contains("f20 (0.8)"));
+  CHECK(optimize::load_optimization_study(f, {"screen={below: 0.5}"}).plan.excitation_names.size() == 2);
+  refused({"screen={below: 1.5}"}, "screen.below = 1.5: must be in [0, 1)");
   // The same study without conditions is the base's one excitation, as before.
   const optimize::OptimizationStudy plain = optimize::load_optimization_study(f, {"conditions=~"});
   CHECK(plain.plan.excitation_names == std::vector<std::string>{"base"});

@@ -104,6 +104,7 @@ void log_start(const OptimizationStudy& st, const Journal& journal, bool other_v
                      st.description.empty() ? "-" : st.description, st.spaces.size(), st.optimizer.algorithm,
                      st.optimizer.max_evals, st.plan.search_dx,
                      st.rerun_best > 0 ? fmt::format(", best {} re-run at dx {}", st.rerun_best, st.plan.fine_dx) : ""));
+  if (!st.screen_note.empty()) tr.log(st.screen_note);
   for (std::size_t i = 0; i < st.spaces.size(); ++i) {
     const auto cs = constraints(layout(st.spaces[i], start_point(st.spaces[i], 0, st.optimizer.seed, st.context, st.constraints),
                                        st.context),

@@ -52,7 +52,8 @@ YAML::Node load_root(const Reader& rd, const fs::path& file, const std::vector<s
   if (!root.IsMap()) rd.fail("expected a map with the keys of an optimization study (docs/optimize.md)");
   rd.keys(root, "", {"optimization", "description", "base", "resolution", "time", "fine_time", "search_scene",
                      "fine_scene", "excitations", "conditions",
-                     "objective", "design", "constraints", "optimizer", "penalty", "compare", "output", "tradeoff"});
+                     "objective", "design", "constraints", "optimizer", "penalty", "compare", "output", "tradeoff",
+                     "screen"});
   return root;
 }
 
@@ -84,6 +85,7 @@ OptimizationStudy load_optimization_study(const fs::path& file, const std::vecto
   read_resolution(rd, root, st);
   read_levels(rd, root, st.plan);
   read_excitations(rd, root, st);
+  screen_conditions(rd, root, st);
   const geometry::Scene bare = check_bare_tank(rd, st);
   read_objective(rd, root, bare, st);
   read_design(rd, root, st);

@@ -1,6 +1,8 @@
 // The study's excitations and its objective.
+#include <cmath>
 #include <fmt/format.h>
 #include "studies/conditions.hpp"
+#include "studies/envelope.hpp"
 #include "study_reader.hpp"
 
 namespace optimize::detail {
@@ -37,6 +39,52 @@ void read_excitations(const Reader& rd, const YAML::Node& root, OptimizationStud
     plan.excitation_depth.push_back(r.depth);
     st.objective.excitations.push_back({c.name, c.weight});
   }
+}
+
+void screen_conditions(const Reader& rd, const YAML::Node& root, OptimizationStudy& st) {
+  if (!root["screen"]) return;
+  const YAML::Node sc = root["screen"];
+  rd.keys(sc, "screen", {"below", "damping"});
+  if (!sc["below"]) rd.fail("screen: missing 'below' (a fraction of the largest linear wall force)");
+  const double below = rd.number(sc["below"], "screen.below");
+  if (!(below >= 0 && below < 1)) rd.fail(fmt::format("screen.below = {}: must be in [0, 1)", geometry::shown(below)));
+  const double damping = sc["damping"] ? rd.number(sc["damping"], "screen.damping") : 0.05;
+  if (!(damping > 0 && damping < 1)) rd.fail(fmt::format("screen.damping = {}: must be in (0, 1)", geometry::shown(damping)));
+  ScenePlan& plan = st.plan;
+  std::vector<double> force(plan.excitation_names.size(), NAN);
+  double largest = 0;
+  for (std::size_t e = 0; e < force.size(); ++e) {
+    try {
+      force[e] = studies::linear_look(plan.scene({}, Fidelity::search, e), damping).wall_force;
+    } catch (const geometry::SceneError& err) {
+      rd.fail(fmt::format("screen: condition {}: {}", plan.excitation_names[e], err.what()));
+    }
+    if (std::isfinite(force[e])) largest = std::max(largest, force[e]);
+  }
+  std::vector<std::string> dropped;
+  ScenePlan kept = plan;
+  kept.excitation_names.clear();
+  kept.excitation_motion.clear();
+  kept.excitation_fluid.clear();
+  kept.excitation_depth.clear();
+  std::vector<Excitation> kept_ex;
+  for (std::size_t e = 0; e < force.size(); ++e) {
+    const double fraction = std::isfinite(force[e]) && largest > 0 ? force[e] / largest : 1.0;
+    if (fraction < below) {
+      dropped.push_back(fmt::format("{} ({:.2g})", plan.excitation_names[e], fraction));
+      continue;
+    }
+    kept.excitation_names.push_back(plan.excitation_names[e]);
+    kept.excitation_motion.push_back(plan.excitation_motion[e]);
+    kept.excitation_fluid.push_back(plan.excitation_fluid[e]);
+    kept.excitation_depth.push_back(plan.excitation_depth[e]);
+    kept_ex.push_back(st.objective.excitations[e]);
+  }
+  plan = std::move(kept);
+  st.objective.excitations = std::move(kept_ex);
+  st.screen_note = fmt::format("screen: {} of {} condition(s) run; below {} of the largest linear wall force: {}",
+                               plan.excitation_names.size(), force.size(), geometry::shown(below),
+                               dropped.empty() ? std::string("none") : fmt::format("{}", fmt::join(dropped, ", ")));
 }
 
 void check_fillings(const Reader& rd, const OptimizationStudy& st) {

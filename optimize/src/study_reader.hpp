@@ -61,6 +61,9 @@ void read_excitations(const Reader& rd, const YAML::Node& root, OptimizationStud
 // the tank: no design space in fractions of D, no compared case whose height
 // is left to the depth (docs/envelope.md).
 void check_fillings(const Reader& rd, const OptimizationStudy& st);
+// The linear screen (`screen:`): drops the conditions whose linear wall force
+// is below a fraction of the largest, before anything runs.
+void screen_conditions(const Reader& rd, const YAML::Node& root, OptimizationStudy& st);
 void read_objective(const Reader& rd, const YAML::Node& root, const geometry::Scene& bare, OptimizationStudy& st);
 
 void read_design(const Reader& rd, const YAML::Node& root, OptimizationStudy& st);

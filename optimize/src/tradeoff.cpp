@@ -324,6 +324,7 @@ void log_tradeoff_start(const OptimizationStudy& st, const Journal& journal, con
                      st.description.empty() ? "-" : st.description, st.spaces.size(), budgets.size(),
                      st.optimizer.algorithm, st.optimizer.max_evals, st.plan.search_dx,
                      st.tradeoff->fine == "none" ? "" : fmt::format(", {} re-run at dx {}", st.tradeoff->fine, st.plan.fine_dx)));
+  if (!st.screen_note.empty()) tr.log(st.screen_note);
 }
 
 // One budget's search: the spaces with a feasible point under it, each

@@ -94,6 +94,10 @@ struct OptimizationStudy {
   std::string keep_runs = "fine";  // none | fine | all: which runs write their folders under DIR/runs
   YAML::Node run_output;           // the base scene's output keys (best.yaml keeps its snapshots)
   std::optional<TradeoffSpec> tradeoff;   // a trade-off study; constraints.material_area is then its largest budget
+  // `screen: {below, damping}` (docs/envelope.md): the conditions the linear
+  // theory's wall force put below `below` x the largest were dropped before
+  // the search; what it said, one line (empty without a screen).
+  std::string screen_note;
 };
 
 // Read, override (--set key.path=value, as for scenes) and check a study,
