@@ -302,7 +302,7 @@ int draw_layout(const DrawArgs& a) {
   // with every condition's still-water level on it.
   const auto fillings = condition_fillings(a.scene, a.case_name);
   std::string name = a.case_name;
-  if (!fillings.empty() && studies::is_study_file(a.scene)) name = studies::cases_of(studies::load_study(a.scene), a.case_name)[0];
+  if (studies::is_study_file(a.scene)) name = studies::cases_of(studies::load_study(a.scene), a.case_name)[0];
   const geometry::Scene sc = load_scene_or_case(a.scene, name, a.overrides);
   const geometry::Material m = draw_layout_png(sc, a.out, a.width, a.particles, fillings);
   std::printf("%s: %s (%zu baffles, plates %.5f m^2/m, %.4g m)\n", sc.name.c_str(), a.out.c_str(), sc.baffles.size(),

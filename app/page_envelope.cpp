@@ -46,10 +46,16 @@ std::string column_of(const json& c) {
 Grid grid_of(const json& conditions) {
   Grid g;
   std::set<double> fill;
+  // Two conditions of one filling at the same ratio (another amplitude, say)
+  // would share a cell: then every column is a condition's name.
+  std::set<std::pair<double, std::string>> seen;
+  bool by_name = false;
+  for (const auto& c : conditions)
+    if (!seen.insert({std::round(c["filling"].get<double>() * 1e6) / 1e6, column_of(c)}).second) by_name = true;
   for (std::size_t i = 0; i < conditions.size(); ++i) {
     const double f = std::round(conditions[i]["filling"].get<double>() * 1e6) / 1e6;
     fill.insert(f);
-    const std::string col = column_of(conditions[i]);
+    const std::string col = by_name ? conditions[i]["name"].get<std::string>() : column_of(conditions[i]);
     if (std::find(g.columns.begin(), g.columns.end(), col) == g.columns.end()) g.columns.push_back(col);
     g.at[{f, col}] = i;
   }

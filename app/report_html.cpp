@@ -196,8 +196,9 @@ HtmlReport write_html_report(const fs::path& dir, bool plots) {
   else if (fs::exists(dir / "journal.jsonl") && fs::exists(dir / "summary.json")) kind = "optimization";
   else if (fs::exists(dir / "summary.json") && fs::exists(dir / "probes.csv")) kind = "run";
   else if (fs::exists(dir / "summary.csv")) kind = "study";
-  if ((kind.empty() || kind == "run" || kind == "study") && is_irregular_folder(dir)) kind = "irregular";
+  // An envelope study may hold irregular runs: its envelope page comes first.
   if (kind == "study" && is_envelope_folder(dir)) kind = "envelope";
+  if ((kind.empty() || kind == "run" || kind == "study") && is_irregular_folder(dir)) kind = "irregular";
   if (kind.empty())
     throw std::runtime_error(fmt::format("report: {}: neither a run, a study, an optimization nor a trade-off folder "
                                          "(no front.json, journal.jsonl, summary.json or summary.csv)",

@@ -63,12 +63,21 @@ int cmd_study(const StudyArgs& a) {
       if (!c.kept) dropped.push_back(fmt::format("{} ({:.2g})", c.condition, c.fraction));
     const std::vector<std::string> names = a.cases.empty() ? st.designs : a.cases;
     for (const auto& n : names)
-      for (const auto& c : studies::cases_of(st, n))
-        if (envelope->kept(c.substr(c.find('@') + 1))) wanted.push_back(c);
-    opt.cases = wanted;
-    std::printf("screen: %zu of %zu condition(s) run; below %.3g of the largest linear run-up: %s\n",
+      for (const auto& c : studies::cases_of(st, n)) {
+        const auto it = std::find(st.case_names.begin(), st.case_names.end(), c);
+        // An unknown name stays, so that the runner names the choices.
+        if (it == st.case_names.end() ||
+            envelope->kept(st.conditions[st.condition_of[static_cast<std::size_t>(it - st.case_names.begin())]].name))
+          wanted.push_back(c);
+      }
+    std::printf("screen: %zu of %zu condition(s) run; below %.3g of the largest linear wall force: %s\n",
                 envelope->screen.size() - dropped.size(), envelope->screen.size(), envelope->screen_below,
                 dropped.empty() ? "none" : fmt::format("{}", fmt::join(dropped, ", ")).c_str());
+    if (wanted.empty()) {
+      std::printf("screen: every selected case is screened out; nothing to run\n");
+      return 0;
+    }
+    opt.cases = wanted;
   }
   opt.overrides = with_replicas(a.overrides, a.replicas);
   opt.parallel_cases = a.parallel_cases;

@@ -409,3 +409,19 @@ TEST_CASE("envelope: irregular runs are measured by their design loads, and 'des
   CHECK(j["designs"][0]["score"].get<double>() == Approx(0.95));
   CHECK(j["designs"][0]["cells"][2]["measure"] == "gpd_mpm");
 }
+
+TEST_CASE("study: a condition's ~ removes a base key even under a case with its own motion", "[envelope]") {
+  TempDir dir;
+  std::string text = kStudy;
+  text.replace(text.find("fin: {baffles"), 13, "fin: {motion: {amplitude_deg: 4}, baffles");
+  text.replace(text.find("  - {name: as_is}"), 17,
+               "  - {name: sea, motion: {type: irregular, dof: roll, amplitude_deg: ~, omega: ~, "
+               "spectrum: {significant_amplitude: 4, peak_period: 1.87}}}");
+  const studies::Study st = studies::load_study(dir.write("env.yaml", text));
+  for (const char* c : {"bare@sea", "fin@sea"}) {
+    INFO(c);
+    const geometry::Scene s = studies::load_study_case(st, c);
+    CHECK(s.motion.type == geometry::MotionKind::irregular);
+  }
+  CHECK(studies::load_study_case(st, "fin@low").motion.amplitude_deg == 4);
+}

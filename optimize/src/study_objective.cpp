@@ -130,10 +130,13 @@ void read_objective(const Reader& rd, const YAML::Node& root, const geometry::Sc
       rd.positive(w, key, true);
       // A probe above the still water of some condition may see no impact in
       // the bare tank, which then cannot normalise it.
+      // Only conditions that set their own filling are checked, so a study
+      // of before reads as it did.
       for (const auto& p : bare.probes)
         if (p.name == q && p.y > 0)
           for (std::size_t e = 0; e < st.plan.excitation_depth.size(); ++e)
-            if (st.plan.excitation_depth[e] > 0 && p.y > st.plan.excitation_depth[e])
+            if (e < st.plan.excitation_fluid.size() && st.plan.excitation_fluid[e].size() > 0 &&
+                st.plan.excitation_depth[e] > 0 && p.y > st.plan.excitation_depth[e])
               rd.fail(fmt::format("{}: the probe at y = {} m is above the still water of condition {} (depth {} m), so "
                                   "the bare tank may not load it; use a wall load or a lower probe",
                                   key, geometry::shown(p.y), st.plan.excitation_names[e],

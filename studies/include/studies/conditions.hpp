@@ -35,8 +35,8 @@ struct Condition {
 
 // A list of conditions at `key` (a non-empty sequence; names plain and
 // unique, weights positive, filling in (0, 1), depth positive). `allowed`
-// names the keys a condition may have, so a list that cannot vary the filling
-// (a trade-off's former `excitations`) refuses `filling` in one line.
+// names the keys a condition may have (an unknown one is refused in one
+// line); `excitations` lists take the same keys as `conditions`.
 std::vector<Condition> read_conditions(const geometry::YamlReader& rd, const YAML::Node& list, const std::string& key,
                                        std::initializer_list<const char*> allowed = {"name", "weight", "filling", "depth",
                                                                                      "motion"});

@@ -102,6 +102,14 @@ std::optional<double> case_mean(const fs::path& dir, const std::string& name, co
 
 std::string num(double v) { return fmt::format("{:.6g}", v); }
 
+// A CSV text cell, quoted when it must be (RFC 4180: quotes doubled).
+std::string text_cell(const std::string& s) {
+  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
+  std::string q = "\"";
+  for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return q + "\"";
+}
+
 }  // namespace
 
 LinearLook linear_look(const geometry::Scene& s, double damping) {
@@ -175,7 +183,7 @@ std::optional<EnvelopeSpec> read_envelope(const Study& st) {
     const geometry::YamlMap sc(rd, m.get("screen"), "envelope.screen", {"below", "damping"});
     spec.screen_below = rd.number(sc.required("below"), "envelope.screen.below");
     if (!(spec.screen_below >= 0 && spec.screen_below < 1))
-      rd.bad_value("envelope.screen.below", spec.screen_below, "must be a fraction of the largest run-up in [0, 1)");
+      rd.bad_value("envelope.screen.below", spec.screen_below, "must be a fraction of the largest linear wall force in [0, 1)");
     if (sc.has("damping")) spec.screen_damping = rd.number(sc.get("damping"), "envelope.screen.damping");
     if (!(spec.screen_damping > 0 && spec.screen_damping < 1))
       rd.bad_value("envelope.screen.damping", spec.screen_damping, "must be a damping ratio in (0, 1)");
@@ -284,15 +292,18 @@ EnvelopeTable envelope_table(const Study& st, const EnvelopeSpec& spec, const fs
         }
         const double ratio = *vd / *vb;
         cell.ratios.emplace_back(q, ratio);
-        if (ratio > 1) d.above_bare = true;
-        if (!d.design_value || ratio > *d.design_value) {
-          d.design_value = ratio;
-          d.design_value_at = c.name + "/" + q;
-        }
         sum += w * ratio;
         cell.samples = nd;
       }
       if (cell.missing.empty()) {
+        // Only a whole cell counts: a ratio read before a missing one does not.
+        for (const auto& [q, ratio] : cell.ratios) {
+          if (ratio > 1) d.above_bare = true;
+          if (!d.design_value || ratio > *d.design_value) {
+            d.design_value = ratio;
+            d.design_value_at = c.name + "/" + q;
+          }
+        }
         cell.score = sum / wsum_terms;
         total += c.weight * *cell.score;
         wsum += c.weight;
@@ -388,14 +399,14 @@ void write_envelope(const EnvelopeTable& t, const fs::path& dir) {
     for (std::size_t c = 0; c < d.cells.size(); ++c) {
       const auto& k = t.conditions[c];
       const auto& cell = d.cells[c];
-      csv << d.name << "," << k.name << "," << num(k.filling) << "," << num(k.depth) << "," << num(k.omega) << ","
+      csv << text_cell(d.name) << "," << text_cell(k.name) << "," << num(k.filling) << "," << num(k.depth) << "," << num(k.omega) << ","
           << (k.omega_1 > 0 && k.omega > 0 ? num(k.omega / k.omega_1) : "") << "," << num(k.weight) << ","
           << (cell.score ? fmt::format("{:.17g}", *cell.score) : "");
       for (const auto& [q, w] : t.spec.terms) {
         const auto it = std::find_if(cell.ratios.begin(), cell.ratios.end(), [&](const auto& p) { return p.first == q; });
         csv << "," << (it != cell.ratios.end() ? fmt::format("{:.17g}", it->second) : "");
       }
-      csv << "," << cell.samples << "," << (cell.missing.empty() ? "" : "\"" + cell.missing + "\"") << "\n";
+      csv << "," << cell.samples << "," << text_cell(cell.missing) << "\n";
     }
   sph::io::write_text_atomic(dir / "envelope.csv", csv.str());
 }

@@ -26,6 +26,20 @@ std::string available(const Study& st) {
                      fmt::join(st.conditions | std::views::transform([](const Condition& c) { return c.name; }), ", "));
 }
 
+// over onto base like merge_documents, but a null of over is kept (not
+// applied): the variation is merged onto the base later, where the null
+// removes the base's key (a condition's `omega: ~` under an irregular sea).
+YAML::Node overlay(const YAML::Node& base, const YAML::Node& over) {
+  if (!(base.IsDefined() && base.IsMap() && over.IsDefined() && over.IsMap())) return YAML::Clone(over);
+  YAML::Node out = YAML::Clone(base);
+  for (const auto& kv : over) {
+    const std::string key = kv.first.Scalar();
+    out[key] = out[key].IsDefined() && out[key].IsMap() && kv.second.IsMap() ? overlay(out[key], kv.second)
+                                                                             : YAML::Clone(kv.second);
+  }
+  return out;
+}
+
 // Every case under every condition, design-major: the expanded case's
 // variation is the case's with the condition's keys, resolved against the
 // case's own scene (its tank, g and motion). Refuses a baffle whose height
@@ -55,7 +69,7 @@ void expand_conditions(const geometry::YamlReader& rd, const YAML::Node& list, S
     for (std::size_t c = 0; c < st.conditions.size(); ++c) {
       ResolvedCondition r = resolve_condition(rd, st.conditions[c], doc);
       names.push_back(condition_case_name(st.designs[d], st.conditions[c].name));
-      cases.push_back(v.IsNull() ? YAML::Clone(r.keys) : merge_documents(v, r.keys));
+      cases.push_back(v.IsNull() ? YAML::Clone(r.keys) : overlay(v, r.keys));
       st.design_of.push_back(d);
       st.condition_of.push_back(c);
       st.resolved.push_back(std::move(r));
