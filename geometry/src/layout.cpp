@@ -8,6 +8,7 @@
 #include <cctype>
 #include <cmath>
 #include <set>
+#include "geometry/yaml_reader.hpp"
 #include "sph/walls.hpp"
 
 namespace geometry {
@@ -40,10 +41,6 @@ double gap(const Plate& a, const Plate& b) {
 
 bool strictly_inside(sph::Vec2 q, const Plate& p, double tol = kEps) {
   return q.x > p.x0 + tol && q.x < p.x1 - tol && q.y > p.y0 + tol && q.y < p.y1 - tol;
-}
-
-bool valid_name_char(char c) {
-  return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.';
 }
 
 // The point of a face nearest to p, and whether it is an end of the face.
@@ -92,7 +89,7 @@ void check_name(const Scene& sc, std::size_t i, std::set<std::string>& names) {
   const Baffle& b = sc.baffles[i];
   const std::string label = baffle_label(sc, i);
   if (b.name.empty()) fail(fmt::format("baffles[{}].name = '': must not be empty", i));
-  if (!std::all_of(b.name.begin(), b.name.end(), valid_name_char))
+  if (!plain_name(b.name))
     fail(fmt::format("{}.name = '{}': use letters, digits, '_', '-' or '.' only (it names loads.csv columns)",
                      label, b.name));
   if (b.name == "tank") fail(fmt::format("{}.name = 'tank': reserved for the tank walls", label));

@@ -60,6 +60,12 @@ std::string shown(const YAML::Node& node) {
 
 std::string shown(double value) { return fmt::format("{}", value); }
 
+bool plain_name(std::string_view name) {
+  return !name.empty() && std::all_of(name.begin(), name.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.';
+  });
+}
+
 YamlReader::YamlReader(std::string source, Raise raise, AllowedKeys allowed_keys)
     : source_(std::move(source)), raise_(raise), allowed_keys_(allowed_keys) {}
 

@@ -45,11 +45,7 @@ class Reader {
   geometry::YamlReader yaml_;
 };
 
-inline bool plain_name(const std::string& s) {
-  return !s.empty() && std::all_of(s.begin(), s.end(), [](char c) {
-    return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.';
-  });
-}
+using geometry::plain_name;
 
 void read_base(const Reader& rd, const YAML::Node& root, OptimizationStudy& st);
 void read_resolution(const Reader& rd, const YAML::Node& root, OptimizationStudy& st);

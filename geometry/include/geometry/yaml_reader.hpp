@@ -25,6 +25,10 @@ std::string shown(const YAML::Node& node);
 // A number as messages show it: the shortest text that reads back the same.
 std::string shown(double value);
 
+// A name that is safe as a file name and a CSV column: non-empty, letters,
+// digits, '_', '-' and '.' only (baffles, studies, conditions).
+bool plain_name(std::string_view name);
+
 class YamlReader {
  public:
   // Throws the caller's error type with the finished one-line message.

@@ -58,9 +58,6 @@ struct ResolvedCondition {
 // that is not inside the tank.
 ResolvedCondition resolve_condition(const geometry::YamlReader& rd, const Condition& c, const YAML::Node& doc);
 
-// The document with the condition's keys merged on.
-YAML::Node apply_condition(const geometry::YamlReader& rd, const Condition& c, const YAML::Node& doc);
-
 // The first linear natural frequency of the liquid, rad/s.
 double first_natural_frequency(double length, double depth, double g);
 

@@ -1,20 +1,11 @@
 #include "studies/conditions.hpp"
 
-#include <algorithm>
-#include <cctype>
 #include <cmath>
 #include <fmt/format.h>
 #include "geometry/scene.hpp"
-#include "studies/study_file.hpp"
 
 namespace studies {
 namespace {
-
-bool plain(const std::string& s) {
-  return !s.empty() && std::all_of(s.begin(), s.end(), [](char c) {
-    return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.';
-  });
-}
 
 // A number of the document at a.b, or the scene's default.
 double doc_number(const geometry::YamlReader& rd, const YAML::Node& doc, const char* a, const char* b, double dflt) {
@@ -44,7 +35,7 @@ std::vector<Condition> read_conditions(const geometry::YamlReader& rd, const YAM
     rd.check_keys(n, c.where, allowed);
     if (!n["name"]) rd.fail(c.where + ": missing 'name'");
     c.name = rd.name(n["name"], c.where + ".name");
-    if (!plain(c.name))
+    if (!geometry::plain_name(c.name))
       rd.fail(fmt::format("{}.name = '{}': use letters, digits, '_', '-' or '.'", c.where, c.name));
     for (const Condition& o : out)
       if (o.name == c.name) rd.fail(fmt::format("{}.name = '{}': listed twice", c.where, c.name));
@@ -117,10 +108,6 @@ ResolvedCondition resolve_condition(const geometry::YamlReader& rd, const Condit
   }
   if (motion.size() > 0) r.keys["motion"] = motion;
   return r;
-}
-
-YAML::Node apply_condition(const geometry::YamlReader& rd, const Condition& c, const YAML::Node& doc) {
-  return merge_documents(doc, resolve_condition(rd, c, doc).keys);
 }
 
 }  // namespace studies
