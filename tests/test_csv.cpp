@@ -109,4 +109,9 @@ TEST_CASE("csv: a quoted value holds commas and quotes, as a study summary write
   CHECK(t.numbers("dx") == std::vector<double>{0.012, 0.01});
   CHECK(t.cell(1, 2).empty());
   CHECK_THROWS_WITH(CsvTable::parse("a,b\n\"open,1\n", "x.csv"), Catch::Contains("x.csv:2") && Catch::Contains("not closed"));
+  // The writers' one quoting rule reads back as written.
+  const std::string text = "density 0.77 (particle 3, at (0.6, 0.17) m) \"here\"";
+  CHECK(sph::io::csv_text("plain") == "plain");
+  const CsvTable back = CsvTable::parse("a,b\n" + sph::io::csv_text(text) + ",1\n", "w.csv");
+  CHECK(back.cell(0, 0) == text);
 }

@@ -18,6 +18,7 @@
 #include "studies/cluster.hpp"
 #include "optimize/sph_evaluator.hpp"
 #include "optimize/study.hpp"
+#include "sph/csv.hpp"
 #include "sph/io.hpp"
 #include "studies/build_info.hpp"
 #include "studies/run.hpp"
@@ -73,12 +74,6 @@ void absolutise(YAML::Node doc, const fs::path& base_dir) {
       if (kv.second.IsMap() && kv.second["series"]) fix(kv.second["series"]);
 }
 
-std::string csv_cell(const std::string& s) {
-  if (s.find_first_of(",\"\n") == std::string::npos) return s;
-  std::string q = "\"";
-  for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return q + "\"";
-}
 
 // DIR/study.yaml: the study as run. Returns the text it replaced when that
 // differed (a resumed journal of another version of the study), else "".
@@ -373,11 +368,11 @@ std::string summary_csv(const OptimizationStudy& st, const Journal& journal, con
   const std::vector<std::string> cols = design_parts(st.objective);
   std::ostringstream csv;
   csv << "label,kind,fidelity,family,status,objective";
-  for (const auto& c : cols) csv << "," << csv_cell(c + " ratio");
+  for (const auto& c : cols) csv << "," << sph::io::csv_text(c + " ratio");
   csv << ",material_area,material_length,params,journal_n\n";
   auto row = [&](const std::string& label, const EvaluationRecord& rec) {
     const auto sc = ev.score_of(rec);
-    csv << csv_cell(label) << "," << rec.kind << "," << to_string(rec.fidelity) << "," << rec.family << ","
+    csv << sph::io::csv_text(label) << "," << rec.kind << "," << to_string(rec.fidelity) << "," << rec.family << ","
         << to_string(rec.status) << ",";
     if (sc) csv << fmt::format("{:.6g}", sc->value);
     for (const auto& c : cols) {
@@ -385,7 +380,7 @@ std::string summary_csv(const OptimizationStudy& st, const Journal& journal, con
       if (sc && sc->ratios.count(c)) csv << fmt::format("{:.6g}", sc->ratios.at(c));
     }
     csv << "," << fmt::format("{:.6g}", rec.material.area) << "," << fmt::format("{:.6g}", rec.material.length) << ","
-        << csv_cell(params_text(rec)) << "," << rec.n << "\n";
+        << sph::io::csv_text(params_text(rec)) << "," << rec.n << "\n";
   };
   const SearchOutcome& so = sg.search;
   row("bare", *sg.reference);

@@ -30,8 +30,6 @@ std::string params_text(const EvaluationRecord& rec);
 json brief(const Evaluations& ev, const EvaluationRecord& rec);
 // Relative paths of a scene document (motion file, reference series) made absolute.
 void absolutise(YAML::Node doc, const std::filesystem::path& base_dir);
-// A CSV field, quoted when it must be.
-std::string csv_cell(const std::string& s);
 // DIR/study.yaml: the study as run. Returns the text it replaced when that
 // differed (a resumed journal of another version of the study), else "".
 std::string write_study_copy(const OptimizationStudy& st, const std::filesystem::path& out);

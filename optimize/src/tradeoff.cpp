@@ -15,6 +15,7 @@
 #include "optimize/pareto.hpp"
 #include "optimize/sph_evaluator.hpp"
 #include "optimize/study.hpp"
+#include "sph/csv.hpp"
 #include "sph/io.hpp"
 
 namespace optimize {
@@ -256,13 +257,13 @@ std::string points_csv(const OptimizationStudy& st, const Evaluations& ev, const
   std::ostringstream csv;
   csv << "journal_n,source,label,family,params,material_area,material_length,objective";
   for (const auto& e : st.objective.excitations)
-    if (st.objective.excitations.size() > 1) csv << "," << csv_cell("objective " + e.name);
-  for (const auto& c : parts) csv << "," << csv_cell(c + " ratio");
+    if (st.objective.excitations.size() > 1) csv << "," << sph::io::csv_text("objective " + e.name);
+  for (const auto& c : parts) csv << "," << sph::io::csv_text(c + " ratio");
   csv << ",fine_objective,uncertainty,uncertainty_source,on_front,recommended_for,status,seconds,guarded,scene_hash\n";
   for (const Point* p : rows) {
     const EvaluationRecord& r = *p->search;
     const auto sc = ev.score_of(r);
-    csv << r.n << "," << p->source << "," << csv_cell(p->label) << "," << r.family << "," << csv_cell(params_text(r)) << ","
+    csv << r.n << "," << p->source << "," << sph::io::csv_text(p->label) << "," << r.family << "," << sph::io::csv_text(params_text(r)) << ","
         << number(r.material.area) << "," << number(r.material.length) << "," << (sc ? number(sc->value) : "");
     if (st.objective.excitations.size() > 1)
       for (const auto& e : st.objective.excitations)
@@ -271,7 +272,7 @@ std::string points_csv(const OptimizationStudy& st, const Evaluations& ev, const
     const auto [u, src] = uncertainty(ev, f, *p);
     csv << "," << (p->fine && p->fine->status == Status::ok ? number(ev.objective_of(*p->fine)) : "") << "," << number(u)
         << "," << src << "," << (p->on_front ? "yes" : "no") << ","
-        << csv_cell(fmt::format("{}", fmt::join(p->recommended_for, ";"))) << "," << to_string(r.status) << ","
+        << sph::io::csv_text(fmt::format("{}", fmt::join(p->recommended_for, ";"))) << "," << to_string(r.status) << ","
         << number(r.seconds + (p->fine ? p->fine->seconds : 0.0)) << "," << (r.guarded ? std::to_string(*r.guarded) : "")
         << "," << hashes_text(r) << "\n";
   }

@@ -78,6 +78,16 @@ bool all_numbers(const std::vector<std::string>& cells) {
 
 }  // namespace
 
+std::string csv_text(std::string_view text) {
+  if (text.find_first_of(",\"\n\r") == std::string_view::npos) return std::string(text);
+  std::string q = "\"";
+  for (char c : text) {
+    if (c == '"') q += '"';
+    q += c;
+  }
+  return q + "\"";
+}
+
 CsvTable CsvTable::read(const std::filesystem::path& file, CsvHeader header) {
   std::ifstream in(file, std::ios::binary);
   if (!in) {

@@ -16,6 +16,11 @@
 //   <file>:<line>: <column> = '<cell>': <what is wrong>
 namespace sph::io {
 
+// A text cell as the reader below reads it back: as it is, or quoted (RFC
+// 4180, quotes doubled) when it holds a comma, a quote or a line break. The
+// one quoting rule of every CSV writer (summaries, designs, envelopes).
+std::string csv_text(std::string_view text);
+
 class CsvError : public std::runtime_error {
  public:
   CsvError(const std::string& message, std::size_t line) : std::runtime_error(message), line_(line) {}

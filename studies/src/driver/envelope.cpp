@@ -7,6 +7,7 @@
 #include <sstream>
 #include <fmt/format.h>
 #include "geometry/yaml_reader.hpp"
+#include "sph/csv.hpp"
 #include "sph/io.hpp"
 #include "studies/linear_roll.hpp"
 
@@ -101,14 +102,6 @@ std::optional<double> case_mean(const fs::path& dir, const std::string& name, co
 }
 
 std::string num(double v) { return fmt::format("{:.6g}", v); }
-
-// A CSV text cell, quoted when it must be (RFC 4180: quotes doubled).
-std::string text_cell(const std::string& s) {
-  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
-  std::string q = "\"";
-  for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return q + "\"";
-}
 
 }  // namespace
 
@@ -399,14 +392,14 @@ void write_envelope(const EnvelopeTable& t, const fs::path& dir) {
     for (std::size_t c = 0; c < d.cells.size(); ++c) {
       const auto& k = t.conditions[c];
       const auto& cell = d.cells[c];
-      csv << text_cell(d.name) << "," << text_cell(k.name) << "," << num(k.filling) << "," << num(k.depth) << "," << num(k.omega) << ","
+      csv << sph::io::csv_text(d.name) << "," << sph::io::csv_text(k.name) << "," << num(k.filling) << "," << num(k.depth) << "," << num(k.omega) << ","
           << (k.omega_1 > 0 && k.omega > 0 ? num(k.omega / k.omega_1) : "") << "," << num(k.weight) << ","
           << (cell.score ? fmt::format("{:.17g}", *cell.score) : "");
       for (const auto& [q, w] : t.spec.terms) {
         const auto it = std::find_if(cell.ratios.begin(), cell.ratios.end(), [&](const auto& p) { return p.first == q; });
         csv << "," << (it != cell.ratios.end() ? fmt::format("{:.17g}", it->second) : "");
       }
-      csv << "," << cell.samples << "," << text_cell(cell.missing) << "\n";
+      csv << "," << cell.samples << "," << sph::io::csv_text(cell.missing) << "\n";
     }
   sph::io::write_text_atomic(dir / "envelope.csv", csv.str());
 }

@@ -8,6 +8,7 @@
 #include <set>
 #include <fmt/format.h>
 #include "geometry/layout.hpp"
+#include "sph/csv.hpp"
 #include "sph/io.hpp"
 #include "studies/scene_record.hpp"
 
@@ -26,14 +27,7 @@ std::string csv_cell(const ojson& v) {
   // Shortest text that reads back to the same double: two runs with equal
   // results give equal files, and nothing is lost to rounding.
   if (v.is_number_float()) return fmt::format("{}", v.get<double>());
-  std::string s = v.is_string() ? v.get<std::string>() : v.dump();
-  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
-  std::string q = "\"";
-  for (char c : s) {
-    if (c == '"') q += '"';
-    q += c;
-  }
-  return q + "\"";
+  return sph::io::csv_text(v.is_string() ? v.get<std::string>() : v.dump());
 }
 
 std::vector<std::string> columns_of(const std::vector<ojson>& rows) {
