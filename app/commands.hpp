@@ -5,6 +5,10 @@
 #include "geometry/layout.hpp"
 #include "geometry/scene.hpp"
 
+namespace studies {
+struct Study;
+}
+
 namespace slosh {
 
 struct RunArgs {
@@ -48,7 +52,7 @@ geometry::Material draw_layout_png(const geometry::Scene& scene, const std::file
                                    const std::vector<std::pair<std::string, double>>& fillings = {});
 // The still-water levels of a study design's conditions (empty for a scene,
 // a study without conditions or one that keeps the filling), in the study's order.
-std::vector<std::pair<std::string, double>> condition_fillings(const std::string& file, const std::string& design);
+std::vector<std::pair<std::string, double>> condition_fillings(const studies::Study& study, const std::string& design);
 double draw_snapshot_png(const std::filesystem::path& snapshot, const std::filesystem::path& out, int width = 1400,
                          const std::string& prange = "", const std::string& title = "");
 

@@ -300,10 +300,13 @@ namespace {
 int draw_layout(const DrawArgs& a) {
   // A design of a study with conditions is drawn at its first condition,
   // with every condition's still-water level on it.
-  const auto fillings = condition_fillings(a.scene, a.case_name);
-  std::string name = a.case_name;
-  if (studies::is_study_file(a.scene)) name = studies::cases_of(studies::load_study(a.scene), a.case_name)[0];
-  const geometry::Scene sc = load_scene_or_case(a.scene, name, a.overrides);
+  std::vector<std::pair<std::string, double>> fillings;
+  const geometry::Scene sc = [&] {
+    if (!studies::is_study_file(a.scene) || a.case_name.empty()) return load_scene_or_case(a.scene, a.case_name, a.overrides);
+    const studies::Study st = studies::load_study(a.scene);
+    fillings = condition_fillings(st, a.case_name);
+    return studies::load_study_case(st, studies::cases_of(st, a.case_name)[0], a.overrides);
+  }();
   const geometry::Material m = draw_layout_png(sc, a.out, a.width, a.particles, fillings);
   std::printf("%s: %s (%zu baffles, plates %.5f m^2/m, %.4g m)\n", sc.name.c_str(), a.out.c_str(), sc.baffles.size(),
               m.area, m.length);
@@ -433,18 +436,14 @@ void add_draw_options(CLI::App& sub, DrawArgs& a) {
 
 }  // namespace
 
-std::vector<std::pair<std::string, double>> condition_fillings(const std::string& file, const std::string& design) {
-  if (!studies::is_study_file(file)) return {};
-  const studies::Study st = studies::load_study(file);
+std::vector<std::pair<std::string, double>> condition_fillings(const studies::Study& st, const std::string& design) {
   if (st.conditions.empty() || std::find(st.designs.begin(), st.designs.end(), design) == st.designs.end()) return {};
   std::vector<std::pair<std::string, double>> out;
   for (std::size_t i = 0; i < st.case_names.size(); ++i) {
     if (st.designs[st.design_of[i]] != design) continue;
-    const double d = st.resolved[i].depth;
-    if (std::any_of(out.begin(), out.end(), [&](const auto& p) { return std::abs(p.second - d) < 1e-9; })) continue;
-    const YAML::Node doc = studies::case_document(st, st.case_names[i]);
-    const double H = doc["tank"] && doc["tank"]["height"] ? doc["tank"]["height"].as<double>() : geometry::Scene{}.tank.height;
-    out.emplace_back(fmt::format("{:.0f} % filling", 100 * d / H), d);
+    const studies::ResolvedCondition& r = st.resolved[i];
+    if (std::any_of(out.begin(), out.end(), [&](const auto& p) { return std::abs(p.second - r.depth) < 1e-9; })) continue;
+    out.emplace_back(fmt::format("{:.0f} % filling", 100 * r.filling), r.depth);
   }
   // One filling only: nothing to add to the shaded one.
   if (out.size() < 2) return {};

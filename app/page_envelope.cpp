@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <optional>
 #include <set>
 #include <fmt/format.h>
 #include "commands.hpp"
@@ -172,11 +173,16 @@ void envelope_page(Report& r) {
   r.page.raw(t + "</table></div>\n");
 
   // One heat map per design.
-  std::string study_file;
+  // The study file the folder was run from, where it can still be read: the
+  // designs' layouts with their fillings.
+  std::optional<studies::Study> study;
   if (fs::exists(r.dir / "summary.json")) {
     const json sj = read_json(r.dir / "summary.json");
-    if (sj.contains("file") && sj["file"].is_string() && fs::exists(sj["file"].get<std::string>()))
-      study_file = sj["file"].get<std::string>();
+    if (sj.contains("file") && sj["file"].is_string() && fs::exists(sj["file"].get<std::string>())) try {
+        study = studies::load_study(sj["file"].get<std::string>());
+      } catch (const std::exception& e) {
+        r.notes.push_back(fmt::format("no layouts: {}", e.what()));
+      }
   }
   r.page.h2("Load ratio over filling x excitation, per design", "heat");
   r.page.para("Green: the design lowers the loads against the bare tank under that condition; white: no change; red: "
@@ -187,14 +193,12 @@ void envelope_page(Report& r) {
     r.page.h3(fmt::format("{}: weighted {}, worst {} ({})", d["name"].get<std::string>(), num(d["weighted"]),
                           num(d["worst"]), d["worst_condition"].is_string() ? d["worst_condition"].get<std::string>() : "–"));
     r.page.raw(heat_map(d, conds, g, "heat-" + d["name"].get<std::string>()));
-    // The design as steel in the tank, every filling a line on it (from the
-    // study file the folder was run from, where it can still be read).
-    if (!study_file.empty()) {
+    // The design as steel in the tank, every filling a line on it.
+    if (study) {
       const std::string name = d["name"].get<std::string>();
       r.picture("layout_" + name + ".png", name + " with the fillings it is judged at", [&](const fs::path& out) {
-        const auto fillings = condition_fillings(study_file, name);
-        const studies::Study st = studies::load_study(study_file);
-        draw_layout_png(load_scene_or_case(study_file, studies::cases_of(st, name)[0], {}), out, 1000, false, fillings);
+        draw_layout_png(studies::load_study_case(*study, studies::cases_of(*study, name)[0]), out, 1000, false,
+                        condition_fillings(*study, name));
       });
     }
   }

@@ -45,6 +45,7 @@ std::vector<Condition> read_conditions(const geometry::YamlReader& rd, const YAM
 // frequency there.
 struct ResolvedCondition {
   double depth = 0.0;        // m
+  double filling = 0.0;      // depth over the tank height
   double omega_1 = 0.0;      // rad/s, linear theory at that depth
   double omega = 0.0;        // the motion's frequency (0: none, or irregular)
   std::string motion_type;   // the motion's type after the merge

@@ -78,6 +78,7 @@ ResolvedCondition resolve_condition(const geometry::YamlReader& rd, const Condit
   } else {
     r.depth = doc_number(rd, doc, "fluid", "depth", 0.0);
   }
+  r.filling = r.depth / H;
   if (r.depth > 0) r.omega_1 = first_natural_frequency(L, r.depth, g);
   r.keys = YAML::Node(YAML::NodeType::Map);
   if (c.changes_filling()) r.keys["fluid"]["depth"] = fmt::format("{}", r.depth);

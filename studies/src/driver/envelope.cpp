@@ -230,15 +230,13 @@ std::optional<EnvelopeSpec> read_envelope(const Study& st) {
 EnvelopeTable envelope_table(const Study& st, const EnvelopeSpec& spec, const fs::path& dir) {
   EnvelopeTable t;
   t.spec = spec;
+  // The cases are design-major: the bare case's entries are one block.
+  const std::size_t bare = static_cast<std::size_t>(std::find(st.designs.begin(), st.designs.end(), spec.bare) -
+                                                    st.designs.begin());
   for (std::size_t c = 0; c < st.conditions.size(); ++c) {
     // The resolved values of the bare case's entry (the same tank for every design).
-    std::size_t i = 0;
-    while (i < st.case_names.size() && !(st.condition_of[i] == c && st.designs[st.design_of[i]] == spec.bare)) ++i;
-    const ResolvedCondition& r = st.resolved.at(i);
-    const geometry::Scene defaults;
-    const YAML::Node doc = case_document(st, st.case_names[i]);
-    const double H = doc["tank"] && doc["tank"]["height"] ? doc["tank"]["height"].as<double>() : defaults.tank.height;
-    EnvelopeCondition ec{st.conditions[c].name, st.conditions[c].weight, r.depth, r.depth / H, r.omega, r.omega_1,
+    const ResolvedCondition& r = st.resolved.at(bare * st.conditions.size() + c);
+    EnvelopeCondition ec{st.conditions[c].name, st.conditions[c].weight, r.depth, r.filling, r.omega, r.omega_1,
                          r.motion_type, std::nullopt, std::nullopt, std::nullopt, spec.kept(st.conditions[c].name)};
     for (const auto& k : spec.screen)
       if (k.condition == ec.name && std::isfinite(k.wall_force)) {
