@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 #include "studies/cluster.hpp"
 #include "studies/ensemble.hpp"
+#include "studies/extremes_report.hpp"
 #include "studies/peaks.hpp"
 #include "studies/scene_record.hpp"
 
@@ -69,17 +70,15 @@ Parts measure_run(const studies::RunResult& r, const geometry::Scene& scene, con
   // its impact events (docs/extremes.md, summary.json's extremes), and the
   // baffle's own loads are not measured.
   if (scene.motion.type == geometry::MotionKind::irregular) {
-    using nlohmann::json;
-    const json& ex = r.summary.contains("extremes") ? r.summary["extremes"] : json();
-    const json cols = ex.is_object() && ex.contains("columns") && ex["columns"].is_object() ? ex["columns"] : json::object();
     auto design_load = [&](const std::string& name) {
-      const json c = cols.contains(name) && cols[name].is_object() ? cols[name] : json::object();
-      // A failed fit is written as null.
-      const json mpm = c.contains("gpd") && c["gpd"].is_object() && c["gpd"].contains("mpm") && c["gpd"]["mpm"].is_object()
-                           ? c["gpd"]["mpm"]
-                           : json::object();
-      if (mpm.contains("value") && mpm["value"].is_number()) return mpm["value"].get<double>();
-      const double largest = c.contains("max_observed") && c["max_observed"].is_number() ? c["max_observed"].get<double>() : 0.0;
+      if (const auto mpm = studies::gpd_mpm(r.summary, name)) return *mpm;
+      const nlohmann::json* c = nullptr;
+      if (r.summary.contains("extremes") && r.summary["extremes"].is_object() && r.summary["extremes"].contains("columns") &&
+          r.summary["extremes"]["columns"].contains(name))
+        c = &r.summary["extremes"]["columns"][name];
+      const double largest = c && c->is_object() && c->contains("max_observed") && (*c)["max_observed"].is_number()
+                                 ? (*c)["max_observed"].get<double>()
+                                 : 0.0;
       notes.push_back(fmt::format("{}/{}: no extreme-value fit; its largest value ({:.4g}) stands in", exc, name, largest));
       return largest;
     };

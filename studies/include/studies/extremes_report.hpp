@@ -9,6 +9,7 @@
 #include <optional>
 #include <string>
 #include <vector>
+#include <nlohmann/json.hpp>
 
 #include "studies/extremes.hpp"
 
@@ -38,6 +39,12 @@ struct ExtremesReport {
 // (no events), realisations of one case at different scales or thresholds'
 // settings, a column that no run has.
 ExtremesReport analyse_extremes(const std::filesystem::path& dir, const ExtremesOptions& opt);
+
+// The design load of one column of an irregular run: the GPD most probable
+// maximum its summary.json `extremes` holds; none without a fit (a failed fit
+// is written as null) or without extremes. What the envelope and the
+// optimizer score an irregular condition by (docs/envelope.md).
+std::optional<double> gpd_mpm(const nlohmann::json& summary, const std::string& column);
 
 // OUT/extremes.json, OUT/extremes.csv and, with plots, for each group and
 // column OUT/exceedance_<group>_<column>.png and stability_<group>_<column>.png,

@@ -9,6 +9,7 @@
 #include "geometry/yaml_reader.hpp"
 #include "sph/csv.hpp"
 #include "sph/io.hpp"
+#include "studies/extremes_report.hpp"
 #include "studies/linear_roll.hpp"
 
 namespace studies {
@@ -25,46 +26,62 @@ geometry::YamlReader reader_of(const Study& st) {
 
 bool is_load(const std::string& q) { return q == "left" || q == "right" || q == "bottom" || q == "top"; }
 
-// The load of one quantity in a finished run's summary: its mean impact
-// peak, or for an irregular run its GPD most probable maximum (`extreme`
-// set); none when the run is missing, unfinished or unstable (why in `why`).
-std::optional<double> mean_peak(const fs::path& run, const std::string& q, const std::string& peaks, std::string& why,
-                                bool& extreme) {
-  const fs::path f = run / "summary.json";
-  if (!fs::exists(f)) {
-    why = fmt::format("{}: not run", run.filename().string());
-    return std::nullopt;
+// The finished runs' summaries, each read once however many terms and
+// designs divide by it (the bare tank's runs serve every design).
+class Summaries {
+ public:
+  // The summary of a finished, completed run; null with `why` otherwise.
+  const nlohmann::json* get(const fs::path& run, std::string& why) {
+    auto it = cache_.find(run);
+    if (it == cache_.end()) it = cache_.emplace(run, read(run)).first;
+    if (!it->second.why.empty()) why = it->second.why;
+    return it->second.why.empty() ? &it->second.summary : nullptr;
   }
-  ojson s;
-  try {
-    std::ifstream in(f);
-    s = ojson::parse(in);
-  } catch (const std::exception& e) {
-    why = fmt::format("{}: unreadable summary.json ({})", run.filename().string(), e.what());
-    return std::nullopt;
-  }
-  if (s.value("status", "") != "completed") {
-    why = fmt::format("{}: {}", run.filename().string(), s.value("status", "unfinished"));
-    return std::nullopt;
-  }
-  if (s.contains("extremes") && s["extremes"].is_object()) {
-    extreme = true;
-    const ojson& cols = s["extremes"]["columns"];
-    if (!cols.contains(q) || !cols[q].contains("gpd") || !cols[q]["gpd"].contains("mpm") ||
-        !cols[q]["gpd"]["mpm"]["value"].is_number()) {
-      why = fmt::format("{}: no extreme-value fit of '{}'", run.filename().string(), q);
-      return std::nullopt;
+
+ private:
+  struct Entry {
+    nlohmann::json summary;
+    std::string why;
+  };
+  static Entry read(const fs::path& run) {
+    const fs::path f = run / "summary.json";
+    const std::string name = run.filename().string();
+    if (!fs::exists(f)) return {{}, fmt::format("{}: not run", name)};
+    Entry e;
+    try {
+      std::ifstream in(f);
+      e.summary = nlohmann::json::parse(in);
+    } catch (const std::exception& x) {
+      return {{}, fmt::format("{}: unreadable summary.json ({})", name, x.what())};
     }
-    return cols[q]["gpd"]["mpm"]["value"].get<double>();
+    if (e.summary.value("status", "") != "completed") e.why = fmt::format("{}: {}", name, e.summary.value("status", "unfinished"));
+    return e;
+  }
+  std::map<fs::path, Entry> cache_;
+};
+
+// The load of one quantity in a finished run: its mean impact peak, or for an
+// irregular run its GPD most probable maximum (`extreme` set); none when the
+// run is missing, unfinished or unstable, or lacks it (why in `why`).
+std::optional<double> run_load(Summaries& summaries, const fs::path& run, const std::string& q, const std::string& peaks,
+                               std::string& why, bool& extreme) {
+  const nlohmann::json* s = summaries.get(run, why);
+  if (!s) return std::nullopt;
+  const std::string name = run.filename().string();
+  if (s->contains("extremes") && (*s)["extremes"].is_object()) {
+    extreme = true;
+    const auto mpm = gpd_mpm(*s, q);
+    if (!mpm) why = fmt::format("{}: no extreme-value fit of '{}'", name, q);
+    return mpm;
   }
   const char* group = is_load(q) ? "loads" : "probes";
-  if (!s.contains(group) || !s[group].contains(q)) {
-    why = fmt::format("{}: no {} '{}'", run.filename().string(), group, q);
+  if (!s->contains(group) || !(*s)[group].contains(q)) {
+    why = fmt::format("{}: no {} '{}'", name, group, q);
     return std::nullopt;
   }
-  const ojson& e = peaks == "filtered" ? s[group][q]["filtered"] : s[group][q];
+  const nlohmann::json& e = peaks == "filtered" ? (*s)[group][q]["filtered"] : (*s)[group][q];
   if (!e.contains("mean_peak") || !e["mean_peak"].is_number()) {
-    why = fmt::format("{}: '{}' has no impact peaks", run.filename().string(), q);
+    why = fmt::format("{}: '{}' has no impact peaks", name, q);
     return std::nullopt;
   }
   return e["mean_peak"].get<double>();
@@ -88,12 +105,12 @@ std::vector<fs::path> runs_of(const fs::path& dir, const std::string& name) {
 
 // Mean over the runs of a case (the score of replica means, as the optimizer
 // scores an ensemble); none if any run lacks it.
-std::optional<double> case_mean(const fs::path& dir, const std::string& name, const std::string& q,
+std::optional<double> case_mean(Summaries& summaries, const fs::path& dir, const std::string& name, const std::string& q,
                                 const std::string& peaks, int& samples, std::string& why, bool& extreme) {
   const auto runs = runs_of(dir, name);
   double sum = 0;
   for (const auto& r : runs) {
-    const auto v = mean_peak(r, q, peaks, why, extreme);
+    const auto v = run_load(summaries, r, q, peaks, why, extreme);
     if (!v) return std::nullopt;
     sum += *v;
   }
@@ -229,6 +246,7 @@ std::optional<EnvelopeSpec> read_envelope(const Study& st) {
 
 EnvelopeTable envelope_table(const Study& st, const EnvelopeSpec& spec, const fs::path& dir) {
   EnvelopeTable t;
+  Summaries summaries;
   t.spec = spec;
   // The cases are design-major: the bare case's entries are one block.
   const std::size_t bare = static_cast<std::size_t>(std::find(st.designs.begin(), st.designs.end(), spec.bare) -
@@ -273,9 +291,9 @@ EnvelopeTable envelope_table(const Study& st, const EnvelopeSpec& spec, const fs
       }
       for (const auto& [q, w] : spec.terms) {
         int nd = 0, nb = 0;
-        const auto vd = case_mean(dir, dn, q, spec.peaks, nd, cell.missing, cell.extreme);
+        const auto vd = case_mean(summaries, dir, dn, q, spec.peaks, nd, cell.missing, cell.extreme);
         if (!vd) break;
-        const auto vb = case_mean(dir, bn, q, spec.peaks, nb, cell.missing, cell.extreme);
+        const auto vb = case_mean(summaries, dir, bn, q, spec.peaks, nb, cell.missing, cell.extreme);
         if (!vb) break;
         if (!(*vb > 0)) {
           cell.missing = fmt::format("{}: the bare tank's '{}' is {}: nothing to normalise by", bn, q, num(*vb));

@@ -168,6 +168,18 @@ std::string quantity_label(Quantity q) { return q == Quantity::pressure ? "Pa" :
 
 }  // namespace
 
+std::optional<double> gpd_mpm(const nlohmann::json& summary, const std::string& column) {
+  const auto object = [](const nlohmann::json& j, const char* key) {
+    return j.is_object() && j.contains(key) && j[key].is_object();
+  };
+  if (!object(summary, "extremes") || !object(summary["extremes"], "columns")) return std::nullopt;
+  const nlohmann::json& cols = summary["extremes"]["columns"];
+  if (!object(cols, column.c_str()) || !object(cols[column], "gpd") || !object(cols[column]["gpd"], "mpm")) return std::nullopt;
+  const nlohmann::json& v = cols[column]["gpd"]["mpm"]["value"];
+  if (!v.is_number()) return std::nullopt;
+  return v.get<double>();
+}
+
 std::string extremes_file_tag(const std::string& group, const std::string& column) {
   std::string s = group + "_" + column;
   for (char& c : s)
