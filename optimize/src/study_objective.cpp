@@ -62,28 +62,25 @@ void screen_conditions(const Reader& rd, const YAML::Node& root, OptimizationStu
     if (std::isfinite(force[e])) largest = std::max(largest, force[e]);
   }
   std::vector<std::string> dropped;
-  ScenePlan kept = plan;
-  kept.excitation_names.clear();
-  kept.excitation_motion.clear();
-  kept.excitation_fluid.clear();
-  kept.excitation_depth.clear();
-  std::vector<Excitation> kept_ex;
+  std::vector<std::size_t> keep;
   for (std::size_t e = 0; e < force.size(); ++e) {
     const double fraction = std::isfinite(force[e]) && largest > 0 ? force[e] / largest : 1.0;
-    if (fraction < below) {
-      dropped.push_back(fmt::format("{} ({:.2g})", plan.excitation_names[e], fraction));
-      continue;
-    }
-    kept.excitation_names.push_back(plan.excitation_names[e]);
-    kept.excitation_motion.push_back(plan.excitation_motion[e]);
-    kept.excitation_fluid.push_back(plan.excitation_fluid[e]);
-    kept.excitation_depth.push_back(plan.excitation_depth[e]);
-    kept_ex.push_back(st.objective.excitations[e]);
+    if (fraction < below) dropped.push_back(fmt::format("{} ({:.2g})", plan.excitation_names[e], fraction));
+    else keep.push_back(e);
   }
-  plan = std::move(kept);
-  st.objective.excitations = std::move(kept_ex);
+  // Every per-excitation list keeps the same entries.
+  auto pick = [&](auto& v) {
+    std::remove_reference_t<decltype(v)> out;
+    for (std::size_t e : keep) out.push_back(v[e]);
+    v = std::move(out);
+  };
+  pick(plan.excitation_names);
+  pick(plan.excitation_motion);
+  pick(plan.excitation_fluid);
+  pick(plan.excitation_depth);
+  pick(st.objective.excitations);
   st.screen_note = fmt::format("screen: {} of {} condition(s) run; below {} of the largest linear wall force: {}",
-                               plan.excitation_names.size(), force.size(), geometry::shown(below),
+                               keep.size(), force.size(), geometry::shown(below),
                                dropped.empty() ? std::string("none") : fmt::format("{}", fmt::join(dropped, ", ")));
 }
 
@@ -135,12 +132,11 @@ void read_objective(const Reader& rd, const YAML::Node& root, const geometry::Sc
       for (const auto& p : bare.probes)
         if (p.name == q && p.y > 0)
           for (std::size_t e = 0; e < st.plan.excitation_depth.size(); ++e)
-            if (e < st.plan.excitation_fluid.size() && st.plan.excitation_fluid[e].size() > 0 &&
-                st.plan.excitation_depth[e] > 0 && p.y > st.plan.excitation_depth[e])
-              rd.fail(fmt::format("{}: the probe at y = {} m is above the still water of condition {} (depth {} m), so "
-                                  "the bare tank may not load it; use a wall load or a lower probe",
-                                  key, geometry::shown(p.y), st.plan.excitation_names[e],
-                                  geometry::shown(st.plan.excitation_depth[e])));
+            if (e < st.plan.excitation_fluid.size() && st.plan.excitation_fluid[e].size() > 0)
+              if (const std::string why = studies::dry_probe_problem(key, p.y, st.plan.excitation_names[e],
+                                                                     st.plan.excitation_depth[e]);
+                  !why.empty())
+                rd.fail(why);
       if (q != "baffle_fx" && q != "baffle_fy") wsum += w;
       // A baffle load has no bare-tank value; it is scaled by the wall load
       // of the same direction.

@@ -59,6 +59,11 @@ struct ResolvedCondition {
 // that is not inside the tank.
 ResolvedCondition resolve_condition(const geometry::YamlReader& rd, const Condition& c, const YAML::Node& doc);
 
+// Why a probe term cannot be scored under a condition: the probe at height y
+// is above its still water, so the bare tank may not load it. Empty when it
+// is wet. `key` is the term's key path (objective.terms.P3, envelope.terms.P3).
+std::string dry_probe_problem(const std::string& key, double y, const std::string& condition, double depth);
+
 // The first linear natural frequency of the liquid, rad/s.
 double first_natural_frequency(double length, double depth, double g);
 

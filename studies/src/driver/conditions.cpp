@@ -18,6 +18,13 @@ bool given(const YAML::Node& n) { return n && !n.IsNull(); }
 
 }  // namespace
 
+std::string dry_probe_problem(const std::string& key, double y, const std::string& condition, double depth) {
+  if (!(y > 0 && depth > 0 && y > depth)) return "";
+  return fmt::format("{}: the probe at y = {} m is above the still water of condition {} (depth {} m), so the bare tank "
+                     "may not load it; use a wall load or a lower probe",
+                     key, geometry::shown(y), condition, geometry::shown(depth));
+}
+
 double first_natural_frequency(double length, double depth, double g) {
   const double k = M_PI / length;
   return std::sqrt(g * k * std::tanh(k * depth));

@@ -213,10 +213,10 @@ std::optional<EnvelopeSpec> read_envelope(const Study& st) {
           if (!p["name"] || p["name"].Scalar() != q) continue;
           found = true;
           const double y = p["y"] ? rd.number(p["y"], "probes.y") : 0.0;
-          if (y > depth)
-            rd.fail(fmt::format("envelope.terms.{}: the probe at y = {} m is above the still water of condition "
-                                "{} (depth {} m), so the bare tank may not load it; use a wall load or a lower probe",
-                                q, geometry::shown(y), st.conditions[st.condition_of[i]].name, geometry::shown(depth)));
+          if (const std::string why =
+                  dry_probe_problem("envelope.terms." + q, y, st.conditions[st.condition_of[i]].name, depth);
+              !why.empty())
+            rd.fail(why);
         }
       if (!found) rd.fail(fmt::format("envelope.terms.{}: no probe or load of that name (loads: left, right, bottom, top)", q));
     }
