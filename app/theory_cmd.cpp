@@ -38,42 +38,13 @@ void add_theory_options(CLI::App& sub, TheoryArgs& a) {
   sub.add_option("--csv", a.csv, "also write t and each probe's pressure here");
 }
 
-// The theory's input from a scene that rolls (a sine, ramped or not, a
-// motion table, an irregular roll) and is filled to a depth; throws for any other.
+// The theory's input from the scene (studies::linear_roll_input), with the
+// command's modes and damping; the scene's baffles are said to be ignored.
 studies::LinearRollInput roll_input(const geometry::Scene& s, int modes, double damping) {
-  const geometry::MotionKind k = s.motion.type;
-  const bool irregular_roll = k == geometry::MotionKind::irregular && s.motion.irregular.dof == sph::MotionDof::roll;
-  if (k != geometry::MotionKind::roll && k != geometry::MotionKind::table && !irregular_roll)
-    throw std::invalid_argument(fmt::format("motion.type = {}{}: linear roll theory needs a roll ('roll', 'table' or "
-                                            "'irregular' with dof roll)",
-                                            geometry::to_string(k), k == geometry::MotionKind::irregular ? " (sway)" : ""));
-  if (!s.fluid.depth)
-    throw std::invalid_argument("fluid.depth: linear roll theory needs a filling depth, not fluid blocks");
+  studies::LinearRollInput in = studies::linear_roll_input(s);
   if (!s.baffles.empty())
     fmt::print(stderr, "slosh theory: the scene's {} baffle(s) are ignored: the theory is of the bare tank\n",
                s.baffles.size());
-  studies::LinearRollInput in;
-  in.length = s.tank.length;
-  in.height = s.tank.height;
-  in.depth = *s.fluid.depth;
-  if (k == geometry::MotionKind::roll) {
-    in.theta0_deg = s.motion.amplitude_deg;
-    in.omega = s.motion.omega;
-    in.phase_deg = s.motion.phase_deg;
-  }
-  // Anything but the impulsive sine: integrated in time from the motion the
-  // SPH run would see (the ramp's envelope, the table's spline, the synthesis).
-  if (k != geometry::MotionKind::roll || s.motion.ramp > 0) in.motion = geometry::make_motion(s);
-  if (s.motion.centre) {
-    in.centre_x = (*s.motion.centre)[0];
-    in.centre_y = (*s.motion.centre)[1];
-  } else {
-    in.centre_x = s.tank.length / 2;
-    in.centre_y = s.tank.height / 2;
-  }
-  in.g = s.physics.g;
-  in.rho = s.physics.rho0;
-  in.t_end = s.time.end;
   in.modes = modes;
   in.damping = damping;
   return in;

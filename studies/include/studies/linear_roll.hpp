@@ -27,6 +27,7 @@
 #include <vector>
 
 namespace sph { class Motion; }
+namespace geometry { struct Scene; }
 
 namespace studies {
 
@@ -68,6 +69,15 @@ struct LinearRollResult {
 // a non-positive omega (without a motion) or length, a motion that sways or
 // heaves, or a probe outside the liquid's rectangle.
 LinearRollResult linear_roll(const LinearRollInput& in, std::vector<LinearRollProbe> probes);
+
+// The theory's input from a scene that rolls (a sine, ramped or not, a motion
+// table, an irregular roll) and is filled to a depth: the tank, the filling,
+// the roll (its sine, and the scene's own motion for anything but the
+// impulsive sine), its centre, g, rho and t_end = time.end; modes and damping
+// stay at their defaults. Throws std::invalid_argument naming the key for any
+// other motion, or fluid blocks instead of a depth. Baffles are not the
+// theory's: the caller decides whether to say so.
+LinearRollInput linear_roll_input(const geometry::Scene& scene);
 
 // The n-th linear natural frequency of the tank's liquid, rad/s (spec eq. 19):
 // sqrt(g (n pi / L) tanh(n pi D / L)).

@@ -125,16 +125,10 @@ std::string num(double v) { return fmt::format("{:.6g}", v); }
 LinearLook linear_look(const geometry::Scene& s, double damping) {
   LinearLook out;
   if (s.motion.type != geometry::MotionKind::roll || !s.fluid.depth || !(s.motion.omega > 0)) return out;
-  LinearRollInput in;
-  in.length = s.tank.length;
-  in.height = s.tank.height;
-  in.depth = *s.fluid.depth;
-  in.theta0_deg = s.motion.amplitude_deg;
-  in.omega = s.motion.omega;
-  in.centre_x = s.motion.centre ? (*s.motion.centre)[0] : s.tank.length / 2;
-  in.centre_y = s.motion.centre ? (*s.motion.centre)[1] : s.tank.height / 2;
-  in.g = s.physics.g;
-  in.rho = s.physics.rho0;
+  // Only the steady solution of the sine is read: the scene's motion (a
+  // ramp) is not integrated.
+  LinearRollInput in = linear_roll_input(s);
+  in.motion = nullptr;
   in.damping = damping;
   in.t_end = 2 * M_PI / s.motion.omega;  // one period: p_steady is sampled over it
   in.modes = 20;
