@@ -405,7 +405,9 @@ void write_envelope(const EnvelopeTable& t, const fs::path& dir) {
       csv << sph::io::csv_text(d.name) << "," << sph::io::csv_text(k.name) << "," << num(k.filling) << "," << num(k.depth) << "," << num(k.omega) << ","
           << (k.omega_1 > 0 && k.omega > 0 ? num(k.omega / k.omega_1) : "") << "," << num(k.weight) << ","
           << (cell.score ? fmt::format("{:.17g}", *cell.score) : "");
-      for (const auto& [q, w] : t.spec.terms) {
+      for (const auto& term : t.spec.terms) {
+        // By name, not a structured binding: clang 14 (the fuzz build) cannot capture one in a lambda.
+        const auto& q = term.first;
         const auto it = std::find_if(cell.ratios.begin(), cell.ratios.end(), [&](const auto& p) { return p.first == q; });
         csv << "," << (it != cell.ratios.end() ? fmt::format("{:.17g}", it->second) : "");
       }

@@ -3,7 +3,6 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <ranges>
 #include <set>
 #include "geometry/baffle.hpp"
 #include "geometry/yaml_reader.hpp"
@@ -22,8 +21,10 @@ geometry::YamlReader reader_of(const fs::path& file) {
 
 std::string available(const Study& st) {
   if (st.conditions.empty()) return fmt::format("{}", fmt::join(st.case_names, ", "));
-  return fmt::format("{} (each as <case>@<condition>, conditions {})", fmt::join(st.designs, ", "),
-                     fmt::join(st.conditions | std::views::transform([](const Condition& c) { return c.name; }), ", "));
+  // A plain loop, not std::views: clang 14 (the fuzz build) cannot compile libstdc++ 12's ranges.
+  std::vector<std::string> names;
+  for (const Condition& c : st.conditions) names.push_back(c.name);
+  return fmt::format("{} (each as <case>@<condition>, conditions {})", fmt::join(st.designs, ", "), fmt::join(names, ", "));
 }
 
 // over onto base like merge_documents, but a null of over is kept (not
