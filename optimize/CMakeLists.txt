@@ -2,5 +2,5 @@ file(GLOB OPTIMIZE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.c
 if(OPTIMIZE_SOURCES)
   add_library(slosh_optimize ${OPTIMIZE_SOURCES})
   target_include_directories(slosh_optimize PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-  target_link_libraries(slosh_optimize PUBLIC slosh_geometry slosh_studies NLopt::nlopt PRIVATE fmt::fmt)
+  target_link_libraries(slosh_optimize PUBLIC slosh_geometry slosh_studies NLopt::nlopt PRIVATE fmt::fmt Eigen3::Eigen)
 endif()

@@ -50,13 +50,14 @@ TEST_CASE("optimize: every algorithm finds the constrained optimum of an analyti
       ev.reference(Fidelity::search);
       LoopOptions lo;
       lo.algorithm = alg;
-      lo.max_evals = algorithm_is_global(alg) ? 300 : 200;
+      // The surrogate search models every run: its budget is an SPH search's, not a pattern search's.
+      lo.max_evals = alg == "gp" ? 40 : algorithm_is_global(alg) ? 300 : 200;
       lo.xtol = 1e-4;
       lo.ftol = 1e-7;
       const SearchOutcome out = search({vertical_space()}, ctx, cs, ev, lo);
       REQUIRE(out.best);
       const EvaluationRecord& b = *out.best;
-      INFO(alg << ": " << to_json(b).dump());
+      INFO(alg << ": " << to_json(b).dump() << "; " << fmt::format("{}", fmt::join(out.stops, "; ")));
       CHECK(b.params.at("height") == Approx(1.0).margin(2e-3));
       CHECK(b.params.at("x") == Approx(0.45).margin(5e-3));
       CHECK(ev.objective_of(b) == Approx(0.29).margin(1e-3));

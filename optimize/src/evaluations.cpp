@@ -117,13 +117,18 @@ Evaluations::Moved Evaluations::concurrently(const std::vector<std::function<voi
 }
 
 std::optional<double> Evaluations::objective_interval(const EvaluationRecord& rec) const {
+  const auto s = objective_spread(rec);
+  return s ? std::optional<double>(s->ci95) : std::nullopt;
+}
+
+std::optional<studies::Spread> Evaluations::objective_spread(const EvaluationRecord& rec) const {
   const auto it = reference_parts_.find(to_string(rec.fidelity));
   if (!rec.members || rec.members->size() < 2 || it == reference_parts_.end()) return std::nullopt;
   // Each member scored on its own against the bare tank's (mean) parts: the
   // spread of the objective itself, with the correlation of its terms kept.
   std::vector<double> v;
   for (const Parts& m : *rec.members) v.push_back(score(objective_, m, it->second).value);
-  return studies::spread(v).ci95;
+  return studies::spread(v);
 }
 
 double Evaluations::objective_of(const EvaluationRecord& rec) const {
@@ -171,6 +176,7 @@ EvaluationRecord describe(const Layout& layout, const std::vector<ConstraintValu
   rec.start = extra.start;
   rec.search_n = extra.search_n;
   rec.repaired_from = extra.repaired_from;
+  rec.model = extra.model;
   if (extra.constraints) rec.constraints = *extra.constraints;
   if (extra.material) rec.material = *extra.material;
   return rec;

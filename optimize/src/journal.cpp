@@ -48,6 +48,7 @@ json to_json(const EvaluationRecord& r) {
   put(j, "start", r.start);
   put(j, "search_n", r.search_n);
   put(j, "repaired_from", r.repaired_from);
+  put(j, "model", r.model);
   j["family"] = r.family;
   j["params"] = r.params;
   j["dims"] = r.dims;
@@ -84,6 +85,7 @@ EvaluationRecord record_from_json(const json& j) {
   r.start = get_optional<int>(j, "start");
   r.search_n = get_optional<int>(j, "search_n");
   r.repaired_from = get_optional<NamedValues>(j, "repaired_from");
+  r.model = get_optional<NamedValues>(j, "model");
   r.family = j.value("family", "");
   r.params = j.value("params", NamedValues{});
   r.dims = j.value("dims", NamedValues{});

@@ -2,6 +2,7 @@
 // per start (repair of infeasible points, the budget's stop) and the spaces
 // searched at once. Every point goes through Evaluations (evaluations.cpp).
 #include "optimize/search.hpp"
+#include "search_parts.hpp"
 
 #include <nlopt.h>
 
@@ -25,13 +26,18 @@ struct AlgorithmInfo {
   bool global, stochastic, constraints, repair;
 };
 
+// The surrogate search is not NLopt's: it has no nlopt_algorithm.
+constexpr nlopt_algorithm kNotNlopt = NLOPT_NUM_ALGORITHMS;
+
 const std::vector<AlgorithmInfo>& algorithms() {
   // COBYLA and ISRES take the constraints as constraints; the others see a
   // penalised objective (PenaltySpec).
   static const std::vector<AlgorithmInfo> a = {
       {"cobyla", NLOPT_LN_COBYLA, false, false, true, true},   {"bobyqa", NLOPT_LN_BOBYQA, false, false, false, true},
       {"sbplx", NLOPT_LN_SBPLX, false, false, false, true},     {"direct_l", NLOPT_GN_DIRECT_L, true, false, false, false},
-      {"crs2", NLOPT_GN_CRS2_LM, true, true, false, false},     {"isres", NLOPT_GN_ISRES, true, true, true, false}};
+      {"crs2", NLOPT_GN_CRS2_LM, true, true, false, false},     {"isres", NLOPT_GN_ISRES, true, true, true, false},
+      // Seeded initial design; the feasible set is searched as such (gp_search.cpp).
+      {"gp", kNotNlopt, true, true, true, false}};
   return a;
 }
 
@@ -57,20 +63,7 @@ bool algorithm_takes_constraints(const std::string& n) { return info(n).constrai
 
 // ---- start points --------------------------------------------------------------
 
-namespace {
-
-// splitmix64: a fixed, portable sequence (std:: distributions are not the
-// same across standard libraries, and resume relies on the same points).
-std::uint64_t mix(std::uint64_t& s) {
-  std::uint64_t z = (s += 0x9E3779B97F4A7C15ull);
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  return z ^ (z >> 31);
-}
-
-double unit(std::uint64_t& s) { return static_cast<double>(mix(s) >> 11) * 0x1.0p-53; }
-
-}  // namespace
+using detail::unit;
 
 std::optional<ConstraintValue> no_feasible_start(const DesignSpace& space, unsigned seed, const Context& ctx,
                                                  const ConstraintSpec& cspec) {
@@ -100,38 +93,9 @@ std::vector<double> start_point(const DesignSpace& space, int k, unsigned seed, 
 
 // ---- the search ----------------------------------------------------------------
 
-namespace {
+namespace detail {
 
-struct StartState {
-  const DesignSpace* space = nullptr;
-  const Context* ctx = nullptr;
-  const ConstraintSpec* cspec = nullptr;
-  Evaluations* evals = nullptr;
-  int space_index = 0, start = 0, starts = 1;
-  std::set<std::string>* space_seen = nullptr;   // designs run in this space
-  std::set<std::string>* all_seen = nullptr;     // designs run in the whole search (under shared_mu)
-  int budget_total = 0;
-  std::size_t stop_at = 0;                        // space_seen size that ends this start
-  std::vector<const EvaluationRecord*>* space_ok = nullptr;  // this space's ok designs, first evaluation first
-  std::set<std::string>* space_ok_keys = nullptr;
-  const EvaluationRecord** best = nullptr;        // over the whole search so far, for progress (under shared_mu)
-  const EvaluationRecord** space_best = nullptr;  // in this space (where a polish starts)
-  const std::function<void(const SearchProgress&)>* progress = nullptr;
-  // The state spaces share when they are searched at once (cluster::concurrently).
-  std::mutex* shared_mu = nullptr;
-  nlopt_opt opt = nullptr;
-  std::exception_ptr error;
-  int calls = 0;
-  std::vector<double> last_u;
-  double last_value = 0.0;
-  std::vector<double> last_c;
-  bool repair = false;                            // local algorithms: infeasible points are repaired
-  const std::vector<double>* anchor = nullptr;    // feasible point (unit space) repairs pull towards
-  double repair_slope = 10.0;
-  bool takes_constraints = false;
-};
 
-// The layout at a point of the unit space, and its constraints.
 std::vector<ConstraintValue> check(const StartState& st, const std::vector<double>& uu, Layout& l) {
   l = layout(*st.space, st.space->to_params(uu), *st.ctx);
   return constraints(l, *st.cspec, *st.ctx);
@@ -170,12 +134,10 @@ double pull_back(const StartState& st, const std::vector<double>& uv, Layout& l,
   return repair_cost;
 }
 
-// Ties keep the earlier design, so the best is the same on every replay.
 bool better(const Evaluations& evals, const EvaluationRecord& rec, const EvaluationRecord* have) {
   return !have || evals.objective_of(rec) < evals.objective_of(*have);
 }
 
-// The evaluation in this space's account: the designs run, the ok ones, its best.
 void note_in_space(StartState& st, const Evaluations::Result& r) {
   const EvaluationRecord& rec = *r.record;
   if (r.ran) st.space_seen->insert(rec.key);
@@ -185,8 +147,6 @@ void note_in_space(StartState& st, const Evaluations::Result& r) {
   }
 }
 
-// The evaluation in the whole search's account (shared by the spaces), the
-// progress, and the stop when this start's budget is spent.
 void note_in_search(StartState& st, const Evaluations::Result& r) {
   const EvaluationRecord& rec = *r.record;
   std::lock_guard<std::mutex> g(*st.shared_mu);
@@ -204,7 +164,7 @@ void note_in_search(StartState& st, const Evaluations::Result& r) {
     p.best = *st.best;
     (*st.progress)(p);
   }
-  if (st.space_seen->size() >= st.stop_at) nlopt_force_stop(st.opt);
+  if (st.opt && st.space_seen->size() >= st.stop_at) nlopt_force_stop(st.opt);
 }
 
 void eval_point(StartState& st, const double* u) {
@@ -282,31 +242,6 @@ struct OptHandle {
 };
 
 
-// What the spaces' searches share; all_seen and best under mu, as the spaces
-// may be searched at once (cluster::concurrently).
-struct Shared {
-  Shared(const Context& c, const ConstraintSpec& cs, Evaluations& e, const LoopOptions& o,
-         const std::function<void(const SearchProgress&)>& p)
-      : ctx(c), cspec(cs), evals(e), opt(o), progress(p) {}
-  const Context& ctx;
-  const ConstraintSpec& cspec;
-  Evaluations& evals;
-  const LoopOptions& opt;
-  const std::function<void(const SearchProgress&)>& progress;
-  std::mutex mu;
-  std::set<std::string> all_seen;
-  const EvaluationRecord* best = nullptr;
-};
-
-struct SpaceOut {
-  const EvaluationRecord* best = nullptr;
-  std::vector<const EvaluationRecord*> ok;
-  std::set<std::string> ok_keys, seen;
-  std::vector<std::string> stops;
-  int calls = 0;
-};
-
-// Start k of space si, to end when it has run `budget` new designs.
 StartState start_state(Shared& sh, const DesignSpace& space, int si, SpaceOut& so, int k, int budget) {
   StartState st;
   st.space = &space;
@@ -386,6 +321,7 @@ void run_start(Shared& sh, const DesignSpace& space, int si, SpaceOut& so, const
 void search_space(Shared& sh, const DesignSpace& space, int si, int nspaces, const AlgorithmInfo& main_alg,
                   SpaceOut& so) {
   const LoopOptions& opt = sh.opt;
+  if (main_alg.alg == kNotNlopt) return search_space_gp(sh, space, si, nspaces, so);
   // The budget is shared evenly between spaces, then between starts; what a
   // start leaves unused (it converged) goes to the starts after it.
   const int share = opt.max_evals / nspaces + (si < opt.max_evals % nspaces ? 1 : 0);
@@ -430,11 +366,12 @@ SearchOutcome merged(const std::vector<SpaceOut>& per, const Evaluations::Moved&
   return out;
 }
 
-}  // namespace
+}  // namespace detail
 
 SearchOutcome search(const std::vector<DesignSpace>& spaces, const Context& ctx, const ConstraintSpec& cspec,
                      Evaluations& evals, const LoopOptions& opt,
                      const std::function<void(const SearchProgress&)>& progress) {
+  using namespace detail;
   const AlgorithmInfo& main_alg = info(opt.algorithm);
   const int nspaces = static_cast<int>(spaces.size());
   for (const DesignSpace& space : spaces)

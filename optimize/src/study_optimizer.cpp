@@ -8,7 +8,7 @@ void read_optimizer(const Reader& rd, const YAML::Node& root, OptimizationStudy&
   if (root["optimizer"]) {
     const YAML::Node o = root["optimizer"];
     rd.keys(o, "optimizer", {"algorithm", "max_evals", "max_calls", "starts", "seed", "xtol", "ftol", "initial_step",
-                             "population", "polish", "repair_slope"});
+                             "population", "polish", "repair_slope", "batch", "initial"});
     LoopOptions& lo = st.optimizer;
     if (o["algorithm"]) {
       const std::string a = rd.text(o["algorithm"], "optimizer.algorithm");
@@ -26,6 +26,8 @@ void read_optimizer(const Reader& rd, const YAML::Node& root, OptimizationStudy&
     whole("max_calls", lo.max_calls, 0);
     whole("starts", lo.starts, 1);
     whole("population", lo.population, 0);
+    whole("batch", lo.batch, 1);
+    whole("initial", lo.initial, 0);
     int seed = static_cast<int>(lo.seed);
     whole("seed", seed, 0);
     lo.seed = static_cast<unsigned>(seed);
@@ -40,6 +42,15 @@ void read_optimizer(const Reader& rd, const YAML::Node& root, OptimizationStudy&
     frac("initial_step", lo.initial_step, 0.0, 1.0, true);
     frac("polish", lo.polish, 0.0, 0.9, false);
     frac("repair_slope", lo.repair_slope, 0.0, 1e9, true);
+  }
+  // Only the surrogate search proposes several designs at once or starts
+  // from a space-filling design: elsewhere the keys would be silently idle.
+  if (st.optimizer.algorithm != "gp" && root["optimizer"]) {
+    for (const char* k : {"batch", "initial"})
+      if (root["optimizer"][k])
+        rd.fail(fmt::format("optimizer.{} = {}: only optimizer.algorithm = 'gp' takes it (this study's is '{}')", k,
+                            k == std::string("batch") ? st.optimizer.batch : st.optimizer.initial,
+                            st.optimizer.algorithm));
   }
   if (st.optimizer.algorithm == "bobyqa")
     for (std::size_t i = 0; i < st.spaces.size(); ++i)

@@ -11,6 +11,7 @@
 #include "optimize/evaluator.hpp"
 #include "optimize/journal.hpp"
 #include "optimize/objective.hpp"
+#include "studies/load_stats.hpp"
 
 // The optimization loop's evaluations: every evaluation journalled and served
 // from the journal when it is asked for again (docs/optimize.md). The NLopt
@@ -33,6 +34,7 @@ struct RecordExtras {
   std::optional<std::string> label;
   std::optional<int> space, start, search_n;
   std::optional<NamedValues> repaired_from, constraints;
+  std::optional<NamedValues> model;  // the surrogate search's prediction (EvaluationRecord::model)
   std::optional<MaterialUse> material;
 };
 
@@ -68,6 +70,9 @@ class Evaluations {
   // The 95 % interval of an ensemble's objective from its members' parts
   // (record.members; none for a single run, or before the reference is known).
   std::optional<double> objective_interval(const EvaluationRecord& record) const;
+  // The same members' objectives as a spread (its sd / sqrt(n) is the
+  // noise of the mean the surrogate search is told).
+  std::optional<studies::Spread> objective_spread(const EvaluationRecord& record) const;
 
   // Independent evaluations at once: the tasks run under
   // studies::cluster::concurrently (side by side over MPI ranks; in order on

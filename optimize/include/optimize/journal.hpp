@@ -30,6 +30,9 @@ struct EvaluationRecord {
   std::optional<int> space, start;             // search: which design space and start
   std::optional<int> search_n;                 // fine re-run: the search record it repeats
   std::optional<NamedValues> repaired_from;    // search: the point asked for, when a repair moved it
+  // The surrogate search: what its model said when it proposed the design
+  // (expected_improvement; predicted_min and predicted_sd of its minimum).
+  std::optional<NamedValues> model;
   std::string family;
   NamedValues params, dims;
   std::string baffles;                         // baffles_text()

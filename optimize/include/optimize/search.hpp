@@ -30,7 +30,12 @@ struct LoopOptions {
   // Global algorithms: this fraction of each space's budget goes to a COBYLA
   // search from the best design the global one found (they locate a basin
   // quickly and its bottom slowly, most of all at an active constraint).
-  double polish = 0.25;  // BOBYQA, Sbplx: charge per unit distance (normalised space) of a repaired point
+  double polish = 0.25;
+  // The surrogate search (algorithm gp): designs proposed at once (run side
+  // by side over MPI ranks), and the seeded space-filling designs it starts
+  // from (0: 2 n + 1 for n free parameters, the study's start among them).
+  int batch = 1;
+  int initial = 0;  // BOBYQA, Sbplx: charge per unit distance (normalised space) of a repaired point
 };
 
 struct SearchProgress {
