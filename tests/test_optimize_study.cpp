@@ -94,12 +94,15 @@ double with_ripple(const Layout& l, Fidelity f) {
 }  // namespace
 
 TEST_CASE("optimize: a study killed mid-way and resumed gives the same journal and optimum", "[optimize]") {
-  for (const std::string alg : {"cobyla", "crs2"}) {
+  // gp in batches of 3: the kill falls inside a batch, whose designs were
+  // all proposed before any of them ran.
+  for (const std::string alg : {"cobyla", "crs2", "gp"}) {
     DYNAMIC_SECTION(alg) {
       test_support::TempDir dir;
       dir.write("paper.yaml", kPaper);
       const fs::path file = dir.write("study.yaml", kStudy);
-      const std::vector<std::string> sets = {"optimizer.algorithm=" + alg};
+      std::vector<std::string> sets = {"optimizer.algorithm=" + alg};
+      if (alg == "gp") sets.push_back("optimizer.batch=3");
       const OptimizationStudy st = load_optimization_study(file, sets);
       auto run = [&](const fs::path& out, Analytic& an) {
         StudyRunOptions o;
