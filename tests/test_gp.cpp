@@ -265,9 +265,8 @@ TEST_CASE("gp: reaches the optimum of noisy Branin and Hartmann-3 on every seed,
     }
     INFO(p.name);
     const auto& g = runs["gp"];
-    // At most one seed misses the tolerance (Hartmann-3's seed that settles
-    // in the 0.91 basin while refining), fewer than the local algorithms'
-    // starts in the wrong basin.
+    // At most one seed misses the tolerance (one of Hartmann-3's does, as
+    // measured), fewer than the local algorithms' starts that do.
     auto reached = [&](const std::vector<int>& r) {
       return std::count_if(r.begin(), r.end(), [&](int k) { return k <= p.budget; });
     };
