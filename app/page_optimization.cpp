@@ -95,18 +95,31 @@ void search_section(Report& r) {
   const optimize::Journal journal(r.dir / "journal.jsonl", false);
   std::vector<std::vector<std::string>> rows;
   double best = INFINITY;
+  bool modelled = false;  // the surrogate search's records carry what its model said
   for (const auto& e : journal.entries())
     if (e.kind == "design" && e.objective) {
       best = std::min(best, *e.objective);
-      rows.push_back({std::to_string(e.n), gnum(*e.objective), gnum(best)});
+      std::string mean = "NaN", sd = "NaN";
+      if (e.model && e.model->count("predicted_min") && e.model->count("predicted_sd")) {
+        mean = gnum(e.model->at("predicted_min"));
+        sd = gnum(e.model->at("predicted_sd"));
+        modelled = true;
+      }
+      rows.push_back({std::to_string(e.n), gnum(*e.objective), gnum(best), mean, sd});
     }
-  r.picture("history.png", "Score of each completed design against its journal entry, and the best so far.",
-            [&](const fs::path& out) {
-              studies::run_gnuplot(datablock("h", rows) + png_head(out, 1100, 500) +
-                                       "set grid\nset xlabel 'journal entry'\nset ylabel 'score (bare tank = 1)'\n"
-                                       "plot $h u 1:2 w p pt 7 lc 1 t 'design', $h u 1:3 w l lw 2 lc 2 t 'best so far'\nunset output\n",
-                                   out);
-            });
+  const std::string caption =
+      modelled ? "Score of each completed design against its journal entry, the best so far, and the surrogate "
+                 "model's predicted minimum with +-2 sd when it proposed the design."
+               : "Score of each completed design against its journal entry, and the best so far.";
+  const std::string model_series =
+      modelled ? ", $h u 1:4:(2*$5) w yerrorbars pt 6 lc 3 t 'model minimum +-2 sd'" : "";
+  r.picture("history.png", caption, [&](const fs::path& out) {
+    studies::run_gnuplot(datablock("h", rows) + png_head(out, 1100, 500) +
+                             "set grid\nset xlabel 'journal entry'\nset ylabel 'score (bare tank = 1)'\n"
+                             "plot $h u 1:2 w p pt 7 lc 1 t 'design', $h u 1:3 w l lw 2 lc 2 t 'best so far'" +
+                             model_series + "\nunset output\n",
+                         out);
+  });
 }
 
 }  // namespace
