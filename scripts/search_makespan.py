@@ -12,6 +12,8 @@ rules `slosh optimize` and `slosh tradeoff` follow under MPI
   the fine reference; the fine re-runs with the fine comparisons;
 - in a search, each design space is a chain: its evaluations one after
   another (NLopt proposes the next design from the last result), the spaces
+  side by side; the surrogate search's designs of one batch (the same
+  `model.batch`, optimizer.algorithm gp) are one step of the chain, run
   side by side;
 - an evaluation's runs (excitations x replicas) go out together; the
   compared cases, and the fine re-runs, are all independent evaluations;
@@ -47,6 +49,7 @@ def stages_of(entries, times=None, replicas=1):
             stages.append((cur[0], list(cur[2].values())))
 
     last_space = None
+    last_batch = {}  # space -> the gp batch of its last design entry
     for e in entries:
         kind, fid = e.get("kind"), e.get("fidelity")
         runs = len(e.get("scene_hashes") or []) or 1
@@ -61,9 +64,16 @@ def stages_of(entries, times=None, replicas=1):
             new_search = cur is None or cur[1] != "search" or (last_space is not None and space < last_space)
             last_space = space
             if new_search:
+                last_batch = {}
                 flush()
                 cur = (f"search {sum(1 for s in stages if s[0].startswith('search')) + 1}", "search", {})
-            cur[2].setdefault(space, []).append(evaluation)
+            chain = cur[2].setdefault(space, [])
+            batch = (e.get("model") or {}).get("batch")
+            if batch is not None and chain and last_batch.get(space) == batch:
+                chain[-1] = chain[-1] + evaluation   # the same batch: its runs go out together
+            else:
+                chain.append(evaluation)
+            last_batch[space] = batch
             continue
         last_space = None
         stage = {("reference", "search"): "bare tank", ("compare", "search"): "compared cases",

@@ -225,6 +225,8 @@ TEST_CASE("optimize: study file errors name the field and write nothing", "[opti
       {"time.dt=0.001", "exceeds the CFL limit"},
       {"design.params.x.start=2", "design.params.x.start = 2: outside [0.15, 1.05]"},
       {"optimizer.xtol=0", "optimizer.xtol = 0: must be in (0, 1]"},
+      {"optimizer.batch=4", "optimizer.batch = 4: only optimizer.algorithm = 'gp' takes it (this study's is 'cobyla')"},
+      {"optimizer.initial=0", "optimizer.initial = 0: only optimizer.algorithm = 'gp' takes it"},
   };
   for (const auto& [set, words] : bad) {
     INFO(set);

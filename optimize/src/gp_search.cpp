@@ -111,6 +111,7 @@ class GpSpace {
   std::set<std::string> asked_;           // layout texts proposed so far
   std::vector<std::vector<double>> asked_u_;  // in the order proposed (the initial design's prefix)
   double worst_ok_ = -HUGE_VAL;
+  int batches_ = 0;
   double margin_ = -1.0;  // the exploration margin; < 0 until the first model sets it
 
   int left() const { return budget_ - static_cast<int>(so_.seen.size()); }
@@ -191,12 +192,16 @@ class GpSpace {
       RecordExtras extra;
       extra.space = si_;
       extra.start = 0;
-      if (k < notes.size()) extra.model = notes[k];
+      // The batch number lets the makespan replay (scripts/search_makespan.py)
+      // run a batch's designs side by side.
+      extra.model = k < notes.size() ? notes[k] : NamedValues{};
+      (*extra.model)["batch"] = batches_;
       tasks.push_back([this, &res, k, l, cs, extra] {
         res[k] = sh_.evals.evaluate(l, cs, Fidelity::search, "design", extra);
       });
     }
     const Evaluations::Moved moved = sh_.evals.concurrently(tasks);
+    ++batches_;
     for (std::size_t k = 0; k < us.size(); ++k) {
       Evaluations::Result& r = res[k];
       r.record = moved(r.record);

@@ -30,8 +30,9 @@ struct EvaluationRecord {
   std::optional<int> space, start;             // search: which design space and start
   std::optional<int> search_n;                 // fine re-run: the search record it repeats
   std::optional<NamedValues> repaired_from;    // search: the point asked for, when a repair moved it
-  // The surrogate search: what its model said when it proposed the design
-  // (expected_improvement; predicted_min and predicted_sd of its minimum).
+  // The surrogate search: the batch the design ran in (0: the initial
+  // design) and what its model said when it proposed it (expected_improvement;
+  // predicted_min and predicted_sd of its minimum).
   std::optional<NamedValues> model;
   std::string family;
   NamedValues params, dims;
