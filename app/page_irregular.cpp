@@ -23,17 +23,6 @@ using html::Row;
 
 namespace {
 
-// The run folders of the realisations: the folder itself, or its members.
-std::vector<fs::path> realisation_folders(const fs::path& dir) {
-  auto is_run = [](const fs::path& d) { return fs::exists(d / "summary.json") && fs::exists(d / "probes.csv"); };
-  if (is_run(dir)) return {dir};
-  std::vector<fs::path> out;
-  for (const auto& e : fs::directory_iterator(dir))
-    if (e.is_directory() && is_run(e.path())) out.push_back(e.path());
-  std::sort(out.begin(), out.end());
-  return out;
-}
-
 // The irregular motion as the run's resolved scene records it.
 geometry::MotionSpec motion_from_record(const json& m) {
   geometry::MotionSpec spec;
@@ -112,7 +101,7 @@ void draw_spectrum(const fs::path& run, const json& summary, const fs::path& csv
 }  // namespace
 
 bool is_irregular_folder(const fs::path& dir) {
-  for (const fs::path& run : realisation_folders(dir)) {
+  for (const fs::path& run : studies::run_folders(dir)) {
     const json s = read_json(run / "summary.json");
     return s.contains("extremes");
   }
@@ -120,7 +109,7 @@ bool is_irregular_folder(const fs::path& dir) {
 }
 
 void irregular_page(Report& r) {
-  const std::vector<fs::path> runs = realisation_folders(r.dir);
+  const std::vector<fs::path> runs = studies::run_folders(r.dir);
   const json first = read_json(runs.front() / "summary.json");
   const studies::ExtremesReport rep = studies::analyse_extremes(r.dir, {});
   r.page = html::Page(fmt::format("Irregular sea: {}", r.dir.filename().string()));

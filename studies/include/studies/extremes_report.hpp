@@ -34,6 +34,11 @@ struct ExtremesReport {
   std::vector<ExtremesGroup> groups;
 };
 
+// The run folders a folder holds: the folder itself when it is a finished
+// run (its summary.json beside its histories), else its sub-folders that
+// are, sorted by name. What `slosh extremes` and the irregular page read.
+std::vector<std::filesystem::path> run_folders(const std::filesystem::path& dir);
+
 // Reads a run folder or a study folder. Throws std::runtime_error, one line,
 // naming the folder: no summary.json anywhere, a run that is not irregular
 // (no events), realisations of one case at different scales or thresholds'

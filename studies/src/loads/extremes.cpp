@@ -72,6 +72,20 @@ DesignValues design_values(const TailFit& fit, const std::vector<double>& y, dou
   return d;
 }
 
+namespace {
+
+// A realisation's event peaks above u, ascending: what the pooled fit and
+// each realisation's own fit both start from.
+std::vector<double> peaks_above(const EventRecord& r, double u) {
+  std::vector<double> v;
+  for (const Event& ev : r.events)
+    if (ev.peak.value > u) v.push_back(ev.peak.value);
+  std::sort(v.begin(), v.end());
+  return v;
+}
+
+}  // namespace
+
 ColumnExtremes column_extremes(const std::string& column, Quantity quantity, bool filtered,
                                const std::vector<EventRecord>& recs, const ExtremeSettings& s) {
   ColumnExtremes e;
@@ -92,9 +106,10 @@ ColumnExtremes column_extremes(const std::string& column, Quantity quantity, boo
     return e;
   }
   std::vector<double> pooled;
-  for (const EventRecord& r : recs)
-    for (const Event& ev : r.events)
-      if (ev.peak.value > u) pooled.push_back(ev.peak.value);
+  for (const EventRecord& r : recs) {
+    const std::vector<double> own = peaks_above(r, u);
+    pooled.insert(pooled.end(), own.begin(), own.end());
+  }
   std::sort(pooled.begin(), pooled.end());
   e.threshold = u * factor;
   for (double v : pooled) e.events.push_back(v * factor);
@@ -135,10 +150,7 @@ ColumnExtremes column_extremes(const std::string& column, Quantity quantity, boo
   // Each realisation alone, at the pooled threshold (its own GPD threshold by the same rule).
   if (recs.size() > 1)
     for (const EventRecord& r : recs) {
-      std::vector<double> own;
-      for (const Event& ev : r.events)
-        if (ev.peak.value > u) own.push_back(ev.peak.value);
-      std::sort(own.begin(), own.end());
+      const std::vector<double> own = peaks_above(r, u);
       if (static_cast<int>(own.size()) < kMinEvents) continue;
       const double h = r.duration * time_factor / 3600.0;
       auto n_exp = [&](std::size_t n) { return static_cast<double>(n) / h * s.exposure_hours; };

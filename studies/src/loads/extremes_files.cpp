@@ -187,25 +187,30 @@ std::string extremes_file_tag(const std::string& group, const std::string& colum
   return s;
 }
 
+std::vector<fs::path> run_folders(const fs::path& dir) {
+  // A run folder has its histories beside its summary; a study folder's
+  // summary.json is the study's, and its cases are the folders inside.
+  auto is_run = [](const fs::path& d) { return fs::exists(d / "summary.json") && fs::exists(d / "probes.csv"); };
+  if (is_run(dir)) return {dir};
+  std::vector<fs::path> subs;
+  if (fs::is_directory(dir))
+    for (const auto& d : fs::directory_iterator(dir))
+      if (d.is_directory() && is_run(d.path())) subs.push_back(d.path());
+  std::sort(subs.begin(), subs.end());
+  return subs;
+}
+
 ExtremesReport analyse_extremes(const fs::path& dir, const ExtremesOptions& opt) {
   ExtremesReport rep;
   rep.input = dir;
   std::map<std::string, std::vector<Member>> groups;
-  // A run folder has its histories beside its summary; a study folder's
-  // summary.json is the study's, and its cases are the folders inside.
-  if (fs::exists(dir / "summary.json") && fs::exists(dir / "probes.csv")) {
-    groups[dir.filename().string()].push_back({".", read_summary(dir / "summary.json")});
-  } else {
-    std::vector<fs::path> subs;
-    if (fs::is_directory(dir))
-      for (const auto& d : fs::directory_iterator(dir))
-        if (d.is_directory() && fs::exists(d.path() / "summary.json") && fs::exists(d.path() / "probes.csv"))
-          subs.push_back(d.path());
-    std::sort(subs.begin(), subs.end());
-    for (const fs::path& p : subs) {
-      const std::string folder = p.filename().string();
-      groups[group_of(folder)].push_back({folder, read_summary(p / "summary.json")});
+  for (const fs::path& p : run_folders(dir)) {
+    if (p == dir) {
+      groups[dir.filename().string()].push_back({".", read_summary(dir / "summary.json")});
+      continue;
     }
+    const std::string folder = p.filename().string();
+    groups[group_of(folder)].push_back({folder, read_summary(p / "summary.json")});
   }
   if (groups.empty())
     throw std::runtime_error(fmt::format("{}: no summary.json in it or its folders (not a finished run or study)", dir.string()));
