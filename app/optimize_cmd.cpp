@@ -51,8 +51,8 @@ void note_serial_under_mpi(const char* command) {
   if (studies::cluster::farming())
     std::fprintf(stderr,
                  "slosh: note: %s over %d ranks: the design spaces are searched at once, and an evaluation's runs "
-                 "(excitations, replicas), the comparisons and the fine re-runs go out together; the starts of one "
-                 "space and a trade-off's budgets stay in order (docs/cluster.md)\n",
+                 "(excitations, replicas), a gp batch's designs, the comparisons and the fine re-runs go out "
+                 "together; the starts of one space and a trade-off's budgets stay in order (docs/cluster.md)\n",
                  command, studies::cluster::size());
 }
 
