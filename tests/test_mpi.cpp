@@ -327,6 +327,34 @@ TEST_CASE("mpi: two design spaces searched at once give the serial journal, in o
   }
 }
 
+TEST_CASE("mpi: surrogate searches in batches, two spaces at once, give the serial journal at 3 ranks",
+          "[mpi][slow][optimize][gp]") {
+  // Each space's batches (3 initial designs, then 2 proposed at once) run
+  // side by side inside the spaces' own side by side search: nested
+  // sections, whose entries must still land in the serial order.
+  if (!mpi_ready()) return;
+  test_support::TempDir tmp;
+  const fs::path study = fs::path(SLOSH_SOURCE_DIR) / "tests" / "data" / "optimize_tiny_families.yaml";
+  const std::string sets =
+      "--set optimizer.algorithm=gp --set optimizer.batch=2 --set optimizer.initial=3 --set optimizer.max_evals=10";
+  const auto serial = run(fmt::format("{} --threads 1 optimize {} {} --quiet --out {}", SLOSH_BINARY, study.string(),
+                                      sets, (tmp / "serial").string()),
+                          tmp.path);
+  INFO(serial.out << serial.err);
+  REQUIRE(serial.code == 0);
+  const auto lines = journal_lines(tmp / "serial" / "journal.jsonl");
+  int proposed = 0;
+  for (const auto& l : lines) proposed += l.find("\"expected_improvement\"") != std::string::npos;
+  CHECK(proposed >= 2);  // the model proposed designs, not only the initial ones
+  const auto r = run(mpirun(3) + fmt::format("{} optimize {} {} --quiet --out {}", SLOSH_BINARY, study.string(), sets,
+                                             (tmp / "np3").string()),
+                     tmp.path);
+  INFO(r.out << r.err);
+  REQUIRE(r.code == 0);
+  CHECK(journal_lines(tmp / "np3" / "journal.jsonl") == lines);
+  CHECK(test_support::slurp(tmp / "serial" / "best.yaml") == test_support::slurp(tmp / "np3" / "best.yaml"));
+}
+
 TEST_CASE("mpi: searches at once killed mid-way and rerun: the serial journal, nothing finished rerun",
           "[mpi][slow][optimize][faults]") {
   if (!mpi_ready()) return;

@@ -47,38 +47,68 @@ void Evaluations::index_run(const EvaluationRecord& rec) {
 
 namespace {
 
-// The task of concurrently() this thread is running, and how many entries
-// it has appended (-1: none; a nested call's tasks run inside it).
-thread_local int tl_task = -1;
+// Where this thread's journal entries go in the serial order: the path of
+// concurrently() tasks it is running ({task} at the top, {task, at, sub} in a
+// nested call made at the task's entry `at`; {-1} outside any), and how many
+// entries it has appended on that path.
+thread_local std::vector<int> tl_path{-1};
 thread_local int tl_seq = 0;
 
 }  // namespace
 
 void Evaluations::touched(const EvaluationRecord& rec) {
   if (!in_section_) return;
-  const std::pair<int, int> tag{tl_task, tl_seq++};
-  section_touched_.emplace(static_cast<std::size_t>(rec.n - 1), tag);  // the first touch stays
+  std::vector<int> tag = tl_path;
+  tag.push_back(tl_seq++);
+  section_touched_.emplace(static_cast<std::size_t>(rec.n - 1), std::move(tag));  // the first touch stays
 }
 
 Evaluations::Moved Evaluations::concurrently(const std::vector<std::function<void()>>& tasks) {
   Moved moved;
-  if (in_section_) {  // nested: part of the enclosing task, in order
-    for (const auto& t : tasks) t();
-    return moved;
-  }
+  bool nested = false;
   {
     std::lock_guard<std::mutex> g(mu_);
-    in_section_ = true;
-    section_start_ = journal_.entries().size();
-    section_touched_.clear();
+    nested = in_section_;
+    if (!nested) {
+      in_section_ = true;
+      section_start_ = journal_.entries().size();
+      section_touched_.clear();
+    }
+  }
+  if (nested) {
+    // A task's own independent evaluations (a surrogate batch in one of
+    // several spaces searched at once): side by side as well, their entries
+    // put, when the enclosing section ends, where a serial run appends
+    // them: inside the task's, sub-task by sub-task.
+    const std::vector<int> path = tl_path;
+    const int at = tl_seq++;
+    std::vector<std::function<void()>> sub;
+    for (std::size_t k = 0; k < tasks.size(); ++k)
+      sub.push_back([&, k] {
+        tl_path = path;
+        tl_path.push_back(at);
+        tl_path.push_back(static_cast<int>(k));
+        tl_seq = 0;
+        tasks[k]();
+      });
+    std::exception_ptr error;
+    try {
+      studies::cluster::concurrently(sub);
+    } catch (...) {
+      error = std::current_exception();
+    }
+    tl_path = path;
+    tl_seq = at + 1;
+    if (error) std::rethrow_exception(error);
+    return moved;
   }
   std::vector<std::function<void()>> tagged;
   for (std::size_t k = 0; k < tasks.size(); ++k)
     tagged.push_back([&, k] {
-      tl_task = static_cast<int>(k);
+      tl_path = {static_cast<int>(k)};
       tl_seq = 0;
       tasks[k]();
-      tl_task = -1;
+      tl_path = {-1};
     });
   std::exception_ptr error;
   try {

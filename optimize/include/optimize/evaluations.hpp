@@ -79,8 +79,9 @@ class Evaluations {
   // one rank), and the journal entries they append are then put in the
   // order a serial run appends them: task by task, each task's in its own
   // order (Journal::reorder_tail). A record pointer a task kept names another
-  // entry afterwards: map it through the returned Moved. Nested calls run
-  // their tasks in order as part of the enclosing task.
+  // entry afterwards: map it through the returned Moved. A nested call (from
+  // inside a task) runs its tasks side by side too; their entries are put in
+  // the serial order when the outermost call ends, and it returns no moves.
   struct Moved {
     std::map<const EvaluationRecord*, const EvaluationRecord*> to;
     const EvaluationRecord* operator()(const EvaluationRecord* r) const {
@@ -120,7 +121,7 @@ class Evaluations {
   // task), by entry index.
   bool in_section_ = false;
   std::size_t section_start_ = 0;
-  std::map<std::size_t, std::pair<int, int>> section_touched_;
+  std::map<std::size_t, std::vector<int>> section_touched_;
   void touched(const EvaluationRecord& rec);  // under mu_
   void index_run(const EvaluationRecord& rec);
   // An infeasible point's record (journalled once per verdict).

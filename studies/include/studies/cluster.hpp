@@ -71,8 +71,9 @@ void farm(const std::vector<Job>& jobs, const std::vector<std::size_t>& order,
 
 // Rank 0 with other ranks to farm to: every task on its own thread at once,
 // while this (the main) thread dispatches the jobs their farm() calls send,
-// so independent searches share the ranks. One rank, or a nested call: the
-// tasks in order on this thread, as a serial run does them. Tasks must be
+// so independent searches share the ranks. A nested call from one of those
+// tasks: its tasks on their own threads too, their jobs in the same queue.
+// One rank: the tasks in order on this thread, as a serial run does them. Tasks must be
 // independent of each other's timing for the answer to be the same either
 // way. The first task's exception (in task order) is rethrown after all end.
 void concurrently(const std::vector<std::function<void()>>& tasks);

@@ -391,6 +391,27 @@ void farm(const std::vector<Job>& jobs, const std::vector<std::size_t>& order,
 }
 
 void concurrently(const std::vector<std::function<void()>>& tasks) {
+  if (farming() && tasks.size() >= 2 && g_pump && std::this_thread::get_id() != g_main_thread) {
+    // Nested, from a task of the open concurrently(): the sub-tasks as
+    // threads too; the main thread's pump serves their batches beside the
+    // others'. This thread waits for them.
+    const int omp_threads = omp_get_max_threads();
+    std::vector<std::exception_ptr> errors(tasks.size());
+    std::vector<std::thread> threads;
+    for (std::size_t k = 0; k < tasks.size(); ++k)
+      threads.emplace_back([&, k] {
+        omp_set_num_threads(omp_threads);
+        try {
+          tasks[k]();
+        } catch (...) {
+          errors[k] = std::current_exception();
+        }
+      });
+    for (auto& t : threads) t.join();
+    for (const auto& e : errors)
+      if (e) std::rethrow_exception(e);
+    return;
+  }
   if (!farming() || tasks.size() < 2 || g_pump) {
     // One rank (or already inside): the tasks in order, as a serial run does them.
     for (const auto& t : tasks) t();
