@@ -33,11 +33,34 @@ def load(d):
         cols = {}
         for c in g["columns"]:
             cols[c["column"]] = c
+        cols["_members"] = g.get("members", [])
         out[g["case"]] = cols
     return out
 
 
+def paired(g, case, bare, col, model):
+    """Per-sea ratios of the design's own MPM to the bare tank's, matched by
+    member number (member k of every case ran motion seed k); None unless
+    every member of both was fitted alone."""
+    def own(c):
+        grp_members = g[c]["_members"]
+        r = g[c][col]["realisation_spread"][model]
+        v = r.get("mpm") or []
+        if len(v) != len(grp_members):
+            return None
+        return {m.rsplit(".r", 1)[-1]: x for m, x in zip(grp_members, v)}
+    d, b = own(case), own(bare)
+    if d is None or b is None:
+        return None
+    common = sorted(set(d) & set(b))
+    if len(common) < 2:
+        return None
+    return [d[k] / b[k] for k in common]
+
+
 def fmt(v, unit):
+    if v is None:
+        return "-"
     if unit == "Pa":
         return f"{v / 1e3:.1f} kPa"
     return f"{v / 1e6:.3f} MN/m"
@@ -63,27 +86,39 @@ def main():
             unit = "Pa" if c["quantity"] == "pressure" else "N/m"
             m = c[a.model]["mpm"]
             r = c["realisation_spread"][a.model]
-            cells.append(f"{fmt(m['value'], unit)} [{fmt(m['lo'], unit)}, {fmt(m['hi'], unit)}]; "
-                         f"{fmt(r['mean'], unit)} +- {fmt(r['sd'], unit)}")
+            own = f"{fmt(r['mean'], unit)} +- {fmt(r['sd'], unit)}" if r.get("n", 0) >= 2 else "-"
+            cells.append(f"{fmt(m['value'], unit)} [{fmt(m['lo'], unit)}, {fmt(m['hi'], unit)}]; {own} "
+                         f"({r.get('n', 0)} of {c['realisations']} fitted alone)")
         print(f"| {case} | " + " | ".join(cells) + " |")
     print()
-    print("Ratios to the bare tank: pooled MPM ratio; paired (realisation by realisation) mean +- sd\n")
+    print("Ratios to the bare tank: pooled MPM ratio; paired (realisation by realisation, where every realisation "
+          "of both was fitted alone and they ran the same seas) mean +- sd\n")
     print("| case | " + " | ".join(a.columns) + " | score (pooled) | score (paired) |")
     print("|---|" + "---|" * (len(a.columns) + 2))
     scores = {}
     for case in designs:
-        cells, pooled, paired_k = [], [], None
+        cells, pooled, per_col = [], [], []
         for col in a.columns:
             c, b = g[case][col], g[a.bare][col]
             pr = c[a.model]["mpm"]["value"] / b[a.model]["mpm"]["value"]
-            ks = [x / y for x, y in zip(c["realisation_spread"][a.model]["mpm"], b["realisation_spread"][a.model]["mpm"])]
             pooled.append(pr)
-            paired_k = ks if paired_k is None else [p + k for p, k in zip(paired_k, ks)]
-            cells.append(f"{pr:.3f}; {st.mean(ks):.3f} +- {st.stdev(ks):.3f}")
-        per_real = [p / len(a.columns) for p in paired_k]
-        scores[case] = (st.mean(pooled), st.mean(per_real), st.stdev(per_real), len(per_real))
-        s = scores[case]
-        print(f"| {case} | " + " | ".join(cells) + f" | **{s[0]:.3f}** | {s[1]:.3f} +- {s[2]:.3f} |")
+            ks = paired(g, case, a.bare, col, a.model)
+            per_col.append(ks)
+            cells.append(f"{pr:.3f}; -" if ks is None else f"{pr:.3f}; {st.mean(ks):.3f} +- {st.stdev(ks):.3f}")
+        lengths = [len(k) for k in per_col if k is not None]
+        if lengths and len(set(lengths)) == 1:
+            # A column without per-sea fits counts with its pooled ratio in every sea (no spread from it).
+            n = lengths[0]
+            per_real = [st.mean(per_col[i][j] if per_col[i] is not None else pooled[i] for i in range(len(a.columns)))
+                        for j in range(n)]
+            scores[case] = (st.mean(pooled), st.mean(per_real), st.stdev(per_real), n)
+            missing = [col for col, k in zip(a.columns, per_col) if k is None]
+            tail = f"{scores[case][1]:.3f} +- {scores[case][2]:.3f} ({n} seas" + (
+                f"; {', '.join(missing)} pooled in each)" if missing else ")")
+        else:
+            scores[case] = (st.mean(pooled), None, None, 0)
+            tail = "- (no column fitted per sea)"
+        print(f"| {case} | " + " | ".join(cells) + f" | **{scores[case][0]:.3f}** | {tail} |")
     print()
     t4 = dict(x.split("=") for x in a.table4)
     order = sorted(designs, key=lambda c: scores[c][0])
@@ -95,8 +130,11 @@ def main():
         apart = ""
         if nxt:
             d = scores[nxt][0] - scores[c][0]
-            u = math.hypot(scores[c][2], scores[nxt][2]) / math.sqrt(scores[c][3])
-            apart = f"{'yes' if d > u else 'no'} ({d:.3f} vs {u:.3f})"
+            if scores[c][2] is None or scores[nxt][2] is None:
+                apart = f"unknown (difference {d:.3f}; no paired spread)"
+            else:
+                u = math.hypot(scores[c][2] / math.sqrt(scores[c][3]), scores[nxt][2] / math.sqrt(scores[nxt][3]))
+                apart = f"{'yes' if d > u else 'no'} ({d:.3f} against {u:.3f})"
         print(f"| {i + 1} | {c} | {scores[c][0]:.3f} | " + (f"{t4.get(c, '')} | " if t4 else "") + f"{apart} |")
     if t4:
         reg = sorted([c for c in designs if c in t4], key=lambda c: float(t4[c]))
