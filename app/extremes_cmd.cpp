@@ -72,6 +72,7 @@ int cmd_extremes(const ExtremesArgs& a) {
       }
     }
   }
+  for (const auto& u : rep.unanalysed) fmt::print("\nnot analysed: {}\n", u);
   std::printf("\nextremes: %s (%zu files)\n", (std::filesystem::path(a.out) / "extremes.json").string().c_str(), files.size());
   return 0;
 }

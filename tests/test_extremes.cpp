@@ -307,6 +307,22 @@ TEST_CASE("slosh extremes: realisations are pooled, their spread kept beside, va
   CHECK(html.find("Design values") != std::string::npos);
   CHECK(html.find("full scale (1:40)") != std::string::npos);
 
+  // A design whose every realisation went unstable is reported, not
+  // analysed; the others' design values are still written.
+  fake_run(study / "plate.r00", 21, 50.0, "unstable");
+  fake_run(study / "plate.r01", 22, 50.0, "unstable");
+  const ExtremesReport with_failed = analyse_extremes(study, {});
+  REQUIRE(with_failed.groups.size() == 1);
+  CHECK(with_failed.groups[0].name == "bare");
+  REQUIRE(with_failed.unanalysed.size() == 1);
+  CHECK(with_failed.unanalysed[0].rfind("plate: no completed realisation; plate.r00: unstable", 0) == 0);
+  write_extremes(root / "out_failed", with_failed, false);
+  std::ifstream ff(root / "out_failed" / "extremes.json");
+  CHECK(nlohmann::json::parse(ff)["unanalysed"].size() == 1);
+  // Nothing completed at all: refused in one line, nothing written.
+  fs::remove_all(study / "bare.r00"), fs::remove_all(study / "bare.r01"), fs::remove_all(study / "bare.r02");
+  CHECK_THROWS_WITH(analyse_extremes(study, {}), Catch::Contains("no case with a completed realisation"));
+
   // A regular run has no events: refused in one line naming the folder.
   fs::create_directories(root / "regular");
   std::ofstream(root / "regular" / "summary.json") << R"({"status": "completed", "probes": {"P3": {}}})";

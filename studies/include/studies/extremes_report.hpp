@@ -32,6 +32,10 @@ struct ExtremesGroup {
 struct ExtremesReport {
   std::filesystem::path input;
   std::vector<ExtremesGroup> groups;
+  // Cases none of whose realisations completed (each went unstable, say),
+  // one line each with why: reported, not analysed, so that one design's
+  // failed runs do not hide the others' design values.
+  std::vector<std::string> unanalysed;
 };
 
 // The run folders a folder holds: the folder itself when it is a finished
@@ -40,7 +44,8 @@ struct ExtremesReport {
 std::vector<std::filesystem::path> run_folders(const std::filesystem::path& dir);
 
 // Reads a run folder or a study folder. Throws std::runtime_error, one line,
-// naming the folder: no summary.json anywhere, a run that is not irregular
+// naming the folder: no summary.json anywhere, no case with a completed
+// realisation, a run that is not irregular
 // (no events), realisations of one case at different scales or thresholds'
 // settings, a column that no run has.
 ExtremesReport analyse_extremes(const std::filesystem::path& dir, const ExtremesOptions& opt);

@@ -214,7 +214,23 @@ ExtremesReport analyse_extremes(const fs::path& dir, const ExtremesOptions& opt)
   }
   if (groups.empty())
     throw std::runtime_error(fmt::format("{}: no summary.json in it or its folders (not a finished run or study)", dir.string()));
-  for (const auto& [name, members] : groups) rep.groups.push_back(analyse_group(name, members, dir, opt));
+  for (const auto& [name, members] : groups) {
+    const bool any = std::any_of(members.begin(), members.end(), [](const Member& m) {
+      return m.summary.value("status", std::string()) == "completed";
+    });
+    if (!any && groups.size() > 1) {
+      std::vector<std::string> why;
+      for (const Member& m : members)
+        why.push_back(fmt::format("{}: {} ({})", m.name, m.summary.value("status", std::string("?")),
+                                  m.summary.value("diagnosis", std::string())));
+      rep.unanalysed.push_back(fmt::format("{}: no completed realisation; {}", name, fmt::join(why, "; ")));
+      continue;
+    }
+    rep.groups.push_back(analyse_group(name, members, dir, opt));
+  }
+  if (rep.groups.empty())
+    throw std::runtime_error(fmt::format("{}: no case with a completed realisation ({})", dir.string(),
+                                         fmt::join(rep.unanalysed, " | ")));
   return rep;
 }
 
@@ -226,6 +242,7 @@ std::vector<fs::path> write_extremes(const fs::path& out, const ExtremesReport& 
   j["input"] = rep.input.string();
   j["definitions"] = "docs/extremes.md";
   j["groups"] = nlohmann::json::array();
+  if (!rep.unanalysed.empty()) j["unanalysed"] = rep.unanalysed;
   std::string csv =
       "case,column,quantity,of,model,realisations,record_hours,events,threshold,excesses,shape,exposure_events,"
       "mpm,mpm_lo,mpm_hi,p_level,p_level_lo,p_level_hi,realisation_mpm_mean,realisation_mpm_sd,max_observed\n";
