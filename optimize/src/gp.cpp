@@ -158,7 +158,9 @@ Model Model::believing(const std::vector<double>& u, double y) const {
   Model m = *this;
   m.x_.push_back(u);
   m.z_.push_back((y - shift_) / scale_);
-  m.noise_.push_back(-1.0);
+  // Believed exactly (no noise): the uncertainty there goes, so the batch's
+  // next design is sought elsewhere, not next to this one.
+  m.noise_.push_back(0.0);
   if (!m.factorise()) throw std::runtime_error("gp: the believed point made the covariance singular");
   return m;
 }

@@ -64,6 +64,7 @@ class GpSpace {
       std::vector<NamedValues> notes;
       gp::Model believed = model;
       std::set<std::string> in_batch;
+      std::vector<std::vector<double>> batch_u;
       // A round explores while the model expects more than ftol below the
       // incumbent less the margin, and otherwise refines next to the
       // incumbent (no margin); the search stops when neither is expected to
@@ -71,10 +72,10 @@ class GpSpace {
       const double best = best_mean(model);
       double margin = margin_;
       for (int j = 0; j < std::min(q, left()); ++j) {
-        auto pick = maximise_ei(believed, best - margin, in_batch, rounds * q + j);
+        auto pick = maximise_ei(believed, best - margin, in_batch, batch_u, rounds * q + j);
         if (j == 0 && margin > 0 && (!pick || pick->second < sh_.opt.ftol)) {
           margin = 0.0;
-          pick = maximise_ei(believed, best, in_batch, rounds * q + j);
+          pick = maximise_ei(believed, best, in_batch, batch_u, rounds * q + j);
         }
         if (!pick) break;
         const auto& [u, ei] = *pick;
@@ -84,6 +85,7 @@ class GpSpace {
         Layout l;
         check(st_, u, l);
         in_batch.insert(l.text());
+        batch_u.push_back(u);
         believed = believed.believing(u, believed.predict(u).mean);
       }
       ++rounds;
@@ -315,13 +317,21 @@ class GpSpace {
 
   // The feasible design of highest expected improvement below `best` that
   // is not a design already asked for (or in this batch).
-  std::optional<std::pair<std::vector<double>, double>> maximise_ei(const gp::Model& m, double best,
-                                                                     const std::set<std::string>& in_batch,
-                                                                     int salt) const {
+  // A batch's designs are also kept xtol apart (the step below which a
+  // search stops: a closer pair measures the same thing twice).
+  std::optional<std::pair<std::vector<double>, double>> maximise_ei(
+      const gp::Model& m, double best, const std::set<std::string>& in_batch,
+      const std::vector<std::vector<double>>& batch_u, int salt) const {
     auto fresh = [&](const std::vector<double>& u) {
       std::string t;
       feasible(u, &t);
-      return !asked_.count(t) && !in_batch.count(t);
+      if (asked_.count(t) || in_batch.count(t)) return false;
+      for (const auto& b : batch_u) {
+        double far = 0.0;
+        for (std::size_t k = 0; k < u.size(); ++k) far = std::max(far, std::abs(u[k] - b[k]));
+        if (far < sh_.opt.xtol) return false;
+      }
+      return true;
     };
     auto ei = [&](const std::vector<double>& u) { return gp::expected_improvement(m.predict(u), best); };
     std::vector<std::pair<double, std::vector<double>>> scored;

@@ -31,8 +31,9 @@ class Model {
   // constant mean is the generalised-least-squares one. Needs >= 2 points.
   static Model fit(std::vector<std::vector<double>> x, std::vector<double> y, std::vector<double> noise);
 
-  // The same hyperparameters and standardisation, one more point (the
-  // kriging believer of a batch: its value is the model's own mean there).
+  // The same hyperparameters and standardisation, one more point taken as
+  // exact (the kriging believer of a batch: its value is the model's own
+  // mean there).
   Model believing(const std::vector<double>& u, double y) const;
 
   Prediction predict(const std::vector<double>& u) const;
