@@ -390,26 +390,46 @@ void farm(const std::vector<Job>& jobs, const std::vector<std::size_t>& order,
   if (b.error) throw std::runtime_error(*b.error);
 }
 
+namespace {
+
+// Each task on a thread of its own, its exception kept in errors[k], and
+// after_each called as it ends. A new thread starts with OpenMP's default
+// thread count, not the one this rank was given (--threads, 1 under MPI).
+std::vector<std::thread> start_threads(const std::vector<std::function<void()>>& tasks,
+                                       std::vector<std::exception_ptr>& errors,
+                                       const std::function<void()>& after_each) {
+  const int omp_threads = omp_get_max_threads();
+  std::vector<std::thread> threads;
+  for (std::size_t k = 0; k < tasks.size(); ++k)
+    // after_each by value: the caller's std::function may be a temporary.
+    threads.emplace_back([&tasks, &errors, after_each, k, omp_threads] {
+      omp_set_num_threads(omp_threads);
+      try {
+        tasks[k]();
+      } catch (...) {
+        errors[k] = std::current_exception();
+      }
+      if (after_each) after_each();
+    });
+  return threads;
+}
+
+// The first task's exception, in task order.
+void rethrow_first(const std::vector<std::exception_ptr>& errors) {
+  for (const auto& e : errors)
+    if (e) std::rethrow_exception(e);
+}
+
+}  // namespace
+
 void concurrently(const std::vector<std::function<void()>>& tasks) {
+  std::vector<std::exception_ptr> errors(tasks.size());
   if (farming() && tasks.size() >= 2 && g_pump && std::this_thread::get_id() != g_main_thread) {
     // Nested, from a task of the open concurrently(): the sub-tasks as
     // threads too; the main thread's pump serves their batches beside the
     // others'. This thread waits for them.
-    const int omp_threads = omp_get_max_threads();
-    std::vector<std::exception_ptr> errors(tasks.size());
-    std::vector<std::thread> threads;
-    for (std::size_t k = 0; k < tasks.size(); ++k)
-      threads.emplace_back([&, k] {
-        omp_set_num_threads(omp_threads);
-        try {
-          tasks[k]();
-        } catch (...) {
-          errors[k] = std::current_exception();
-        }
-      });
-    for (auto& t : threads) t.join();
-    for (const auto& e : errors)
-      if (e) std::rethrow_exception(e);
+    for (auto& t : start_threads(tasks, errors, {})) t.join();
+    rethrow_first(errors);
     return;
   }
   if (!farming() || tasks.size() < 2 || g_pump) {
@@ -420,32 +440,19 @@ void concurrently(const std::vector<std::function<void()>>& tasks) {
   Pump pump;
   g_pump = &pump;
   g_main_thread = std::this_thread::get_id();
-  std::vector<std::exception_ptr> errors(tasks.size());
   std::size_t running = tasks.size();
-  // A new thread starts with OpenMP's default thread count, not the one
-  // this rank was given (--threads, 1 under MPI).
-  const int omp_threads = omp_get_max_threads();
   std::mutex mu;
-  std::vector<std::thread> threads;
-  for (std::size_t k = 0; k < tasks.size(); ++k)
-    threads.emplace_back([&, k] {
-      omp_set_num_threads(omp_threads);
-      try {
-        tasks[k]();
-      } catch (...) {
-        errors[k] = std::current_exception();
-      }
-      std::lock_guard<std::mutex> g(mu);
-      --running;
-    });
+  std::vector<std::thread> threads = start_threads(tasks, errors, [&] {
+    std::lock_guard<std::mutex> g(mu);
+    --running;
+  });
   pump.run_until([&] {
     std::lock_guard<std::mutex> g(mu);
     return running == 0;
   });
   for (auto& t : threads) t.join();
   g_pump = nullptr;
-  for (const auto& e : errors)
-    if (e) std::rethrow_exception(e);
+  rethrow_first(errors);
 }
 
 }  // namespace studies::cluster
