@@ -49,8 +49,8 @@ class GpSpace {
     int rounds = 0;
     while (left() > 0) {
       if (ok_count() < 2) {  // too few completed designs to model: fill the space further
-        const auto more = initial_design(static_cast<int>(asked_u_.size()) + std::min(q, left()));
-        std::vector<std::vector<double>> fresh(more.begin() + static_cast<long>(asked_u_.size()), more.end());
+        const auto more = initial_design(static_cast<int>(data_.size()) + std::min(q, left()));
+        std::vector<std::vector<double>> fresh(more.begin() + static_cast<long>(data_.size()), more.end());
         if (fresh.empty()) {
           why = "no further feasible design found";
           break;
@@ -64,18 +64,18 @@ class GpSpace {
       std::vector<NamedValues> notes;
       gp::Model believed = model;
       std::set<std::string> in_batch;
-      std::vector<std::vector<double>> batch_u;
       // A round explores while the model expects more than ftol below the
       // incumbent less the margin, and otherwise refines next to the
       // incumbent (no margin); the search stops when neither is expected to
       // gain ftol.
       const double best = best_mean(model);
+      if (margin_ < 0) margin_ = kExplore * value_range();  // fixed from the first model on
       double margin = margin_;
       for (int j = 0; j < std::min(q, left()); ++j) {
-        auto pick = maximise_ei(believed, best - margin, in_batch, batch_u, rounds * q + j);
+        auto pick = maximise_ei(believed, best - margin, in_batch, batch, rounds * q + j);
         if (j == 0 && margin > 0 && (!pick || pick->second < sh_.opt.ftol)) {
           margin = 0.0;
-          pick = maximise_ei(believed, best, in_batch, batch_u, rounds * q + j);
+          pick = maximise_ei(believed, best, in_batch, batch, rounds * q + j);
         }
         if (!pick) break;
         const auto& [u, ei] = *pick;
@@ -85,7 +85,6 @@ class GpSpace {
         Layout l;
         check(st_, u, l);
         in_batch.insert(l.text());
-        batch_u.push_back(u);
         believed = believed.believing(u, believed.predict(u).mean);
       }
       ++rounds;
@@ -110,8 +109,7 @@ class GpSpace {
   StartState st_;
   std::uint64_t seed_ = 0;
   std::vector<Observed> data_;
-  std::set<std::string> asked_;           // layout texts proposed so far
-  std::vector<std::vector<double>> asked_u_;  // in the order proposed (the initial design's prefix)
+  std::set<std::string> asked_;  // layout texts proposed so far
   double worst_ok_ = -HUGE_VAL;
   int batches_ = 0;
   double margin_ = -1.0;  // the exploration margin; < 0 until the first model sets it
@@ -190,7 +188,6 @@ class GpSpace {
       Layout l;
       const auto cs = check(st_, us[k], l);
       asked_.insert(l.text());
-      asked_u_.push_back(us[k]);
       RecordExtras extra;
       extra.space = si_;
       extra.start = 0;
@@ -231,31 +228,42 @@ class GpSpace {
 
   // The plug-in incumbent of noisy EI: the lowest predicted mean at a design
   // run. While exploring, the improvement is counted below it less a margin
-  // of 1 % of the values' range (Lizotte's xi = 0.01): without it the noise
-  // keeps the expected improvement next to the incumbent above that of
-  // unexplored regions, and the search stays in the first basin it finds.
-  double best_mean(const gp::Model& m) {
-    double b = HUGE_VAL, lo = HUGE_VAL, hi = -HUGE_VAL;
-    for (const auto& o : data_) {
-      b = std::min(b, m.predict(o.u).mean);
-      lo = std::min(lo, o.value);
-      hi = std::max(hi, o.value);
-    }
-    if (margin_ < 0) margin_ = kExplore * (hi - lo);  // fixed from the first model on
+  // of 1 % of the values' range (Lizotte's xi = 0.01, margin_): without it
+  // the noise keeps the expected improvement next to the incumbent above
+  // that of unexplored regions, and the search stays in the first basin it
+  // finds.
+  double best_mean(const gp::Model& m) const {
+    double b = HUGE_VAL;
+    for (const auto& o : data_) b = std::min(b, m.predict(o.u).mean);
     return b;
+  }
+
+  double value_range() const {
+    double lo = HUGE_VAL, hi = -HUGE_VAL;
+    for (const auto& o : data_) lo = std::min(lo, o.value), hi = std::max(hi, o.value);
+    return hi - lo;
   }
 
 
   // Seeded candidates: uniform over the box and a cloud around the designs
-  // the model likes best; feasible ones only.
-  std::vector<std::vector<double>> candidates(const gp::Model& m, int salt) const {
+  // the model likes best; feasible ones only, each with its layout's text
+  // (laid out once here, not again to tell a new design from one asked for).
+  struct Candidate {
+    std::vector<double> u;
+    std::string text;
+  };
+  std::vector<Candidate> candidates(const gp::Model& m, int salt) const {
     const std::size_t d = space_.size();
     std::uint64_t s = seed_ ^ (0xacc0ull + static_cast<std::uint64_t>(salt) * 0x100000001b3ull);
-    std::vector<std::vector<double>> out;
+    std::vector<Candidate> out;
+    auto keep = [&](std::vector<double> u) {
+      std::string t;
+      if (feasible(u, &t)) out.push_back({std::move(u), std::move(t)});
+    };
     for (int i = 0; i < kCandidatesPerDim * static_cast<int>(d); ++i) {
       std::vector<double> u(d);
       for (double& v : u) v = unit(s);
-      if (feasible(u)) out.push_back(std::move(u));
+      keep(std::move(u));
     }
     std::vector<std::pair<double, std::size_t>> ranked;
     for (std::size_t i = 0; i < data_.size(); ++i) ranked.push_back({m.predict(data_[i].u).mean, i});
@@ -264,7 +272,7 @@ class GpSpace {
       for (int i = 0; i < 40 * static_cast<int>(d); ++i) {
         std::vector<double> u = data_[ranked[r].second].u;
         for (double& v : u) v = std::clamp(v + kLocalSpread * (2.0 * unit(s) - 1.0), 0.0, 1.0);
-        if (feasible(u)) out.push_back(std::move(u));
+        keep(std::move(u));
       }
     return out;
   }
@@ -321,22 +329,25 @@ class GpSpace {
   // search stops: a closer pair measures the same thing twice).
   std::optional<std::pair<std::vector<double>, double>> maximise_ei(
       const gp::Model& m, double best, const std::set<std::string>& in_batch,
-      const std::vector<std::vector<double>>& batch_u, int salt) const {
-    auto fresh = [&](const std::vector<double>& u) {
-      std::string t;
-      feasible(u, &t);
+      const std::vector<std::vector<double>>& batch, int salt) const {
+    auto fresh_text = [&](const std::vector<double>& u, const std::string& t) {
       if (asked_.count(t) || in_batch.count(t)) return false;
-      for (const auto& b : batch_u) {
+      for (const auto& b : batch) {
         double far = 0.0;
         for (std::size_t k = 0; k < u.size(); ++k) far = std::max(far, std::abs(u[k] - b[k]));
         if (far < sh_.opt.xtol) return false;
       }
       return true;
     };
+    auto fresh = [&](const std::vector<double>& u) {
+      std::string t;
+      feasible(u, &t);
+      return fresh_text(u, t);
+    };
     auto ei = [&](const std::vector<double>& u) { return gp::expected_improvement(m.predict(u), best); };
     std::vector<std::pair<double, std::vector<double>>> scored;
-    for (auto& u : candidates(m, salt))
-      if (fresh(u)) scored.push_back({ei(u), std::move(u)});
+    for (auto& c : candidates(m, salt))
+      if (fresh_text(c.u, c.text)) scored.push_back({ei(c.u), std::move(c.u)});
     if (scored.empty()) return std::nullopt;
     std::stable_sort(scored.begin(), scored.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
     std::pair<std::vector<double>, double> top{scored[0].second, scored[0].first};
@@ -353,8 +364,8 @@ class GpSpace {
     auto neg_mean = [&](const std::vector<double>& u) { return -m.predict(u).mean; };
     std::vector<double> bu;
     double bf = -HUGE_VAL;
-    for (auto& u : candidates(m, salt + 7919))
-      if (const double f = neg_mean(u); f > bf) bf = f, bu = std::move(u);
+    for (auto& c : candidates(m, salt + 7919))
+      if (const double f = neg_mean(c.u); f > bf) bf = f, bu = std::move(c.u);
     if (bu.empty()) return m.predict(data_.front().u);
     return m.predict(refine(neg_mean, bu, bf).first);
   }
@@ -365,7 +376,7 @@ class GpSpace {
 void search_space_gp(Shared& sh, const DesignSpace& space, int si, int nspaces, SpaceOut& so) {
   // The budget is shared between spaces as for the other algorithms; no
   // starts and no polish: the model spends the whole share.
-  const int share = sh.opt.max_evals / nspaces + (si < sh.opt.max_evals % nspaces ? 1 : 0);
+  const int share = space_share(sh.opt, si, nspaces);
   if (share <= 0) return;
   GpSpace(sh, space, si, so, share).run();
 }

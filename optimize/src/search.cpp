@@ -324,7 +324,7 @@ void search_space(Shared& sh, const DesignSpace& space, int si, int nspaces, con
   if (main_alg.alg == kNotNlopt) return search_space_gp(sh, space, si, nspaces, so);
   // The budget is shared evenly between spaces, then between starts; what a
   // start leaves unused (it converged) goes to the starts after it.
-  const int share = opt.max_evals / nspaces + (si < opt.max_evals % nspaces ? 1 : 0);
+  const int share = space_share(opt, si, nspaces);
   const int polish_share = main_alg.global ? static_cast<int>(std::floor(opt.polish * share)) : 0;
   const std::set<std::string>& space_seen = so.seen;
 

@@ -94,6 +94,12 @@ void note_in_search(StartState& st, const Evaluations::Result& r);
 // Start k of space si, to end when it has run `budget` new designs.
 StartState start_state(Shared& sh, const DesignSpace& space, int si, SpaceOut& so, int k, int budget);
 
+// Space si's share of the budget: max_evals split evenly between the
+// spaces, the remainder to the first ones.
+inline int space_share(const LoopOptions& opt, int si, int nspaces) {
+  return opt.max_evals / nspaces + (si < opt.max_evals % nspaces ? 1 : 0);
+}
+
 // The surrogate search of space si (optimizer.algorithm: gp): its whole
 // share of the budget, in batches of opt.batch designs (gp_search.cpp).
 void search_space_gp(Shared& sh, const DesignSpace& space, int si, int nspaces, SpaceOut& so);
