@@ -37,6 +37,14 @@ nlohmann::json read_summary(const fs::path& file) {
   }
 }
 
+bool completed(const Member& m) { return m.summary.value("status", std::string()) == "completed"; }
+
+// "<folder>: <status> (<diagnosis>)": why a member was not used.
+std::string member_status(const Member& m) {
+  return fmt::format("{}: {} ({})", m.name, m.summary.value("status", std::string("?")),
+                     m.summary.value("diagnosis", std::string()));
+}
+
 // The case a member folder belongs to: "<case>.rNN" is member NN of <case>.
 std::string group_of(const std::string& folder) {
   static const std::regex member(R"((.+)\.r[0-9]{2,3})");
@@ -73,9 +81,8 @@ ExtremesGroup analyse_group(const std::string& name, const std::vector<Member>& 
   g.name = name;
   std::vector<const Member*> used;
   for (const Member& m : members) {
-    if (m.summary.value("status", std::string()) != "completed") {
-      g.skipped.push_back(fmt::format("{}: {} ({})", m.name, m.summary.value("status", std::string("?")),
-                                      m.summary.value("diagnosis", std::string())));
+    if (!completed(m)) {
+      g.skipped.push_back(member_status(m));
       continue;
     }
     if (!m.summary.contains("extremes"))
@@ -215,14 +222,9 @@ ExtremesReport analyse_extremes(const fs::path& dir, const ExtremesOptions& opt)
   if (groups.empty())
     throw std::runtime_error(fmt::format("{}: no summary.json in it or its folders (not a finished run or study)", dir.string()));
   for (const auto& [name, members] : groups) {
-    const bool any = std::any_of(members.begin(), members.end(), [](const Member& m) {
-      return m.summary.value("status", std::string()) == "completed";
-    });
-    if (!any && groups.size() > 1) {
+    if (std::none_of(members.begin(), members.end(), completed) && groups.size() > 1) {
       std::vector<std::string> why;
-      for (const Member& m : members)
-        why.push_back(fmt::format("{}: {} ({})", m.name, m.summary.value("status", std::string("?")),
-                                  m.summary.value("diagnosis", std::string())));
+      for (const Member& m : members) why.push_back(member_status(m));
       rep.unanalysed.push_back(fmt::format("{}: no completed realisation; {}", name, fmt::join(why, "; ")));
       continue;
     }
