@@ -159,6 +159,66 @@ TEST_CASE("geometry: the solid guard puts fluid found inside a plate back at the
   CHECK((!issue || issue->what.find("inside solid") == std::string::npos));
 }
 
+TEST_CASE("geometry: the solid guard takes fluid in a tank wall back into the tank, round a covered corner if it must",
+          "[geometry][health]") {
+  // Issue 30: case 19's double T stopped in three irregular seas because the
+  // guard sent fluid out through the outer face of the bottom and right walls
+  // (4 layers, 0.08 m here): under a plate's foot and in the tank's corner
+  // the inner face is covered (by the plate, by the other wall), so the
+  // outer face was the nearest exposed one. The union's nearest free point,
+  // inside the container, is the corner.
+  geometry::Scene sc = scene(kRolledT, 0.02, kRolledTBase);
+  sph::Solver solver(geometry::build_problem(sc));
+  while (solver.time() < 0.3) solver.step();
+  const sph::Motion& m = *solver.problem().motion;
+  const sph::RigidState& rs = solver.rigid_state();
+  REQUIRE(std::abs(rs.theta) > 0.05);
+  const double tol = solver.problem().leak_tolerance * sc.dx;
+  const double t = sc.tank.wall_layers * sc.dx;
+  REQUIRE(t > 3 * tol);
+  auto& f = solver.mutable_fluid();
+  const RolledParticles rp{m, rs, f};
+  auto tank_pos = [&](std::size_t i) { return m.to_tank(rs, {f.x[i], f.y[i]}); };
+  // 1: in the bottom wall, nearer its outer face than its inner one.
+  const sph::Vec2 A{0.3, -0.6 * t};
+  // 2: in the right wall by more than tol, under the bottom's surface: its
+  // inner face is covered there by the bottom wall.
+  const sph::Vec2 B{1.2 + 1.25 * tol, -0.3 * tol};
+  // 3: in the bottom wall under the T's foot (the vertical plate is 0.57-0.63
+  // wide and stands on the bottom), just right of the foot's left corner.
+  const sph::Vec2 C{0.572, -1.1 * tol};
+  rp.put(0, A, {0.0, -0.4});
+  rp.put(1, B, {0.5, -0.5});
+  rp.put(2, C, {0.0, -0.4});
+  CHECK(solver.guard_solids() == 3);
+  const sph::Vec2 a = tank_pos(0), b = tank_pos(1), c = tank_pos(2);
+  // Straight up through the inner face, onto the leak depth.
+  CHECK(a.x == Approx(A.x).margin(1e-9));
+  CHECK(a.y == Approx(-tol).margin(1e-7));
+  CHECK(rp.rel_vel(0).y == Approx(0.0).margin(1e-9));
+  // Towards the corners (1.2, 0) and (0.57, 0), stopping tol short of them.
+  auto towards = [&](sph::Vec2 from, sph::Vec2 to, sph::Vec2 got) {
+    const sph::Vec2 d = to - from;
+    const double len = std::sqrt(d.x * d.x + d.y * d.y);
+    const sph::Vec2 want{to.x - tol * d.x / len, to.y - tol * d.y / len};
+    CHECK(got.x == Approx(want.x).margin(1e-7));
+    CHECK(got.y == Approx(want.y).margin(1e-7));
+  };
+  towards(B, {1.2, 0.0}, b);
+  towards(C, {0.57, 0.0}, c);
+  CHECK(solver.max_guarded_depth() == Approx(0.6 * t).margin(1e-9));  // A's way up
+  // Every one counted on the tank (the bottom and right walls are its solids).
+  REQUIRE(solver.guarded_by_body().size() == solver.problem().body_names.size() + 1);
+  std::size_t tank = 0;
+  for (std::size_t k = 0; k < solver.problem().body_names.size(); ++k)
+    if (solver.problem().body_names[k] == "tank") tank = solver.guarded_by_body()[k];
+  CHECK(tank == 3);
+  // The health check finds nothing: no fluid outside the tank or in a solid.
+  const auto issue = solver.check_health();
+  INFO((issue ? issue->message() : std::string("healthy")));
+  CHECK_FALSE(issue);
+}
+
 TEST_CASE("geometry: with the solid guard a run that leaked into a plate completes, unchanged up to the leak",
           "[geometry][health][physics][slow]") {
   // Case 10's plate drawn 4 spacings thick at dx = 0.012: without the guard

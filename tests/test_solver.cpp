@@ -84,6 +84,12 @@ TEST_CASE("solver: a tank at rest settles to hydrostatic pressure", "[solver][ph
               << expected << " Pa");
   CHECK(std::abs(mean(late) - expected) < 0.02 * expected);
   CHECK_FALSE(solver.check_health().has_value());
+  // The largest density variation is the bottom row's hydrostatic one, from
+  // the Tait equation at its depth D - dx/2: what the c0 study reads.
+  const double B = s.physics.rho0 * s.physics.c0 * s.physics.c0 / s.physics.gamma;
+  const double bottom_row = std::pow(1.0 + s.physics.rho0 * s.physics.g * (D - 0.5 * s.dx) / B, 1.0 / s.physics.gamma) - 1.0;
+  INFO("cfl " << cfl << ": largest density variation " << solver.max_density_variation() << ", bottom row's " << bottom_row);
+  CHECK(solver.max_density_variation() == Approx(bottom_row).epsilon(0.05));
   // no particle outside the tank
   const auto& f = solver.fluid();
   for (std::size_t i = 0; i < f.size(); ++i) {

@@ -33,29 +33,31 @@ GuardReport guard_solids(const Problem& prob, const RigidFrame& fr, FluidParticl
   // through the tank frame, never finds the particle still inside.
   const double back = (1.0 - 1e-7) * tol;
   const auto& solids = prob.solids;
-  const double eps = 0.25 * prob.dx;
+  const WayOutRule rule{0.25 * prob.dx, back, tol, prob.domain_lo, prob.domain_hi};
   const std::size_t n = f.size();
   std::size_t moved = 0;
   double deepest = 0;
-#pragma omp parallel for schedule(static) reduction(+ : moved) reduction(max : deepest)
+  std::vector<std::size_t> by_body(prob.body_names.size() + 1, 0);
+  std::size_t* per_body = by_body.data();
+  const std::size_t nb = by_body.size();
+#pragma omp parallel for schedule(static) reduction(+ : moved, per_body[:nb]) reduction(max : deepest)
   for (std::size_t i = 0; i < n; ++i) {
     const Vec2 X = fr.to_tank({f.x[i], f.y[i]});
     for (std::size_t k = 0; k < solids.size(); ++k) {
       if (!inside(solids[k], X, tol)) continue;
-      // Onto the tol plane under the face of the shortest way out.
-      const SolidBox& b = solids[k];
-      const WayOut w = way_out(solids, k, X, eps);
-      const Vec2 target[4] = {{b.lo.x + back, X.y}, {b.hi.x - back, X.y}, {X.x, b.lo.y + back}, {X.x, b.hi.y - back}};
+      // Onto the tol plane under the exit of the shortest way out.
+      const WayOut w = way_out(solids, k, X, rule);
       deepest = std::max(deepest, w.depth);
-      const Vec2 x = fr.to_world(target[w.face]);
+      const Vec2 x = fr.to_world(w.target);
       f.x[i] = x.x;
       f.y[i] = x.y;
       remove_inward_velocity(f.vx[i], f.vy[i], fr.rotate(w.N), fr.velocity(x));
       ++moved;
+      ++per_body[std::min<std::size_t>(solids[k].body, nb - 1)];
       break;
     }
   }
-  return {moved, deepest};
+  return {moved, deepest, std::move(by_body)};
 }
 
 namespace {
@@ -112,10 +114,13 @@ HealthReport check_health(const ParticleState& s, std::size_t inside, double dt,
   for (std::size_t i = 0; i < n; ++i) {
     const Vec2 X = fr.to_tank({fluid.x[i], fluid.y[i]});
     const char* nonfinite = nonfinite_field(fluid, i);
-    if (!nonfinite)
+    if (!nonfinite) {
       report.max_penetration = std::max(report.max_penetration,
                                         std::max({prob.domain_lo.x - X.x, X.x - prob.domain_hi.x,
                                                   prob.domain_lo.y - X.y, X.y - prob.domain_hi.y, 0.0}));
+      report.max_density_variation =
+          std::max(report.max_density_variation, std::abs(fluid.rho[i] / prob.physics.rho0 - 1.0));
+    }
     const std::string what = nonfinite ? nonfinite : placement_fault(prob, fluid, i, X, tol);
     if (!what.empty() && fluid.id[i] < best) {
       best = fluid.id[i];

@@ -16,7 +16,8 @@ namespace sph {
 std::size_t keep_out_of_plates(const Problem& prob, const std::vector<std::size_t>& plates, const RigidFrame& fr,
                                FluidParticles& f) {
   if (plates.empty()) return 0;
-  const double eps = 0.25 * prob.dx;
+  // The guard's exits without its depth: the surface itself.
+  const WayOutRule rule{0.25 * prob.dx, 0.0, 0.0, prob.domain_lo, prob.domain_hi};
   const std::size_t n = f.size();
   std::size_t corrected = 0;
 #pragma omp parallel for schedule(static) reduction(+ : corrected)
@@ -24,7 +25,7 @@ std::size_t keep_out_of_plates(const Problem& prob, const std::vector<std::size_
     const Vec2 X = fr.to_tank({f.x[i], f.y[i]});
     for (const std::size_t k : plates) {
       if (!inside(prob.solids[k], X, 0.0)) continue;
-      const Vec2 n = fr.rotate(way_out(prob.solids, k, X, eps).N);
+      const Vec2 n = fr.rotate(way_out(prob.solids, k, X, rule).N);
       if (remove_inward_velocity(f.vx[i], f.vy[i], n, fr.velocity({f.x[i], f.y[i]}))) ++corrected;
       break;
     }

@@ -175,6 +175,7 @@ std::optional<HealthIssue> Solver::check_health() {
   PhaseTimer timer(times_.health);
   HealthReport report = sph::check_health(state(), sorted_.fluid_inside(grid_), dt_, bounds_.max_sound);
   max_penetration_ = std::max(max_penetration_, report.max_penetration);
+  max_density_variation_ = std::max(max_density_variation_, report.max_density_variation);
   return std::move(report.issue);
 }
 
@@ -182,6 +183,8 @@ std::size_t Solver::guard_solids() {
   PhaseTimer timer(times_.health);
   const GuardReport g = sph::guard_solids(prob_, prob_.motion->frame(rigid_), fluid_);
   guarded_ += g.moved;
+  if (guarded_by_body_.size() < g.by_body.size()) guarded_by_body_.resize(g.by_body.size(), 0);
+  for (std::size_t b = 0; b < g.by_body.size(); ++b) guarded_by_body_[b] += g.by_body[b];
   max_guarded_depth_ = std::max(max_guarded_depth_, g.deepest);
   return g.moved;
 }

@@ -66,6 +66,8 @@ class Solver {
   // before it was moved.
   std::size_t guarded() const { return guarded_; }
   double max_guarded_depth() const { return max_guarded_depth_; }
+  // guarded() per body (Problem::body_names; a last entry for a solid of no named body).
+  const std::vector<std::size_t>& guarded_by_body() const { return guarded_by_body_; }
   // Particle-steps in which the plate no-penetration condition removed a
   // velocity into a plate (0 when it is off).
   std::size_t plate_corrections() const { return plate_corrections_; }
@@ -79,6 +81,8 @@ class Solver {
   const StepStats& step_stats() const { return step_stats_; }
   // Deepest a fluid particle has been found beyond a tank wall surface (m), over the health checks so far.
   double max_penetration() const { return max_penetration_; }
+  // Largest |rho/rho0 - 1| of any fluid particle over the health checks so far.
+  double max_density_variation() const { return max_density_variation_; }
   std::array<double, 2> density_range() const;   // min, max of fluid rho / rho0
 
   const PhaseTimes& phase_times() const { return times_; }
@@ -116,8 +120,10 @@ class Solver {
   double max_speed_ = 0.0;
   StepStats step_stats_;
   double max_penetration_ = 0.0;
+  double max_density_variation_ = 0.0;
   std::size_t guarded_ = 0;
   double max_guarded_depth_ = 0.0;
+  std::vector<std::size_t> guarded_by_body_;
   std::vector<std::size_t> plates_;  // solids the no-penetration condition keeps fluid out of
   std::size_t plate_corrections_ = 0;
   std::size_t surface_band_clamps_ = 0;

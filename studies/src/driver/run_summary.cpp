@@ -97,6 +97,7 @@ nlohmann::json run_record(const geometry::Scene& scene, const sph::Solver& solve
   s["health"] = {{"density_min_over_rho0", dr[0]},
                  {"density_max_over_rho0", dr[1]},
                  {"density_band", P.density_band},
+                 {"max_density_variation", solver.max_density_variation()},
                  {"max_courant", solver.max_courant()},
                  {"max_speed", solver.max_speed()},
                  {"max_speed_over_c0", solver.max_speed() / P.physics.c0},
@@ -107,6 +108,14 @@ nlohmann::json run_record(const geometry::Scene& scene, const sph::Solver& solve
                  {"leak_tolerance_dx", P.leak_tolerance},
                  {"fluid_mass_initial", mass0},
                  {"fluid_mass_final", solver.total_fluid_mass()}};
+  // Which solids leaked, only where the guard acted.
+  if (solver.guarded() > 0) {
+    nlohmann::json by = nlohmann::json::object();
+    const auto& g = solver.guarded_by_body();
+    for (std::size_t b = 0; b < g.size(); ++b)
+      if (g[b] > 0) by[b < P.body_names.size() ? P.body_names[b] : std::string("?")] = g[b];
+    s["health"]["guarded_by_body"] = by;
+  }
   // Only when on: summaries of the paper's model keep their fields.
   if (P.physics.plate_no_penetration) s["health"]["plate_corrections"] = solver.plate_corrections();
   // Only under the band (the hydrostatic form's default): whether it acted in this run.
