@@ -3,7 +3,7 @@
 the score converges with the number of periods run (issue 32, items 2-3).
 
     scripts/fidelity_scores.py [--bare case06] BASELINE_DIR VARIANT_DIR ...
-    scripts/fidelity_scores.py --length [--bare case06] DIR ...
+    scripts/fidelity_scores.py --length [--from-periods K] [--bare case06] DIR ...
 
 Each DIR is a `slosh study ... --replicas N` folder (members CASE.rNN, or a
 plain CASE folder for a single run). The score is the searches' objective
@@ -20,7 +20,8 @@ speed any member reached (health.max_density_variation, health.max_speed),
 steps and run time.
 
 Length mode recomputes each member's mean peaks over the impacts whose peak
-lies in the first n excitation periods, n = 2 .. the run's length, and
+lies in the first n excitation periods after the first K (K = 0: from the
+start; a ramped run's K is its ramp), n = 2 .. the run's length, and
 prints the score per design and n; a design's score has settled at n when
 it, and every longer n, is within the replicas' standard error (doubled)
 of the full run's score, and the order of the designs is the full run's.
@@ -58,23 +59,23 @@ def impacts(s, term):
     return sec[term]["filtered"]["impacts"]
 
 
-def mean_peaks(s, t_max=None):
+def mean_peaks(s, t_max=None, t_min=0.0):
     v = {}
     for term in PROBES + LOADS:
-        xs = [i["value"] for i in impacts(s, term) if t_max is None or i["t"] < t_max]
+        xs = [i["value"] for i in impacts(s, term) if i["t"] >= t_min and (t_max is None or i["t"] < t_max)]
         v[term] = sum(xs) / len(xs) if xs else float("nan")
     return v
 
 
-def scores(ms, bare, t_max=None):
+def scores(ms, bare, t_max=None, t_min=0.0):
     """case -> list of member scores."""
-    b = [mean_peaks(s, t_max) for s in ms[bare]]
+    b = [mean_peaks(s, t_max, t_min) for s in ms[bare]]
     ref = {t: sum(x[t] for x in b) / len(b) for t in PROBES + LOADS}
     out = {}
     for case, ss in ms.items():
         out[case] = []
         for s in ss:
-            v = mean_peaks(s, t_max)
+            v = mean_peaks(s, t_max, t_min)
             out[case].append(sum(v[t] / ref[t] for t in ref) / len(ref))
     return out
 
@@ -125,21 +126,22 @@ def variants(dirs, bare):
         print()
 
 
-def length(dirs, bare):
+def length(dirs, bare, K):
     for d in dirs:
         ms, bad = members(d)
         T = ms[bare][0]["excitation_period"]
         t_end = ms[bare][0]["t_end"]
-        N = int(round(t_end / T))
-        full = scores(ms, bare)
+        t0 = K * T
+        N = int(round((t_end - t0) / T))
+        full = scores(ms, bare, None, t0)
         full_order = order(full, bare)
-        print(f"## {d} (period {T:.4f} s, {N} periods)\n")
+        print(f"## {d} (period {T:.4f} s, {N} periods measured" + (f" after the first {K}" if K else "") + ")\n")
         cases = [c for c in sorted(ms) if c != bare]
         print("| periods | " + " | ".join(cases) + " | order as the full run's |")
         print("|---|" + "---|" * len(cases) + "---|")
         rows = {}
         for n in range(2, N + 1):
-            sc = scores(ms, bare, t_max=n * T + 1e-9 if n < N else None)
+            sc = scores(ms, bare, t0 + n * T + 1e-9 if n < N else None, t0)
             rows[n] = sc
             cells = []
             for c in cases:
@@ -173,8 +175,12 @@ def main():
     ap.add_argument("dirs", nargs="+")
     ap.add_argument("--bare", default="case06")
     ap.add_argument("--length", action="store_true")
+    ap.add_argument("--from-periods", type=float, default=0.0)
     a = ap.parse_args()
-    (length if a.length else variants)(a.dirs, a.bare)
+    if a.length:
+        length(a.dirs, a.bare, a.from_periods)
+    else:
+        variants(a.dirs, a.bare)
 
 
 if __name__ == "__main__":
