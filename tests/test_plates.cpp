@@ -190,7 +190,12 @@ TEST_CASE("geometry: the solid guard takes fluid in a tank wall back into the ta
   rp.put(0, A, {0.0, -0.4});
   rp.put(1, B, {0.5, -0.5});
   rp.put(2, C, {0.0, -0.4});
+  const std::size_t inside_before = sph::fluid_inside_solids(solver.state());
+  REQUIRE(inside_before >= 3);
   CHECK(solver.guard_solids() == 3);
+  // Put back to the leak depth, not into the fluid: all three are still
+  // inside a solid (what summary.json's inside_solids_final counts).
+  CHECK(sph::fluid_inside_solids(solver.state()) == inside_before);
   const sph::Vec2 a = tank_pos(0), b = tank_pos(1), c = tank_pos(2);
   // Straight up through the inner face, onto the leak depth.
   CHECK(a.x == Approx(A.x).margin(1e-9));

@@ -60,6 +60,21 @@ GuardReport guard_solids(const Problem& prob, const RigidFrame& fr, FluidParticl
   return {moved, deepest, std::move(by_body)};
 }
 
+std::size_t fluid_inside_solids(const ParticleState& s) {
+  const Problem& prob = s.problem;
+  const RigidFrame fr = prob.motion->frame(s.rigid);
+  std::size_t count = 0;
+  for (std::size_t i = 0; i < s.fluid.size(); ++i) {
+    const Vec2 X = fr.to_tank({s.fluid.x[i], s.fluid.y[i]});
+    for (const auto& b : prob.solids)
+      if (sph::inside(b, X, 0.0)) {
+        ++count;
+        break;
+      }
+  }
+  return count;
+}
+
 namespace {
 
 // A non-finite field of fluid particle i, in the order a diagnosis wants it

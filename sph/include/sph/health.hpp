@@ -57,4 +57,9 @@ struct GuardReport {
 // the same with or without the guard.
 GuardReport guard_solids(const Problem& prob, const RigidFrame& fr, FluidParticles& f);
 
+// Fluid particles inside a solid at all (tank frame, no tolerance): those
+// the guard put back sit one leak depth inside, and what stays there is fluid
+// volume taken out of the flow.
+std::size_t fluid_inside_solids(const ParticleState& s);
+
 }  // namespace sph

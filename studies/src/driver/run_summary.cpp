@@ -9,6 +9,7 @@
 
 #include <fmt/format.h>
 
+#include "sph/health.hpp"
 #include "sph/io.hpp"
 #include "studies/events.hpp"
 #include "studies/extremes.hpp"
@@ -108,8 +109,10 @@ nlohmann::json run_record(const geometry::Scene& scene, const sph::Solver& solve
                  {"leak_tolerance_dx", P.leak_tolerance},
                  {"fluid_mass_initial", mass0},
                  {"fluid_mass_final", solver.total_fluid_mass()}};
-  // Which solids leaked, only where the guard acted.
+  // Which solids leaked, and how much fluid sits inside them at the end,
+  // only where the guard acted.
   if (solver.guarded() > 0) {
+    s["health"]["inside_solids_final"] = sph::fluid_inside_solids(solver.state());
     nlohmann::json by = nlohmann::json::object();
     const auto& g = solver.guarded_by_body();
     for (std::size_t b = 0; b < g.size(); ++b)
