@@ -59,7 +59,17 @@ t0=$(stamp)
 case "$mode" in
   run)
     out=out/tradeoff_quick
-    ./build/release/app/slosh --threads "$jobs" tradeoff studies/optimize/tradeoff_quick.yaml --out "$out"
+    # Two MPI ranks where there are two cores: the trade-off searches its two
+    # families side by side (docs/cluster.md), which beats two OpenMP threads
+    # within each run at this size (docs/performance.md, issue 32); the
+    # answer is the same on any number of ranks.
+    if (( jobs >= 2 )) && command -v mpirun >/dev/null; then
+      mpi=(mpirun -np 2)
+      [[ $(id -u) == 0 ]] && mpi+=(--allow-run-as-root)
+      "${mpi[@]}" ./build/release/app/slosh --threads $(( jobs / 2 )) tradeoff studies/optimize/tradeoff_quick.yaml --out "$out"
+    else
+      ./build/release/app/slosh --threads "$jobs" tradeoff studies/optimize/tradeoff_quick.yaml --out "$out"
+    fi
     ./build/release/app/slosh report "$out" --html
     took[run]=$(( $(stamp) - t0 ))
     echo

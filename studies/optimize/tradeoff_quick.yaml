@@ -1,13 +1,14 @@
 # The set-up's main job (`bash scripts/setup.sh run`): a small trade-off that
-# answers the tool's question at coarse fidelity in about ten minutes on two
-# idle cores. Under the steel of the paper's case 11 (one vertical plate of
+# answers the tool's question at coarse fidelity in about two minutes on two
+# idle cores (125 s, 2026-12-24). Under the steel of the paper's case 11 (one vertical plate of
 # 0.8 D) and of its case 19 (the double T, its recommended design), which
 # single vertical or T baffle takes most load off the walls and the bottom of
 # the paper's resonant tank (30% filling, 8 deg, 3.357 rad/s), and how much
 # does the extra steel buy? The paper's cases 11, 13 (T at 1.0 D) and 19 are
 # scored beside them, in the same scene at the same fidelity.
 #
-#   slosh --threads 2 tradeoff studies/optimize/tradeoff_quick.yaml --out out/tradeoff_quick
+#   mpirun -np 2 slosh --threads 1 tradeoff studies/optimize/tradeoff_quick.yaml --out out/tradeoff_quick
+#   (or slosh --threads 2 tradeoff ...: the same answer, docs/cluster.md; slower)
 #   slosh report out/tradeoff_quick --html
 #
 # Coarse on purpose: the search model of the shipped studies (dx 0.012, plates
@@ -22,7 +23,11 @@ base:
   from: ../paper/table4.yaml
   case: case06
 resolution: {dx: 0.012, min_layers: 4}
-time: {end: 6.0, dt: 9.0e-5}
+# dt 1.75e-4 s is Courant 0.30 at dx 0.012, the step of single_vertical.yaml's
+# search (CFL 0.3 measured safe, docs/performance.md, "Fewer steps"); it was
+# 9e-5 (Courant 0.15) until 2026-12-24. Half the steps, the same
+# recommendations, scores 0.010-0.016 higher (docs/tradeoff.md).
+time: {end: 6.0, dt: 1.75e-4, cfl: 0.3}
 search_scene:
   physics: {delta: 0.1}
 objective:
