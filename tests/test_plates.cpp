@@ -110,14 +110,20 @@ struct RolledParticles {
   }
 };
 
+// Steps the rolled T's solver to 0.3 s, where the tank is tilted (so that
+// what acts on particles must work in the tank frame).
+static void roll_to_tilt(sph::Solver& solver) {
+  while (solver.time() < 0.3) solver.step();
+  REQUIRE(std::abs(solver.rigid_state().theta) > 0.05);
+}
+
 TEST_CASE("geometry: the solid guard puts fluid found inside a plate back at the leak depth", "[geometry][health]") {
   // The T in the rolled tank, so that the guard must work in the tank frame.
   geometry::Scene sc = scene(kRolledT, 0.02, kRolledTBase);
   sph::Solver solver(geometry::build_problem(sc));
-  while (solver.time() < 0.3) solver.step();
+  roll_to_tilt(solver);
   const sph::Motion& m = *solver.problem().motion;
   const sph::RigidState& rs = solver.rigid_state();
-  REQUIRE(std::abs(rs.theta) > 0.05);
   const double tol = solver.problem().leak_tolerance * sc.dx;
   auto& f = solver.mutable_fluid();
   const RolledParticles rp{m, rs, f};
@@ -169,10 +175,9 @@ TEST_CASE("geometry: the solid guard takes fluid in a tank wall back into the ta
   // inside the container, is the corner.
   geometry::Scene sc = scene(kRolledT, 0.02, kRolledTBase);
   sph::Solver solver(geometry::build_problem(sc));
-  while (solver.time() < 0.3) solver.step();
+  roll_to_tilt(solver);
   const sph::Motion& m = *solver.problem().motion;
   const sph::RigidState& rs = solver.rigid_state();
-  REQUIRE(std::abs(rs.theta) > 0.05);
   const double tol = solver.problem().leak_tolerance * sc.dx;
   const double t = sc.tank.wall_layers * sc.dx;
   REQUIRE(t > 3 * tol);
@@ -274,11 +279,10 @@ TEST_CASE("geometry: the plate no-penetration condition removes only a velocity 
   // directly on particles put where it must and must not act.
   geometry::Scene sc = scene(kRolledT, 0.02, kRolledTBase + "physics: {plate_no_penetration: true}\n");
   sph::Solver solver(geometry::build_problem(sc));
-  while (solver.time() < 0.3) solver.step();
+  roll_to_tilt(solver);
   const sph::Problem& prob = solver.problem();
   const sph::Motion& m = *prob.motion;
   const sph::RigidState& rs = solver.rigid_state();
-  REQUIRE(std::abs(rs.theta) > 0.05);
   std::vector<std::size_t> plates;
   for (std::size_t k = 0; k < prob.solids.size(); ++k)
     if (prob.solids[k].plate) plates.push_back(k);
