@@ -17,8 +17,9 @@
 # (one sample) per design. The recommended design of each budget, the bare
 # tank and the paper's recommended double T (case 19) are re-run at dx 0.008
 # (plates 3 layers thick as designed, 0.024 m); the report says whether the
-# front held. Expected wall time on 2 idle cores: about 47 minutes
-# (docs/tradeoff.md gives the measured one).
+# front held. Measured on 2 idle cores: 21.2 min under `mpirun -np 2 slosh
+# --threads 1` (2026-12-24), 25.4 min as one process of 2 threads
+# (2026-12-23; docs/tradeoff.md).
 optimization: tradeoff_paper
 description: "vertical, T or double T baffle: material against load (30% filling, 8 deg, 3.357 rad/s)"
 base:
