@@ -117,15 +117,21 @@ static void roll_to_tilt(sph::Solver& solver) {
   REQUIRE(std::abs(solver.rigid_state().theta) > 0.05);
 }
 
-TEST_CASE("geometry: the solid guard puts fluid found inside a plate back at the leak depth", "[geometry][health]") {
-  // The T in the rolled tank, so that the guard must work in the tank frame.
+// The rolled T 0.3 s in, for the guard's tests: its scene, solver, motion
+// and pose, the leak tolerance and the fluid to put particles in.
+struct TiltedT {
   geometry::Scene sc = scene(kRolledT, 0.02, kRolledTBase);
-  sph::Solver solver(geometry::build_problem(sc));
-  roll_to_tilt(solver);
+  sph::Solver solver{geometry::build_problem(sc)};
   const sph::Motion& m = *solver.problem().motion;
-  const sph::RigidState& rs = solver.rigid_state();
+  // Rolled before the pose is taken: members are initialised in this order.
+  const sph::RigidState& rs = (roll_to_tilt(solver), solver.rigid_state());
   const double tol = solver.problem().leak_tolerance * sc.dx;
-  auto& f = solver.mutable_fluid();
+  sph::FluidParticles& f = solver.mutable_fluid();
+};
+
+TEST_CASE_METHOD(TiltedT, "geometry: the solid guard puts fluid found inside a plate back at the leak depth",
+                 "[geometry][health]") {
+  // The T in the rolled tank, so that the guard must work in the tank frame.
   const RolledParticles rp{m, rs, f};
   auto put = [&](std::size_t i, sph::Vec2 X, sph::Vec2 v_rel) { rp.put(i, X, v_rel); };
   auto tank_pos = [&](std::size_t i) { return m.to_tank(rs, {f.x[i], f.y[i]}); };
@@ -165,23 +171,17 @@ TEST_CASE("geometry: the solid guard puts fluid found inside a plate back at the
   CHECK((!issue || issue->what.find("inside solid") == std::string::npos));
 }
 
-TEST_CASE("geometry: the solid guard takes fluid in a tank wall back into the tank, round a covered corner if it must",
-          "[geometry][health]") {
+TEST_CASE_METHOD(TiltedT,
+                 "geometry: the solid guard takes fluid in a tank wall back into the tank, round a covered corner if it must",
+                 "[geometry][health]") {
   // Issue 30: case 19's double T stopped in three irregular seas because the
   // guard sent fluid out through the outer face of the bottom and right walls
   // (4 layers, 0.08 m here): under a plate's foot and in the tank's corner
   // the inner face is covered (by the plate, by the other wall), so the
   // outer face was the nearest exposed one. The union's nearest free point,
   // inside the container, is the corner.
-  geometry::Scene sc = scene(kRolledT, 0.02, kRolledTBase);
-  sph::Solver solver(geometry::build_problem(sc));
-  roll_to_tilt(solver);
-  const sph::Motion& m = *solver.problem().motion;
-  const sph::RigidState& rs = solver.rigid_state();
-  const double tol = solver.problem().leak_tolerance * sc.dx;
   const double t = sc.tank.wall_layers * sc.dx;
   REQUIRE(t > 3 * tol);
-  auto& f = solver.mutable_fluid();
   const RolledParticles rp{m, rs, f};
   auto tank_pos = [&](std::size_t i) { return m.to_tank(rs, {f.x[i], f.y[i]}); };
   // 1: in the bottom wall, nearer its outer face than its inner one.
