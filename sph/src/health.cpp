@@ -65,12 +65,7 @@ std::size_t fluid_inside_solids(const ParticleState& s) {
   const RigidFrame fr = prob.motion->frame(s.rigid);
   std::size_t count = 0;
   for (std::size_t i = 0; i < s.fluid.size(); ++i) {
-    const Vec2 X = fr.to_tank({s.fluid.x[i], s.fluid.y[i]});
-    for (const auto& b : prob.solids)
-      if (sph::inside(b, X, 0.0)) {
-        ++count;
-        break;
-      }
+    if (inside_any(prob.solids, fr.to_tank({s.fluid.x[i], s.fluid.y[i]}), 0.0)) ++count;
   }
   return count;
 }
@@ -92,9 +87,7 @@ const char* nonfinite_field(const FluidParticles& fluid, std::size_t i) {
 // nothing is.
 std::string placement_fault(const Problem& prob, const FluidParticles& fluid, std::size_t i, const Vec2& X,
                             double tol) {
-  if (X.x < prob.domain_lo.x - tol || X.x > prob.domain_hi.x + tol || X.y < prob.domain_lo.y - tol ||
-      X.y > prob.domain_hi.y + tol)
-    return "fluid particle outside the tank";
+  if (!in_container(prob.domain_lo, prob.domain_hi, X, tol)) return "fluid particle outside the tank";
   for (const auto& b : prob.solids)
     if (sph::inside(b, X, tol))
       return fmt::format("fluid particle inside solid '{}'",

@@ -6,24 +6,14 @@ namespace sph {
 
 namespace {
 
-bool in_any(const std::vector<SolidBox>& solids, Vec2 O, double margin) {
-  for (const SolidBox& b : solids)
-    if (inside(b, O, margin)) return true;
-  return false;
-}
-
-bool in_container(const WayOutRule& r, Vec2 O, double margin) {
-  return O.x >= r.lo.x - margin && O.x <= r.hi.x + margin && O.y >= r.lo.y - margin && O.y <= r.hi.y + margin;
-}
-
 // Out: outside every solid and inside the container.
 bool free_point(const std::vector<SolidBox>& solids, const WayOutRule& r, Vec2 O) {
-  return in_container(r, O, 0.0) && !in_any(solids, O, 0.0);
+  return in_container(r.lo, r.hi, O, 0.0) && !inside_any(solids, O, 0.0);
 }
 
 // Where the health check would not stop the run.
 bool clean_target(const std::vector<SolidBox>& solids, const WayOutRule& r, Vec2 T) {
-  return in_container(r, T, r.tol) && !in_any(solids, T, r.tol);
+  return in_container(r.lo, r.hi, T, r.tol) && !inside_any(solids, T, r.tol);
 }
 
 }  // namespace

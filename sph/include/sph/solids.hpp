@@ -15,6 +15,20 @@ inline bool inside(const SolidBox& b, Vec2 X, double margin) {
   return X.x > b.lo.x + margin && X.x < b.hi.x - margin && X.y > b.lo.y + margin && X.y < b.hi.y - margin;
 }
 
+// A tank-frame point in any of the solids by more than `margin`.
+inline bool inside_any(const std::vector<SolidBox>& solids, Vec2 X, double margin) {
+  for (const SolidBox& b : solids)
+    if (inside(b, X, margin)) return true;
+  return false;
+}
+
+// A tank-frame point within the container [lo, hi] or at most `margin`
+// outside it: the health check's "inside the tank" and the guard's exits
+// use this one test, so they agree.
+inline bool in_container(Vec2 lo, Vec2 hi, Vec2 X, double margin) {
+  return X.x >= lo.x - margin && X.x <= hi.x + margin && X.y >= lo.y - margin && X.y <= hi.y + margin;
+}
+
 // Where a point inside the solids leaves them: the outward unit direction
 // (tank frame), how far the exit lies, and where a guarded particle goes.
 struct WayOut {
