@@ -182,6 +182,14 @@ TEST_CASE("rest: a tank at rest holds every probe and wall load for 20 s with th
   const auto r = run(s);
   // The surface band never acts on a resting tank: its limit is for splashes and impacts.
   CHECK(r.summary.at("health").at("surface_band_clamps").get<std::size_t>() == 0);
+  // The walls' pressure loads hold up the water's weight (hydrostatics),
+  // and go on holding it: the run's own account of its pressure level.
+  REQUIRE(r.weight.has_value());
+  INFO("delta " << delta << ": the loads carry " << r.weight->first << " of the weight over the first " << r.weight->window
+                << " s, " << r.weight->last << " over the last");
+  CHECK(r.weight->first == Approx(1.0).epsilon(0.03));
+  CHECK(std::abs(r.weight->change()) < 0.01);
+  CHECK(r.summary.at("health").at("weight_carried").at("last").get<double>() == r.weight->last);
   for (const auto* h : {&r.probes, &r.loads})
     for (std::size_t c = 0; c < h->names.size(); ++c) {
       const std::string& name = h->names[c];

@@ -8,6 +8,7 @@
 #include "geometry/scene.hpp"
 #include "studies/load_stats.hpp"
 #include "studies/peaks.hpp"
+#include "studies/weight_balance.hpp"
 
 namespace studies {
 
@@ -41,6 +42,7 @@ struct RunResult {
   int threads = 1;
   History probes, gauges, loads;
   std::map<std::string, PeakSummary> probe_peaks, load_peaks;   // by column
+  std::optional<WeightBalance> weight;  // the loads against the weight, for a record of three windows or more
   nlohmann::json summary;             // what summary.json holds
 };
 

@@ -119,6 +119,10 @@ nlohmann::json run_record(const geometry::Scene& scene, const sph::Solver& solve
       if (g[b] > 0) by[b < P.body_names.size() ? P.body_names[b] : std::string("?")] = g[b];
     s["health"]["guarded_by_body"] = by;
   }
+  // Only for a record of three windows or more (studies/weight_balance.hpp).
+  if (r.weight)
+    s["health"]["weight_carried"] = {
+        {"window_s", r.weight->window}, {"first", r.weight->first}, {"last", r.weight->last}, {"change", r.weight->change()}};
   // Only when on: summaries of the paper's model keep their fields.
   if (P.physics.plate_no_penetration) s["health"]["plate_corrections"] = solver.plate_corrections();
   // Only under the band (the hydrostatic form's default): whether it acted in this run.
