@@ -5,13 +5,19 @@
 # designs' ensembles run on 2 cores in about 80 minutes (a 400-s realisation is
 # about 13 min of one core here against 33 at dx 0.012).
 #
-#   mpirun --allow-run-as-root -np 2 slosh --threads 1 study studies/irregular/resonant_roll_dx015.yaml --replicas 3 --out out/irr15
-#   slosh extremes out/irr15 --out out/irr15_extremes
+#   mpirun --allow-run-as-root -np 2 slosh --threads 1 study studies/irregular/resonant_roll_dx015.yaml --replicas 3 --out out/irr15np
+#   slosh extremes out/irr15np --out out/irr15np_extremes
 #
 # A plate must be at least 3h - dx = 0.0404 m thick here: Table 4's 0.024 m
 # plates stand in as 0.045 m (3 dx) plates at the same heights and places, so
 # these cases are a screen of Table 4's designs, not Table 4's values. The bare
 # tank at dx 0.012 (resonant_roll.yaml) is this model's resolution check.
+#
+# The plate no-penetration condition is on (docs/solver.md): with the solid
+# guard alone, case 13's pressure loads lose 2.2 % of the water's weight over
+# the record and case 19 stops by tension at 210-222 s; with it, case 13 holds
+# to 0.3-0.7 % and case 19 completes (docs/extremes.md, 2026-12-24). It acts
+# on plates only, so the bare tank's runs are bit for bit those without it.
 study: resonant_roll_dx015
 description: "paper's tank, 30 % filling, dx 0.015, irregular roll at the first natural period, Hs-equivalent 4 deg, 1:40"
 base:
@@ -19,7 +25,7 @@ base:
   fluid: {depth: 0.18}
   resolution: {dx: 0.015}
   time: {end: 400.0, dt: adaptive}
-  physics: {rho0: 1000, c0: 25, gamma: 7, alpha: 0.03, shepard_every: 20, g: 9.8}
+  physics: {rho0: 1000, c0: 25, gamma: 7, alpha: 0.03, shepard_every: 20, g: 9.8, plate_no_penetration: true}
   motion:
     type: irregular
     dof: roll
