@@ -21,6 +21,13 @@ scene: dx, the tank, the baffles' plates) and prints, per snapshot:
   loses its level; where it holds, the loads' reading drifts instead;
 - the share of the fluid with negative pressure, and of that, the share
   within `--near` spacings of a baffle plate's surface;
+- the mean height of the fluid's particles (tank frame), mm: with fixed
+  masses and a fixed container it can fall only if the particles pack
+  closer, so a fall with a falling pressure says that the density the
+  particles carry no longer follows their packing;
+- the fluid particles' nearest-neighbour distance (median, over dx) and
+  the share closer than dx / 2: particles that pair up or clump pack
+  closer without compressing, as the continuity equation sees it;
 - the fluid inside a solid: in a plate's box, or past the tank's inner
   faces (particles there rest on a boundary by the guard or the plate
   no-penetration condition, not by pressure, so the pressure loads do not
@@ -46,6 +53,23 @@ def plate_distance(x, y, plates):
         dy = max(y0 - y, 0.0, y - y1)
         best = min(best, math.hypot(dx, dy))
     return best
+
+
+def nearest(points, dx):
+    """Each point's distance to its nearest other point, over dx."""
+    cells = {}
+    for i, (x, y) in enumerate(points):
+        cells.setdefault((int(x // dx), int(y // dx)), []).append(i)
+    out = []
+    for i, (x, y) in enumerate(points):
+        cx, cy, best = int(x // dx), int(y // dx), math.inf
+        for a in (-1, 0, 1):
+            for b in (-1, 0, 1):
+                for j in cells.get((cx + a, cy + b), []):
+                    if j != i:
+                        best = min(best, math.hypot(points[j][0] - x, points[j][1] - y))
+        out.append(min(best, 2 * dx) / dx)  # an isolated particle counts as 2 dx
+    return out
 
 
 def motion_at(run):
@@ -100,6 +124,8 @@ def main():
     for k, f in enumerate(snaps):
         vol = pv = 0.0
         neg = near = inside = 0
+        ysum = 0.0
+        pts = []
         with open(f) as fh:
             table = list(csv.DictReader(fh))
         theta, sway = motion(k * every)
@@ -116,6 +142,8 @@ def main():
                     continue
                 rho, p = float(r["rho"]), float(r["p"])
                 x, y = to_tank(float(r["x"]), float(r["y"]))
+                ysum += y
+                pts.append((x, y))
                 if in_solid(x, y):
                     inside += 1
                 v = m / rho
@@ -125,14 +153,15 @@ def main():
                     neg += 1
                     if plates and plate_distance(x, y, plates) < a.near * dx:
                         near += 1
-        rows.append((k * every, vol, pv / vol, neg, near, inside))
+        d = sorted(nearest(pts, dx))
+        rows.append((k * every, vol, pv / vol, neg, near, inside, ysum / n, d[len(d) // 2], sum(v < 0.5 for v in d) / len(d)))
     width = a.every if a.every > 0 else every
     groups = {}
     for r in rows:
         groups.setdefault(int(round(r[0] / width, 9)), []).append(r)
     v0 = rows[0][1]
-    print(f"| t / s (window {width:g} s) | snapshots | V/V0 - 1 / ppm | mean p / Pa | p < 0 | of which near a plate | inside a solid |")
-    print("|---|---|---|---|---|---|---|")
+    print(f"| t / s (window {width:g} s) | snapshots | V/V0 - 1 / ppm | mean p / Pa | mean height / mm | nearest neighbour / dx | < dx/2 | p < 0 | of which near a plate | inside a solid |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
     for g, rs in sorted(groups.items()):
         k = len(rs)
         vol = sum(r[1] for r in rs) / k
@@ -141,7 +170,10 @@ def main():
         near = sum(r[4] for r in rs)
         tail = f"{neg / (n * k):.3%} | {near / neg:.0%}" if neg else "0 | -"
         ins = sum(r[5] for r in rs) / k
-        print(f"| {rs[0][0]:g} | {k} | {1e6 * (vol / v0 - 1):+.0f} | {p:.1f} | {tail} | {ins:.1f} ({ins / n:.2%}) |")
+        ym = 1000.0 * sum(r[6] for r in rs) / k
+        nn = sum(r[7] for r in rs) / k
+        close = sum(r[8] for r in rs) / k
+        print(f"| {rs[0][0]:g} | {k} | {1e6 * (vol / v0 - 1):+.0f} | {p:.1f} | {ym:.1f} | {nn:.3f} | {close:.2%} | {tail} | {ins:.1f} ({ins / n:.2%}) |")
 
 
 if __name__ == "__main__":
