@@ -16,8 +16,10 @@
 # The plate no-penetration condition is on (docs/solver.md): with the solid
 # guard alone, case 13's pressure loads lose 2.2 % of the water's weight over
 # the record and case 19 stops by tension at 210-222 s; with it, case 13 holds
-# to 0.3-0.7 % and case 19 completes (docs/extremes.md, 2026-12-24). It acts
-# on plates only, so the bare tank's runs are bit for bit those without it.
+# to 0.3-0.7 %, and case 19 runs to 400 s in two seas of three but still
+# loses 12-15 % of its level, so its values are not used (docs/extremes.md,
+# 2026-12-24). It acts on plates only: the bare tank's runs are bit for bit
+# those without it.
 study: resonant_roll_dx015
 description: "paper's tank, 30 % filling, dx 0.015, irregular roll at the first natural period, Hs-equivalent 4 deg, 1:40"
 base:
