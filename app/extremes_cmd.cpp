@@ -56,6 +56,8 @@ int cmd_extremes(const ExtremesArgs& a) {
                g.members.size(), "MPM and p-level", g.settings.exposure_hours, g.settings.probability,
                full ? fmt::format("full scale, lambda {}", g.settings.lambda) : "model scale");
     for (const auto& s : g.skipped) fmt::print("  skipped {}\n", s);
+    for (const auto& s : g.drifted)
+      fmt::print("  warning: pressure level drifted in {} (docs/extremes.md): these values carry it\n", s);
     fmt::print("| column | record h | events | model | MPM | p-level | realisations' MPM mean +- sd | largest seen |\n"
                "|---|---|---|---|---|---|---|---|\n");
     for (const auto& e : g.columns) {

@@ -125,6 +125,11 @@ void irregular_page(Report& r) {
                             g.settings.probability, g.settings.exposure_hours,
                             g.settings.lambda == 1 ? "model scale" : fmt::format("full scale (1:{})", g.settings.lambda)),
                 "answer");
+    for (const std::string& d : g.drifted)
+      r.page.para(fmt::format("Warning: the pressure level drifted in {} (docs/extremes.md, \"Does the pressure field "
+                              "hold its level\"): the design values below carry that drift.",
+                              d),
+                  "answer");
     std::vector<Row> rows;
     for (const studies::ColumnExtremes& e : g.columns)
       for (const auto& [model, d, sp] : {std::tuple{"Weibull", &e.weibull, &e.member_weibull},

@@ -222,7 +222,9 @@ namespace {
 // A finished irregular run's folder as `slosh run` writes it, with only what
 // `slosh extremes` reads: the status, the extremes settings and one probe's
 // and one load's events (from a record of GPD-high bumps).
-void fake_run(const fs::path& dir, std::uint64_t seed, double duration, const std::string& status = "completed") {
+// `weight_change`: the run's health.weight_carried change, none if NaN.
+void fake_run(const fs::path& dir, std::uint64_t seed, double duration, const std::string& status = "completed",
+              double weight_change = std::nan("")) {
   fs::create_directories(dir);
   Uniform u{seed};
   std::vector<double> at, h;
@@ -238,11 +240,43 @@ void fake_run(const fs::path& dir, std::uint64_t seed, double duration, const st
                       {"extremes", {{"exposure_hours", 3.0}, {"design_probability", 0.1}, {"scale", 40.0}}}};
   s["probes"]["P3"]["events"] = to_json(ev);
   s["loads"]["right_fx"]["events"] = to_json(ev);
+  if (!std::isnan(weight_change))
+    s["health"]["weight_carried"] = {
+        {"window_s", duration / 10}, {"first", 1.03}, {"last", 1.03 * (1 + weight_change)}, {"change", weight_change}};
   std::ofstream(dir / "summary.json") << s.dump();
   std::ofstream(dir / "probes.csv") << "t,P3\n";  // a run folder has its histories (not read here)
 }
 
 }  // namespace
+
+TEST_CASE("slosh extremes: a realisation whose pressure level drifted is named with its drift, in the file and on "
+          "the terminal", "[extremes][weight]") {
+  const fs::path root = fs::temp_directory_path() / "slosh_extremes_drift_test";
+  fs::remove_all(root);
+  const fs::path study = root / "study";
+  fake_run(study / "plates.r00", 31, 200.0, "completed", -0.005);  // within the limit
+  fake_run(study / "plates.r01", 32, 200.0, "completed", -0.135);  // case 19's first sea
+  fake_run(study / "plates.r02", 33, 200.0);                       // made before the key
+  const ExtremesReport rep = analyse_extremes(study, {});
+  REQUIRE(rep.groups.size() == 1);
+  const ExtremesGroup& g = rep.groups[0];
+  CHECK(g.members.size() == 3);  // reported, not dropped: the warning says what they carry
+  REQUIRE(g.drifted.size() == 1);
+  CHECK(g.drifted[0].rfind("plates.r01: ", 0) == 0);
+  CHECK(g.drifted[0].find("-13.5 %") != std::string::npos);
+  write_extremes(root / "out", rep, false);
+  std::ifstream jf(root / "out" / "extremes.json");
+  CHECK(nlohmann::json::parse(jf)["groups"][0]["drifted"].size() == 1);
+  const test_support::Cli x =
+      test_support::slosh_cli(fmt::format("extremes {} --out {} --no-plots", study.string(), (root / "cli").string()), root);
+  CHECK(x.code == 0);
+  CHECK(x.out.find("warning: pressure level drifted in plates.r01") != std::string::npos);
+  const test_support::Cli page = test_support::slosh_cli(fmt::format("report {} --html --no-plots", study.string()), root);
+  CHECK(page.code == 0);
+  CHECK(test_support::slurp(study / "report" / "index.html").find("the pressure level drifted in plates.r01") !=
+        std::string::npos);
+  fs::remove_all(root);
+}
 
 TEST_CASE("slosh extremes: realisations are pooled, their spread kept beside, values at full scale", "[extremes]") {
   const fs::path root = fs::temp_directory_path() / "slosh_extremes_test";

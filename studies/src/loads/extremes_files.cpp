@@ -2,6 +2,7 @@
 // per case, and the extremes folder written (studies/extremes_report.hpp,
 // docs/extremes.md).
 #include "studies/extremes_report.hpp"
+#include "studies/weight_balance.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -89,6 +90,14 @@ ExtremesGroup analyse_group(const std::string& name, const std::vector<Member>& 
       throw std::runtime_error(fmt::format("{}: not an irregular run (no events in its summary.json)",
                                            (dir / m.name).string()));
     used.push_back(&m);
+    const nlohmann::json& h = m.summary.contains("health") ? m.summary["health"] : nlohmann::json();
+    if (h.is_object() && h.contains("weight_carried")) {
+      const double change = h["weight_carried"].at("change").get<double>();
+      if (std::abs(change) > kWeightDriftLimit)
+        g.drifted.push_back(fmt::format("{}: the loads' share of the weight {:.3f} to {:.3f}, {:+.1f} %", m.name,
+                                        h["weight_carried"].at("first").get<double>(),
+                                        h["weight_carried"].at("last").get<double>(), 100.0 * change));
+    }
   }
   if (used.empty()) throw std::runtime_error(fmt::format("{}: case {}: no completed realisation", dir.string(), name));
   const nlohmann::json& x0 = used.front()->summary["extremes"];
@@ -252,6 +261,7 @@ std::vector<fs::path> write_extremes(const fs::path& out, const ExtremesReport& 
     nlohmann::json gj = {{"case", g.name},
                          {"members", g.members},
                          {"skipped", g.skipped},
+                         {"drifted", g.drifted},
                          {"exposure_hours", g.settings.exposure_hours},
                          {"design_probability", g.settings.probability},
                          {"scale", g.settings.lambda},
