@@ -90,13 +90,12 @@ ExtremesGroup analyse_group(const std::string& name, const std::vector<Member>& 
       throw std::runtime_error(fmt::format("{}: not an irregular run (no events in its summary.json)",
                                            (dir / m.name).string()));
     used.push_back(&m);
-    const nlohmann::json& h = m.summary.contains("health") ? m.summary["health"] : nlohmann::json();
-    if (h.is_object() && h.contains("weight_carried")) {
-      const double change = h["weight_carried"].at("change").get<double>();
+    if (const auto h = m.summary.find("health"); h != m.summary.end() && h->contains("weight_carried")) {
+      const nlohmann::json& w = (*h)["weight_carried"];
+      const double change = w.at("change").get<double>();
       if (std::abs(change) > kWeightDriftLimit)
         g.drifted.push_back(fmt::format("{}: the loads' share of the weight {:.3f} to {:.3f}, {:+.1f} %", m.name,
-                                        h["weight_carried"].at("first").get<double>(),
-                                        h["weight_carried"].at("last").get<double>(), 100.0 * change));
+                                        w.at("first").get<double>(), w.at("last").get<double>(), 100.0 * change));
     }
   }
   if (used.empty()) throw std::runtime_error(fmt::format("{}: case {}: no completed realisation", dir.string(), name));

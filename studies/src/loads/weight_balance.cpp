@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "sph/motion.hpp"
 #include "studies/run.hpp"
 
 namespace studies {
@@ -65,9 +66,8 @@ std::optional<WeightBalance> weight_balance(const sph::Problem& problem, const H
           fy -= (*c.a)[k] * c.n.y;
         }
       }
-      const sph::RigidState s = problem.motion->state(loads.t[k]);
       // World vertical of the tank-frame force; the solids carry the weight downwards.
-      sum += -(std::sin(s.theta) * fx + std::cos(s.theta) * fy) * dt;
+      sum += -sph::Motion::rotate(problem.motion->state(loads.t[k]), {fx, fy}).y * dt;
       w += dt;
     }
     return w > 0.0 ? sum / w : 0.0;
